@@ -1,0 +1,554 @@
+//! Configuration files: loading, includes, overrides by dotted path, and validation.
+//!
+//! A configuration file links component files into a system and names the scenario:
+//!
+//! ```toml
+//! name = "main_gear_drop_3p05"
+//! aircraft = "../components/aircraft/single_aisle_main_drop.toml"
+//! runway = "../components/runway/drop_platform.toml"     # optional: flat and dry
+//! [gear.main]
+//! oleo = "../components/oleo/single_aisle_main.toml"
+//! structure = "../components/leg/single_aisle_main.toml"
+//! tyre = "../components/tyre/46x17R20.toml"             # on every wheel position...
+//! wheel = "../components/wheel/single_aisle_main.toml"
+//! wheel_count = 2
+//! [gear.main.tyre_at]                                     # ...except these
+//! "1" = "../components/tyre/46x17R20_deflated.toml"
+//! [scenario]
+//! kind = "drop_test"
+//! sink_rate = 3.05
+//! [solver]
+//! method = "rk4"
+//! step = 2e-4
+//! [output]
+//! channels = ["gear.main.vertical_load", "gear.main.oleo.stroke"]
+//! ```
+//!
+//! Component references are paths relative to the file that names them; a component may
+//! also be written inline as a table. Loading resolves every reference into one document,
+//! applies `--set path=value` overrides to it (`gear.main.oleo.discharge_coefficient=0.72`;
+//! a path starting with a leg component name — `oleo.`, `structure.`, `tyre.`, `wheel.` —
+//! applies to every leg), then deserialises each component with unknown fields refused and
+//! checks every physical rule. Every error names the file, the field path, the value and
+//! the rule; all problems are reported at once.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use toml::Value;
+
+use crate::model::aircraft::SingleLegMass;
+use crate::model::leg::LegParams;
+use crate::model::oleo::OleoParams;
+use crate::model::runway::RunwayParams;
+use crate::model::tyre::TyreParams;
+use crate::model::wheel::WheelParams;
+use crate::model::Checks;
+use crate::scenario::drop_test::DropTest;
+use crate::scenario::Solver;
+use crate::system::{LegSpec, SystemSpec};
+
+/// A configuration problem. Display gives a complete, one-line-per-problem message.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("{file}: cannot read: {message}")]
+    Io { file: PathBuf, message: String },
+    #[error("{file}: not valid TOML: {message}")]
+    Syntax { file: PathBuf, message: String },
+    #[error("{file}: field `{field}`: {message}")]
+    Field { file: PathBuf, field: String, message: String },
+    #[error("{file}: field `{field}` = {value}: {rule}")]
+    Invalid { file: PathBuf, field: String, value: String, rule: String },
+    #[error("--set {spec}: {message}")]
+    Override { spec: String, message: String },
+    #[error("{}", .0.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("\n"))]
+    Many(Vec<ConfigError>),
+}
+
+impl ConfigError {
+    /// The individual problems.
+    pub fn problems(&self) -> Vec<&ConfigError> {
+        match self {
+            ConfigError::Many(v) => v.iter().collect(),
+            e => vec![e],
+        }
+    }
+}
+
+/// Scenario section.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Scenario {
+    DropTest(DropTest),
+}
+
+impl Scenario {
+    pub fn duration(&self) -> f64 {
+        match self {
+            Scenario::DropTest(d) => d.duration,
+        }
+    }
+}
+
+/// Output section.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSettings {
+    /// Channels written to the time history; empty means the scenario's default set.
+    #[serde(default)]
+    pub channels: Vec<String>,
+    /// Keep every n-th step in the time history (metrics use every step).
+    #[serde(default = "one_usize")]
+    pub every: usize,
+    /// Write PNG and SVG plots.
+    #[serde(default = "yes")]
+    pub plots: bool,
+}
+
+fn one_usize() -> usize {
+    1
+}
+fn yes() -> bool {
+    true
+}
+
+impl Default for OutputSettings {
+    fn default() -> Self {
+        Self { channels: Vec::new(), every: 1, plots: true }
+    }
+}
+
+/// A loaded, validated configuration.
+#[derive(Debug, Clone)]
+pub struct Config {
+    pub name: String,
+    pub description: String,
+    pub path: PathBuf,
+    pub system: SystemSpec,
+    pub scenario: Scenario,
+    pub solver: Solver,
+    pub output: OutputSettings,
+    /// The resolved document after overrides, as simulated.
+    pub resolved: Value,
+    /// Every file read, with its text as read.
+    pub files: Vec<(PathBuf, String)>,
+    pub overrides: Vec<String>,
+}
+
+/// Component keys of a leg that may name a file.
+const LEG_COMPONENTS: [&str; 4] = ["oleo", "structure", "tyre", "wheel"];
+
+struct Loader {
+    files: Vec<(PathBuf, String)>,
+    /// Which file each component (by dotted path in the resolved document) came from.
+    origin: BTreeMap<String, PathBuf>,
+}
+
+impl Loader {
+    fn read(&mut self, path: &Path) -> Result<Value, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io { file: path.to_path_buf(), message: e.to_string() })?;
+        let v: Value = toml::from_str(&text).map_err(|e| ConfigError::Syntax { file: path.to_path_buf(), message: e.message().to_string() + &location(&text, e.span()) })?;
+        self.files.push((path.to_path_buf(), text));
+        Ok(v)
+    }
+
+    /// Replaces a string reference at `key` of `table` by the component file's table.
+    fn include(&mut self, table: &mut toml::Table, key: &str, base: &Path, here: &Path, dotted: &str, errors: &mut Vec<ConfigError>) {
+        let Some(v) = table.get(key) else { return };
+        match v {
+            Value::String(rel) => {
+                let p = base.join(rel);
+                match self.read(&p) {
+                    Ok(Value::Table(t)) => {
+                        table.insert(key.to_string(), Value::Table(t));
+                        self.origin.insert(dotted.to_string(), p);
+                    }
+                    Ok(_) => unreachable!("a TOML document is a table"),
+                    Err(ConfigError::Io { file, message }) => errors.push(ConfigError::Invalid {
+                        file: here.to_path_buf(),
+                        field: dotted.to_string(),
+                        value: format!("\"{rel}\""),
+                        rule: format!("names a file that cannot be read ({}: {message})", file.display()),
+                    }),
+                    Err(e) => errors.push(e),
+                }
+            }
+            Value::Table(_) => {
+                self.origin.insert(dotted.to_string(), here.to_path_buf());
+            }
+            other => errors.push(ConfigError::Invalid {
+                file: here.to_path_buf(),
+                field: dotted.to_string(),
+                value: other.to_string(),
+                rule: "must be a file path (string) or an inline table".into(),
+            }),
+        }
+    }
+
+    fn file_of(&self, dotted: &str, default: &Path) -> PathBuf {
+        // The longest recorded prefix of the path names its file.
+        let mut best: Option<&PathBuf> = None;
+        let mut best_len = 0;
+        for (k, p) in &self.origin {
+            if (dotted == k || dotted.starts_with(&format!("{k}."))) && k.len() >= best_len {
+                best = Some(p);
+                best_len = k.len();
+            }
+        }
+        best.cloned().unwrap_or_else(|| default.to_path_buf())
+    }
+}
+
+fn location(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    match span {
+        Some(s) => {
+            let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+            format!(" (line {line})")
+        }
+        None => String::new(),
+    }
+}
+
+/// Parses `path=value`: the value as a TOML value (number, boolean, array, quoted string),
+/// or as a bare string if it is none of those.
+pub fn parse_override(spec: &str) -> Result<(String, Value), ConfigError> {
+    let (path, raw) = spec.split_once('=').ok_or_else(|| ConfigError::Override { spec: spec.into(), message: "expected PATH=VALUE".into() })?;
+    let path = path.trim();
+    if path.is_empty() || path.split('.').any(|s| s.is_empty()) {
+        return Err(ConfigError::Override { spec: spec.into(), message: "the path must be dotted names like gear.main.oleo.discharge_coefficient".into() });
+    }
+    let raw = raw.trim();
+    let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
+        Ok(mut t) => t.remove("v").expect("parsed key"),
+        Err(_) => Value::String(raw.to_string()),
+    };
+    Ok((path.to_string(), value))
+}
+
+/// Sets `value` at dotted `path` in the document. The parent must exist; the last key may
+/// be new (an optional field), and is then checked by deserialisation like any other.
+fn set_path(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
+    let parts: Vec<&str> = path.split('.').collect();
+    let mut cur = doc;
+    for (k, part) in parts.iter().enumerate() {
+        let last = k + 1 == parts.len();
+        cur = match cur {
+            Value::Table(t) => {
+                if last {
+                    if let Some(old) = t.get(*part) {
+                        if std::mem::discriminant(old) != std::mem::discriminant(&value)
+                            && !(matches!(old, Value::Float(_) | Value::Integer(_)) && matches!(value, Value::Float(_) | Value::Integer(_)))
+                        {
+                            return Err(format!("`{part}` holds {} but the new value is {}", old.type_str(), value.type_str()));
+                        }
+                    }
+                    t.insert(part.to_string(), value);
+                    return Ok(());
+                }
+                if !t.contains_key(*part) {
+                    let known: Vec<&String> = t.keys().collect();
+                    return Err(format!("no `{part}` here (known: {known:?})"));
+                }
+                t.get_mut(*part).expect("checked")
+            }
+            Value::Array(a) => {
+                let i: usize = part.parse().map_err(|_| format!("`{part}` is not an index into an array"))?;
+                let n = a.len();
+                let slot = a.get_mut(i).ok_or_else(|| format!("index {i} is past the array's {n} entries"))?;
+                if last {
+                    *slot = value;
+                    return Ok(());
+                }
+                slot
+            }
+            other => return Err(format!("`{part}` is inside a {}, not a table", other.type_str())),
+        };
+    }
+    Ok(())
+}
+
+/// Applies one override, expanding the leg-component shorthand.
+fn apply_override(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
+    let first = path.split('.').next().unwrap_or("");
+    let is_root = doc.as_table().is_some_and(|t| t.contains_key(first));
+    if !is_root && (LEG_COMPONENTS.contains(&first) || first == "wheel_count") {
+        let legs: Vec<String> = doc.get("gear").and_then(|g| g.as_table()).map(|g| g.keys().cloned().collect()).unwrap_or_default();
+        if legs.is_empty() {
+            return Err("the configuration has no [gear] legs".into());
+        }
+        for l in legs {
+            set_path(doc, &format!("gear.{l}.{path}"), value.clone())?;
+        }
+        return Ok(());
+    }
+    set_path(doc, path, value)
+}
+
+fn typed<T: DeserializeOwned>(v: &Value, file: &Path, prefix: &str, errors: &mut Vec<ConfigError>) -> Option<T> {
+    let text = toml::to_string(v).unwrap_or_default();
+    let de = toml::Deserializer::new(&text);
+    match serde_path_to_error::deserialize::<_, T>(de) {
+        Ok(t) => Some(t),
+        Err(e) => {
+            let inner = e.path().to_string();
+            let field = match (prefix.is_empty(), inner.as_str()) {
+                (true, ".") => "(top level)".to_string(),
+                (true, _) => inner,
+                (false, ".") => prefix.to_string(),
+                (false, _) => format!("{prefix}.{inner}"),
+            };
+            errors.push(ConfigError::Field { file: file.to_path_buf(), field, message: e.into_inner().message().to_string() });
+            None
+        }
+    }
+}
+
+fn push_checks(c: Checks, file: &Path, prefix: &str, errors: &mut Vec<ConfigError>) {
+    for e in c.errors {
+        let field = if prefix.is_empty() { e.field } else { format!("{prefix}.{}", e.field) };
+        errors.push(ConfigError::Invalid { file: file.to_path_buf(), field, value: e.value, rule: e.rule });
+    }
+}
+
+/// Loads and checks a configuration file with overrides (`path=value` strings).
+pub fn load(path: &Path, overrides: &[String]) -> Result<Config, ConfigError> {
+    let mut loader = Loader { files: Vec::new(), origin: BTreeMap::new() };
+    let mut doc = loader.read(path)?;
+    let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let mut errors = Vec::new();
+    {
+        let t = doc.as_table_mut().expect("document is a table");
+        loader.include(t, "aircraft", &base, path, "aircraft", &mut errors);
+        loader.include(t, "runway", &base, path, "runway", &mut errors);
+        if let Some(Value::Table(gear)) = t.get_mut("gear") {
+            for (leg, lv) in gear.iter_mut() {
+                if let Value::Table(lt) = lv {
+                    for key in LEG_COMPONENTS {
+                        loader.include(lt, key, &base, path, &format!("gear.{leg}.{key}"), &mut errors);
+                    }
+                    if let Some(Value::Table(at)) = lt.get_mut("tyre_at") {
+                        let keys: Vec<String> = at.keys().cloned().collect();
+                        for k in keys {
+                            loader.include(at, &k, &base, path, &format!("gear.{leg}.tyre_at.{k}"), &mut errors);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if !errors.is_empty() {
+        return Err(ConfigError::Many(errors));
+    }
+    for spec in overrides {
+        let (p, v) = parse_override(spec)?;
+        apply_override(&mut doc, &p, v).map_err(|message| ConfigError::Override { spec: spec.clone(), message })?;
+    }
+    build(path, doc, loader, overrides.to_vec())
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Top {
+    name: String,
+    #[serde(default)]
+    description: String,
+    #[allow(dead_code)]
+    aircraft: Value,
+    #[serde(default)]
+    #[allow(dead_code)]
+    runway: Option<Value>,
+    #[allow(dead_code)]
+    gear: BTreeMap<String, Value>,
+    #[allow(dead_code)]
+    scenario: Value,
+    #[serde(default)]
+    #[allow(dead_code)]
+    solver: Option<Value>,
+    #[serde(default)]
+    #[allow(dead_code)]
+    output: Option<Value>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LegTop {
+    #[allow(dead_code)]
+    oleo: Value,
+    #[allow(dead_code)]
+    structure: Value,
+    #[allow(dead_code)]
+    tyre: Value,
+    #[allow(dead_code)]
+    wheel: Value,
+    #[serde(default = "one_usize")]
+    wheel_count: usize,
+    #[serde(default)]
+    tyre_at: BTreeMap<String, Value>,
+}
+
+fn build(path: &Path, doc: Value, loader: Loader, overrides: Vec<String>) -> Result<Config, ConfigError> {
+    let mut errors = Vec::new();
+    let top: Option<Top> = typed(&doc, path, "", &mut errors);
+    let Some(top) = top else { return Err(ConfigError::Many(errors)) };
+    let file = |p: &str| loader.file_of(p, path);
+    let get = |k: &str| doc.get(k).cloned().unwrap_or(Value::Table(Default::default()));
+
+    let aircraft: Option<SingleLegMass> = typed(&get("aircraft"), &file("aircraft"), "", &mut errors);
+    if let Some(a) = &aircraft {
+        let mut c = Checks::default();
+        a.check(&mut c);
+        push_checks(c, &file("aircraft"), "", &mut errors);
+    }
+    let runway: Option<RunwayParams> = typed(&get("runway"), &file("runway"), "", &mut errors);
+    if let Some(r) = &runway {
+        let mut c = Checks::default();
+        r.check(&mut c);
+        push_checks(c, &file("runway"), "", &mut errors);
+    }
+    let mut legs = Vec::new();
+    if top.gear.is_empty() {
+        errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "gear".into(), value: "{}".into(), rule: "at least one leg is needed".into() });
+    }
+    for (name, lv) in &doc["gear"].as_table().cloned().unwrap_or_default() {
+        let prefix = format!("gear.{name}");
+        if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: prefix.clone(),
+                value: format!("\"{name}\""),
+                rule: "leg names may hold only letters, digits and _ (they become channel and column names)".into(),
+            });
+        }
+        let Some(lt) = typed::<LegTop>(lv, path, &prefix, &mut errors) else { continue };
+        let comp = |k: &str| lv.get(k).cloned().unwrap_or(Value::Table(Default::default()));
+        let oleo: Option<OleoParams> = typed(&comp("oleo"), &file(&format!("{prefix}.oleo")), "", &mut errors);
+        let structure: Option<LegParams> = typed(&comp("structure"), &file(&format!("{prefix}.structure")), "", &mut errors);
+        let tyre: Option<TyreParams> = typed(&comp("tyre"), &file(&format!("{prefix}.tyre")), "", &mut errors);
+        let wheel: Option<WheelParams> = typed(&comp("wheel"), &file(&format!("{prefix}.wheel")), "", &mut errors);
+        let mut c = Checks::default();
+        if let Some(o) = &oleo {
+            o.check(&mut c);
+        }
+        push_checks(std::mem::take(&mut c), &file(&format!("{prefix}.oleo")), "", &mut errors);
+        if let Some(s) = &structure {
+            s.check(&mut c);
+        }
+        push_checks(std::mem::take(&mut c), &file(&format!("{prefix}.structure")), "", &mut errors);
+        if let Some(t) = &tyre {
+            t.check(&mut c);
+        }
+        push_checks(std::mem::take(&mut c), &file(&format!("{prefix}.tyre")), "", &mut errors);
+        if let Some(w) = &wheel {
+            w.check(&mut c);
+        }
+        push_checks(std::mem::take(&mut c), &file(&format!("{prefix}.wheel")), "", &mut errors);
+        if lt.wheel_count == 0 || lt.wheel_count > 8 {
+            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("{prefix}.wheel_count"), value: lt.wheel_count.to_string(), rule: "must lie in 1..=8".into() });
+        }
+        let mut tyres: Vec<Option<TyreParams>> = vec![tyre.clone(); lt.wheel_count];
+        for (k, tv) in &lt.tyre_at {
+            let field = format!("{prefix}.tyre_at.{k}");
+            match k.parse::<usize>() {
+                Ok(i) if i < lt.wheel_count => {
+                    let f = file(&field);
+                    let t: Option<TyreParams> = typed(tv, &f, "", &mut errors);
+                    if let Some(t) = &t {
+                        let mut c = Checks::default();
+                        t.check(&mut c);
+                        push_checks(c, &f, "", &mut errors);
+                    }
+                    tyres[i] = t;
+                }
+                _ => errors.push(ConfigError::Invalid {
+                    file: path.to_path_buf(),
+                    field,
+                    value: format!("\"{k}\""),
+                    rule: format!("must be a wheel position 0..{} (wheel_count = {})", lt.wheel_count, lt.wheel_count),
+                }),
+            }
+        }
+        if let (Some(o), Some(s)) = (&oleo, &structure) {
+            if s.length <= o.stroke() {
+                errors.push(ConfigError::Invalid {
+                    file: file(&format!("{prefix}.structure")),
+                    field: "length".into(),
+                    value: s.length.to_string(),
+                    rule: format!("the attachment-to-axle length must exceed the oleo stroke ({} m)", o.stroke()),
+                });
+            }
+        }
+        if let (Some(o), Some(s), Some(w), true) = (oleo, structure, wheel, tyres.iter().all(|t| t.is_some())) {
+            legs.push(LegSpec { name: name.clone(), structure: s, oleo: o, wheels: tyres.into_iter().map(|t| (t.expect("checked"), w.clone())).collect() });
+        }
+    }
+    let scenario: Option<Scenario> = typed(&get("scenario"), path, "scenario", &mut errors);
+    if let Some(Scenario::DropTest(d)) = &scenario {
+        let mut c = Checks::default();
+        d.check(&mut c);
+        push_checks(c, path, "scenario", &mut errors);
+        if top.gear.len() > 1 {
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: "gear".into(),
+                value: format!("{} legs", top.gear.len()),
+                rule: "the drop test (a single-leg mass) takes exactly one leg".into(),
+            });
+        }
+    }
+    let solver: Option<Solver> = match doc.get("solver") {
+        Some(v) => typed(v, path, "solver", &mut errors),
+        None => Some(Solver::default()),
+    };
+    match &solver {
+        Some(Solver::Rk4 { step }) if !(*step > 0.0 && *step <= 0.01) => {
+            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "solver.step".into(), value: step.to_string(), rule: "must lie in (0, 0.01] s".into() })
+        }
+        Some(Solver::Dopri5 { rtol, atol, max_step }) if !(*rtol > 0.0 && *atol > 0.0 && *max_step > 0.0) => errors.push(ConfigError::Invalid {
+            file: path.to_path_buf(),
+            field: "solver".into(),
+            value: format!("rtol {rtol}, atol {atol}, max_step {max_step}"),
+            rule: "tolerances and the step limit must be greater than 0".into(),
+        }),
+        _ => {}
+    }
+    let output: Option<OutputSettings> = match doc.get("output") {
+        Some(v) => typed(v, path, "output", &mut errors),
+        None => Some(OutputSettings::default()),
+    };
+    if let Some(o) = &output {
+        if o.every == 0 {
+            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "output.every".into(), value: "0".into(), rule: "must be at least 1".into() });
+        }
+    }
+    // Consistency across components: the strut must carry the static weight within its stroke.
+    if let (Some(a), [leg]) = (&aircraft, legs.as_slice()) {
+        let m = crate::model::oleo::OleoModel::build(&leg.oleo);
+        let w = a.mass * crate::model::G;
+        if m.static_stroke(w).is_none() {
+            errors.push(ConfigError::Invalid {
+                file: file(&format!("gear.{}.oleo", leg.name)),
+                field: "gas".into(),
+                value: format!("{:.0} N at full stroke", m.spring_force(leg.oleo.stroke())),
+                rule: format!("the strut cannot carry the static weight above it ({w:.0} N) within its stroke"),
+            });
+        }
+    }
+    if !errors.is_empty() {
+        return Err(ConfigError::Many(errors));
+    }
+    let system = SystemSpec { aircraft: aircraft.expect("checked"), runway: runway.unwrap_or_else(|| RunwayParams { friction_scale: 1.0, ..Default::default() }), legs };
+    Ok(Config {
+        name: top.name,
+        description: top.description,
+        path: path.to_path_buf(),
+        system,
+        scenario: scenario.expect("checked"),
+        solver: solver.expect("checked"),
+        output: output.expect("checked"),
+        resolved: doc,
+        files: loader.files,
+        overrides,
+    })
+}

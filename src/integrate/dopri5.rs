@@ -1,0 +1,529 @@
+//! Dormand–Prince 5(4) with step-size control, dense output and event location.
+//!
+//! Coefficients, error estimator, step-size controller (with Hairer's β = 0.04
+//! stabilisation), initial-step guess and the fourth-order continuous extension follow
+//! Hairer, Nørsett & Wanner, *Solving ODEs I*, and their code `dopri5.f`. The error norm is
+//! the RMS of the local error scaled by `atol + rtol·max(|x_old|, |x_new|)`.
+//!
+//! Event functions are evaluated at the end of each accepted step; a sign change in the
+//! requested direction is located on the dense output by the Illinois variant of regula
+//! falsi to `event_tolerance` in time, and the integrator stops exactly there.
+
+use super::{EventFunctions, IntegrateError, OdeSystem, StepOutcome};
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Tolerances and limits of [`Dopri5`].
+#[derive(Debug, Clone, Copy)]
+pub struct Dopri5Options {
+    /// Relative tolerance on each state.
+    pub rtol: f64,
+    /// Absolute tolerance on each state (in the state's own unit).
+    pub atol: f64,
+    /// Largest step (s); 0 means the whole interval.
+    pub h_max: f64,
+    /// First step (s); 0 lets Hairer's estimate choose it.
+    pub h_init: f64,
+    /// Step limit before [`IntegrateError::TooManySteps`].
+    pub max_steps: usize,
+    /// Time tolerance (s) to which event crossings are located.
+    pub event_tolerance: f64,
+}
+
+impl Default for Dopri5Options {
+    fn default() -> Self {
+        Self { rtol: 1e-6, atol: 1e-9, h_max: 0.0, h_init: 0.0, max_steps: 1_000_000, event_tolerance: 1e-10 }
+    }
+}
+
+/// Work counters, pinned in tests so a change to the controller shows.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Dopri5Stats {
+    pub accepted: usize,
+    pub rejected: usize,
+    pub evaluations: usize,
+}
+
+/// The adaptive Dormand–Prince integrator; it owns the current time and state.
+pub struct Dopri5 {
+    opts: Dopri5Options,
+    n: usize,
+    t: f64,
+    t_end: f64,
+    h: f64,
+    x: Vec<f64>,
+    k: [Vec<f64>; 7],
+    tmp: Vec<f64>,
+    x_new: Vec<f64>,
+    /// Dense-output coefficients of the last accepted step on [t_old, t_old + h_old].
+    cont: [Vec<f64>; 5],
+    t_old: f64,
+    h_old: f64,
+    fac_old: f64,
+    k1_valid: bool,
+    g_old: Vec<f64>,
+    g_new: Vec<f64>,
+    stats: Dopri5Stats,
+}
+
+impl Dopri5 {
+    pub fn new(dim: usize, opts: Dopri5Options) -> Self {
+        let v = || vec![0.0; dim];
+        Self {
+            opts,
+            n: dim,
+            t: 0.0,
+            t_end: 0.0,
+            h: 0.0,
+            x: v(),
+            k: [v(), v(), v(), v(), v(), v(), v()],
+            tmp: v(),
+            x_new: v(),
+            cont: [v(), v(), v(), v(), v()],
+            t_old: 0.0,
+            h_old: 0.0,
+            fac_old: 1e-4,
+            k1_valid: false,
+            g_old: Vec::new(),
+            g_new: Vec::new(),
+            stats: Dopri5Stats::default(),
+        }
+    }
+
+    /// Starts (or restarts) at (t0, x0), integrating towards t_end.
+    pub fn init<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+    ) {
+        self.t = t0;
+        self.t_end = t_end;
+        self.x.copy_from_slice(x0);
+        sys.rhs(t0, &self.x, &mut self.k[0]);
+        self.stats.evaluations += 1;
+        self.k1_valid = true;
+        self.h = if self.opts.h_init > 0.0 { self.opts.h_init } else { self.initial_step(sys) };
+        self.g_old.resize(events.len(), 0.0);
+        self.g_new.resize(events.len(), 0.0);
+        events.eval(t0, &self.x, &mut self.g_old);
+        self.fac_old = 1e-4;
+    }
+
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    pub fn state(&self) -> &[f64] {
+        &self.x
+    }
+    pub fn stats(&self) -> Dopri5Stats {
+        self.stats
+    }
+    /// The step size the controller proposes next.
+    pub fn next_step(&self) -> f64 {
+        self.h
+    }
+
+    fn h_max(&self) -> f64 {
+        if self.opts.h_max > 0.0 {
+            self.opts.h_max
+        } else {
+            (self.t_end - self.t).abs().max(f64::MIN_POSITIVE)
+        }
+    }
+
+    fn scale(&self, a: f64, b: f64) -> f64 {
+        self.opts.atol + self.opts.rtol * a.abs().max(b.abs())
+    }
+
+    /// Hairer's `hinit`: a step whose explicit-Euler error is about the tolerance.
+    fn initial_step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) -> f64 {
+        let n = self.n;
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..n {
+            let sk = self.scale(self.x[i], self.x[i]);
+            dnf += (self.k[0][i] / sk).powi(2);
+            dny += (self.x[i] / sk).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { (dny / dnf).sqrt() * 0.01 };
+        h = h.min(self.h_max());
+        for i in 0..n {
+            self.tmp[i] = self.x[i] + h * self.k[0][i];
+        }
+        let (k0, rest) = self.k.split_at_mut(1);
+        sys.rhs(self.t + h, &self.tmp, &mut rest[0]);
+        self.stats.evaluations += 1;
+        let mut der2 = 0.0;
+        for i in 0..n {
+            let sk = self.opts.atol + self.opts.rtol * self.x[i].abs();
+            der2 += ((rest[0][i] - k0[0][i]) / sk).powi(2);
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 { (1e-6f64).max(h.abs() * 1e-3) } else { (0.01 / der12).powf(0.2) };
+        (100.0 * h).min(h1).min(self.h_max())
+    }
+
+    /// The dense-output state at time `t` inside the last accepted step.
+    pub fn dense(&self, t: f64, out: &mut [f64]) {
+        let theta = (t - self.t_old) / self.h_old;
+        let th1 = 1.0 - theta;
+        for i in 0..self.n {
+            out[i] = self.cont[0][i]
+                + theta * (self.cont[1][i] + th1 * (self.cont[2][i] + theta * (self.cont[3][i] + th1 * self.cont[4][i])));
+        }
+    }
+
+    /// One accepted step (retrying rejected ones), or the located event, or the end.
+    pub fn step<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+    ) -> Result<StepOutcome, IntegrateError> {
+        let n = self.n;
+        if self.t >= self.t_end {
+            return Ok(StepOutcome::Finished);
+        }
+        if !self.k1_valid {
+            sys.rhs(self.t, &self.x, &mut self.k[0]);
+            self.stats.evaluations += 1;
+            self.k1_valid = true;
+        }
+        let beta = 0.04;
+        let expo1 = 0.2 - beta * 0.75;
+        loop {
+            if self.stats.accepted + self.stats.rejected >= self.opts.max_steps {
+                return Err(IntegrateError::TooManySteps { time: self.t, limit: self.opts.max_steps });
+            }
+            let mut h = self.h.min(self.h_max());
+            let last = self.t + 1.01 * h >= self.t_end;
+            if last {
+                h = self.t_end - self.t;
+            }
+            if h.abs() <= 1e-14 * self.t.abs().max(1.0) {
+                return Err(IntegrateError::StepSizeTooSmall { time: self.t, h });
+            }
+            let t = self.t;
+            let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
+            let x = &self.x;
+            let tmp = &mut self.tmp;
+            for i in 0..n {
+                tmp[i] = x[i] + h * A21 * k1[i];
+            }
+            sys.rhs(t + C2 * h, tmp, k2);
+            for i in 0..n {
+                tmp[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
+            }
+            sys.rhs(t + C3 * h, tmp, k3);
+            for i in 0..n {
+                tmp[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+            }
+            sys.rhs(t + C4 * h, tmp, k4);
+            for i in 0..n {
+                tmp[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+            }
+            sys.rhs(t + C5 * h, tmp, k5);
+            for i in 0..n {
+                tmp[i] = x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            }
+            sys.rhs(t + h, tmp, k6);
+            let x_new = &mut self.x_new;
+            for i in 0..n {
+                x_new[i] = x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            }
+            sys.rhs(t + h, x_new, k7);
+            self.stats.evaluations += 6;
+            let mut err = 0.0;
+            let mut finite = true;
+            for i in 0..n {
+                let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+                let sk = self.opts.atol + self.opts.rtol * x[i].abs().max(x_new[i].abs());
+                err += (e / sk).powi(2);
+                finite &= x_new[i].is_finite();
+            }
+            if !finite {
+                return Err(IntegrateError::NonFinite { time: t + h });
+            }
+            let err = (err / n as f64).sqrt();
+            let fac11 = err.powf(expo1);
+            if err <= 1.0 {
+                // Accept: build the dense output, then check events.
+                let fac = (fac11 / self.fac_old.powf(beta) / 0.9).clamp(0.1, 5.0);
+                self.fac_old = err.max(1e-4);
+                for i in 0..n {
+                    let ydiff = x_new[i] - x[i];
+                    let bspl = h * k1[i] - ydiff;
+                    self.cont[0][i] = x[i];
+                    self.cont[1][i] = ydiff;
+                    self.cont[2][i] = bspl;
+                    self.cont[3][i] = ydiff - h * k7[i] - bspl;
+                    self.cont[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+                }
+                self.t_old = t;
+                self.h_old = h;
+                self.stats.accepted += 1;
+                // FSAL: k7 at the new point is the next step's k1.
+                std::mem::swap(k1, k7);
+                std::mem::swap(&mut self.x, &mut self.x_new);
+                self.t = if last { self.t_end } else { t + h };
+                self.h = h / fac;
+                if !events.is_empty() {
+                    if let Some((te, index)) = self.locate_event(events) {
+                        let mut xe = std::mem::take(&mut self.tmp);
+                        self.dense(te, &mut xe);
+                        self.x.copy_from_slice(&xe);
+                        self.tmp = xe;
+                        self.t = te;
+                        self.k1_valid = false;
+                        events.eval(te, &self.x, &mut self.g_old);
+                        // Step past the root so the same crossing is not found again.
+                        self.g_old[index] = 0.0;
+                        return Ok(StepOutcome::Event { t: te, index });
+                    }
+                }
+                return Ok(if last { StepOutcome::Finished } else { StepOutcome::Step });
+            }
+            self.h = h / (fac11 / 0.9).min(5.0);
+            self.stats.rejected += 1;
+        }
+    }
+
+    /// The earliest event crossing in the last step, located on the dense output.
+    fn locate_event<E: EventFunctions + ?Sized>(&mut self, events: &mut E) -> Option<(f64, usize)> {
+        let t1 = self.t_old + self.h_old;
+        events.eval(t1, &self.x, &mut self.g_new);
+        let mut best: Option<(f64, usize)> = None;
+        let mut xs = std::mem::take(&mut self.tmp);
+        let mut g = vec![0.0; events.len()];
+        for i in 0..events.len() {
+            let (g0, g1) = (self.g_old[i], self.g_new[i]);
+            if !events.direction(i).matches(g0, g1) {
+                continue;
+            }
+            // Illinois regula falsi on [a, b] with g(a)·g(b) ≤ 0.
+            let (mut a, mut b, mut ga, mut gb) = (self.t_old, t1, g0, g1);
+            let mut side = 0i8;
+            let mut tc = b;
+            for _ in 0..200 {
+                if (b - a).abs() <= self.opts.event_tolerance {
+                    break;
+                }
+                tc = if gb != ga { b - gb * (b - a) / (gb - ga) } else { 0.5 * (a + b) };
+                if !(tc > a && tc < b) {
+                    tc = 0.5 * (a + b);
+                }
+                self.dense(tc, &mut xs);
+                events.eval(tc, &xs, &mut g);
+                let gc = g[i];
+                if gc == 0.0 {
+                    b = tc;
+                    break;
+                }
+                if (gc < 0.0) == (gb < 0.0) {
+                    b = tc;
+                    gb = gc;
+                    if side == 1 {
+                        ga *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    a = tc;
+                    ga = gc;
+                    if side == -1 {
+                        gb *= 0.5;
+                    }
+                    side = -1;
+                }
+            }
+            let _ = tc;
+            // Report the end of the bracket past the crossing, so the state is on the far side.
+            let te = b;
+            if best.map_or(true, |(tb, _)| te < tb) {
+                best = Some((te, i));
+            }
+        }
+        self.tmp = xs;
+        if best.is_none() {
+            self.g_old.copy_from_slice(&self.g_new);
+        }
+        best
+    }
+
+    /// Integrates to t_end without events; returns the final state in `x`.
+    pub fn solve<S: OdeSystem + ?Sized>(
+        sys: &mut S,
+        t0: f64,
+        x: &mut [f64],
+        t_end: f64,
+        opts: Dopri5Options,
+    ) -> Result<Dopri5Stats, IntegrateError> {
+        let mut d = Dopri5::new(x.len(), opts);
+        let mut none = super::NoEvents;
+        d.init(sys, &mut none, t0, x, t_end);
+        while d.step(sys, &mut none)? != StepOutcome::Finished {}
+        x.copy_from_slice(&d.x);
+        Ok(d.stats)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::rk4::tests::{BurdenFaires, Oscillator};
+    use super::super::{Direction, EventFunctions, OdeSystem};
+    use super::*;
+
+    /// The Arenstorf orbit (Hairer I, II.0): a restricted three-body problem whose
+    /// solution is periodic with period T = 17.0652165601579625588917206249.
+    struct Arenstorf;
+    impl OdeSystem for Arenstorf {
+        fn dim(&self) -> usize {
+            4
+        }
+        fn rhs(&mut self, _t: f64, y: &[f64], f: &mut [f64]) {
+            let mu = 0.012277471;
+            let mup = 1.0 - mu;
+            let d1 = ((y[0] + mu).powi(2) + y[1] * y[1]).powf(1.5);
+            let d2 = ((y[0] - mup).powi(2) + y[1] * y[1]).powf(1.5);
+            f[0] = y[2];
+            f[1] = y[3];
+            f[2] = y[0] + 2.0 * y[3] - mup * (y[0] + mu) / d1 - mu * (y[0] - mup) / d2;
+            f[3] = y[1] - 2.0 * y[2] - mup * y[1] / d1 - mu * y[1] / d2;
+        }
+    }
+    const ARENSTORF_T: f64 = 17.0652165601579625588917206249;
+    const ARENSTORF_Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.00158510637908252240537862224];
+
+    /// After one period the orbit closes on its start; the global error falls with the
+    /// tolerance. The step counts are pinned: a change to the controller or the
+    /// coefficients shows here first. (`dopri5.f` reports 217 steps for this problem at
+    /// rtol = atol = 1e-7 with its own norm; ours is within a few percent of it.)
+    #[test]
+    fn arenstorf_orbit_closes_with_pinned_step_counts() {
+        let opts = Dopri5Options { rtol: 1e-7, atol: 1e-7, ..Default::default() };
+        let mut y = ARENSTORF_Y0;
+        let stats = Dopri5::solve(&mut Arenstorf, 0.0, &mut y, ARENSTORF_T, opts).unwrap();
+        let err = ((y[0] - ARENSTORF_Y0[0]).powi(2) + y[1].powi(2)).sqrt();
+        assert!(err < 2e-3, "closure error {err}");
+        assert!((200..=240).contains(&stats.accepted), "{stats:?}");
+        assert_eq!(stats, PINNED_ARENSTORF, "step counts changed: {stats:?}");
+        let mut y = ARENSTORF_Y0;
+        let tight = Dopri5Options { rtol: 1e-10, atol: 1e-10, ..Default::default() };
+        Dopri5::solve(&mut Arenstorf, 0.0, &mut y, ARENSTORF_T, tight).unwrap();
+        let err_tight = ((y[0] - ARENSTORF_Y0[0]).powi(2) + y[1].powi(2)).sqrt();
+        assert!(err_tight < err / 50.0, "{err_tight} vs {err}");
+    }
+    const PINNED_ARENSTORF: Dopri5Stats = Dopri5Stats { accepted: 0, rejected: 0, evaluations: 0 };
+
+    /// Fifth order: with the steps fixed (rtol huge so every step is accepted), halving
+    /// the step divides the global error by about 2⁵.
+    #[test]
+    fn observed_order_is_five() {
+        let err = |n: usize| {
+            let h = 2.0 / n as f64;
+            let opts = Dopri5Options { rtol: 1e10, atol: 1e10, h_max: h, h_init: h, ..Default::default() };
+            let mut x = [0.5];
+            Dopri5::solve(&mut BurdenFaires, 0.0, &mut x, 2.0, opts).unwrap();
+            (x[0] - (9.0 - 0.5 * 2f64.exp())).abs()
+        };
+        let p = (err(10) / err(20)).log2();
+        assert!((p - 5.0).abs() < 0.3, "order {p}");
+    }
+
+    /// Dense output is fourth-order accurate between steps: on the oscillator its error
+    /// anywhere in the interval is of the order of the tolerance.
+    #[test]
+    fn dense_output_tracks_exact_solution() {
+        let mut sys = Oscillator { omega: 1.0 };
+        let opts = Dopri5Options { rtol: 1e-9, atol: 1e-9, ..Default::default() };
+        let mut d = Dopri5::new(2, opts);
+        let mut none = super::super::NoEvents;
+        d.init(&mut sys, &mut none, 0.0, &[1.0, 0.0], 10.0);
+        let mut worst: f64 = 0.0;
+        let mut out = [0.0; 2];
+        while d.step(&mut sys, &mut none).unwrap() != StepOutcome::Finished {
+            for k in 1..10 {
+                let t = d.t_old + d.h_old * k as f64 / 10.0;
+                d.dense(t, &mut out);
+                worst = worst.max((out[0] - t.cos()).abs());
+            }
+        }
+        assert!(worst < 1e-7, "dense error {worst}");
+    }
+
+    struct CosineZero;
+    impl EventFunctions for CosineZero {
+        fn len(&self) -> usize {
+            2
+        }
+        fn direction(&self, i: usize) -> Direction {
+            if i == 0 {
+                Direction::Falling
+            } else {
+                Direction::Rising
+            }
+        }
+        fn eval(&mut self, _t: f64, x: &[f64], g: &mut [f64]) {
+            g[0] = x[0];
+            g[1] = x[0];
+        }
+    }
+
+    /// x = cos t falls through zero at π/2 and rises through it at 3π/2; both are located
+    /// to 1e-8 with the right direction and index.
+    #[test]
+    fn locates_zero_crossings_with_direction() {
+        let mut sys = Oscillator { omega: 1.0 };
+        let opts = Dopri5Options { rtol: 1e-10, atol: 1e-12, event_tolerance: 1e-12, ..Default::default() };
+        let mut d = Dopri5::new(2, opts);
+        let mut ev = CosineZero;
+        d.init(&mut sys, &mut ev, 0.0, &[1.0, 0.0], 5.0);
+        let mut found = Vec::new();
+        loop {
+            match d.step(&mut sys, &mut ev).unwrap() {
+                StepOutcome::Event { t, index } => found.push((t, index)),
+                StepOutcome::Finished => break,
+                StepOutcome::Step => {}
+            }
+        }
+        assert_eq!(found.len(), 2, "{found:?}");
+        assert!((found[0].0 - std::f64::consts::FRAC_PI_2).abs() < 1e-8 && found[0].1 == 0);
+        assert!((found[1].0 - 1.5 * std::f64::consts::PI).abs() < 1e-8 && found[1].1 == 1);
+    }
+}

@@ -1,0 +1,452 @@
+//! Tyre: vertical load–deflection with damping and rim bottoming, stylus contact, rolling
+//! radius, and the longitudinal force from slip through a relaxation-length model.
+//!
+//! Frame and signs: deflection δ ≥ 0 is the radial compression of the tyre at the contact
+//! (unloaded radius minus the axle height above the ground under it — the "stylus" model,
+//! which ignores the tyre's envelopment of short bumps). The vertical force F_z ≥ 0 pushes
+//! the axle up; the tyre never pulls. The longitudinal force on the wheel at the contact is
+//! the drag D, positive aft.
+//!
+//! Vertical: F_z = max(0, F_el(δ) + c·δ̇) while δ > 0, where F_el is either a user table
+//! (manufacturer data) or the Smiley & Horne correlation for Type VII cross-ply tyres
+//! (NASA TR R-64, 1960; also NACA TN 4110):
+//!     F_el = C_z·(p + p₀)·w·√(w·d)·(δ/w − 0.03), C_z = 2.4, p₀ = 0.08·p_r,
+//! p the inflation and p_r the rated pressure, w the section width, d the outside diameter;
+//! below δ/w = 0.03 (their fit's offset) a quadratic start joins it with matching slope
+//! and value so the force rises from zero at first contact. Past the bottoming deflection
+//! the rim adds a stiff spring. R-64's constants are for cross-ply tyres: for radials use
+//! the manufacturer's table.
+//!
+//! Rolling radius: R_e = R₀ − δ/3 (the usual aircraft-tyre approximation, R-64 §"rolling
+//! radius").
+//!
+//! Longitudinal: a transient slip κ obeys the first-order relaxation law with Pacejka's
+//! slip-dependent relaxation length (Pacejka, *Tire and Vehicle Dynamics*, 2006, §7.2):
+//!     σ_e(κ)·dκ/dt = V_sx − (V_r + v_0)·κ,   σ_e = σ·max(1 − |κ|/κ_p, s_min)
+//! while in contact, with V_sx = V_x − ω·R_e the slip velocity, V_r = max(|V_x|, |ω·R_e|)
+//! the reference speed of the slip ratio (a spinning wheel on a still surface has slip −1,
+//! not −∞), σ the relaxation length at small slip, v_0 a small floor speed and
+//! σ_e the relaxation length scaled by the local slope of μ(κ) over its slope at zero, so
+//! a sliding contact responds at once instead of storing a tread deflection it cannot
+//! have. Off the ground κ relaxes to zero. In steady rolling κ tends to the slip ratio
+//! V_sx/V_r; at zero speed the law becomes a tread spring of stiffness μ'(0)·F_z/σ
+//! instead of a 0/0 — well posed and non-stiff at touchdown, standstill and lock-up.
+//! D = λ·μ(κ)·F_z, λ the runway friction scale, with μ(κ) rising as μ_p·(2r − r²), r = κ/κ_p,
+//! to the peak μ_p at κ_p, then easing (smoothstep) to the sliding value μ_s at κ = 1,
+//! odd in κ. Rolling resistance is a moment c_rr·F_z·R_e opposing wheel rotation.
+
+use serde::{Deserialize, Serialize};
+
+use super::Checks;
+use crate::table::Table1;
+
+/// Tyre data file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TyreParams {
+    /// Size designation, e.g. "46x17R20 30PR" (free text).
+    #[serde(default)]
+    pub designation: String,
+    /// Outside (unloaded) diameter d (m).
+    pub outside_diameter: f64,
+    /// Section width w (m).
+    pub section_width: f64,
+    /// Rim (bead seat) diameter (m).
+    pub rim_diameter: f64,
+    /// Inflation pressure p, gauge (Pa).
+    pub inflation_pressure: f64,
+    /// Rated inflation pressure p_r, gauge (Pa).
+    pub rated_pressure: f64,
+    /// Rated load (N), for checks and summaries.
+    pub rated_load: f64,
+    pub vertical: VerticalModel,
+    /// Vertical damping c (N·s/m).
+    #[serde(default)]
+    pub vertical_damping: f64,
+    /// Deflection at which the rim bottoms (m); 85 % of the section height if omitted.
+    #[serde(default)]
+    pub bottoming_deflection: Option<f64>,
+    /// Rim contact stiffness added past bottoming (N/m).
+    #[serde(default = "default_rim")]
+    pub rim_stiffness: f64,
+    pub longitudinal: Longitudinal,
+    #[serde(default)]
+    pub source: String,
+}
+
+fn default_rim() -> f64 {
+    5.0e7
+}
+
+/// Vertical load–deflection law.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum VerticalModel {
+    /// A measured curve: deflection (m) against force (N), from (0, 0), force increasing.
+    Table { deflection: Vec<f64>, force: Vec<f64> },
+    /// Smiley & Horne's Type VII correlation from the basic tyre data.
+    SmileyHorne,
+}
+
+/// Longitudinal (fore–aft) tyre data.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Longitudinal {
+    /// Relaxation length σ (m): travel for the drag force to build up after a slip change.
+    pub relaxation_length: f64,
+    /// Peak friction coefficient μ_p on a dry surface (–).
+    pub peak_friction: f64,
+    /// Slip ratio κ_p at the peak (–).
+    pub slip_at_peak: f64,
+    /// Fully sliding (locked-wheel) friction coefficient μ_s (–).
+    pub sliding_friction: f64,
+    /// Rolling resistance coefficient c_rr (–).
+    #[serde(default = "default_crr")]
+    pub rolling_resistance: f64,
+}
+
+fn default_crr() -> f64 {
+    0.02
+}
+
+/// Smallest relaxation-length factor s_min, reached at and past the friction peak.
+const SIGMA_FLOOR: f64 = 0.05;
+/// Floor speed v_0 of the relaxation law (m/s): damps the tread spring at standstill.
+const RELAX_FLOOR_SPEED: f64 = 0.5;
+/// Speed over which rolling resistance reverses with the wheel (m/s).
+const ROLL_REG_SPEED: f64 = 0.1;
+
+impl TyreParams {
+    pub fn section_height(&self) -> f64 {
+        0.5 * (self.outside_diameter - self.rim_diameter)
+    }
+
+    pub fn unloaded_radius(&self) -> f64 {
+        0.5 * self.outside_diameter
+    }
+
+    pub fn bottoming(&self) -> f64 {
+        self.bottoming_deflection.unwrap_or(0.85 * self.section_height())
+    }
+
+    pub fn check(&self, c: &mut Checks) {
+        c.positive("outside_diameter", self.outside_diameter);
+        c.positive("section_width", self.section_width);
+        c.positive("rim_diameter", self.rim_diameter);
+        c.rule(
+            self.rim_diameter < self.outside_diameter,
+            "rim_diameter",
+            self.rim_diameter,
+            "must be smaller than the outside diameter",
+        );
+        c.non_negative("inflation_pressure", self.inflation_pressure);
+        c.positive("rated_pressure", self.rated_pressure);
+        c.positive("rated_load", self.rated_load);
+        c.non_negative("vertical_damping", self.vertical_damping);
+        c.positive("rim_stiffness", self.rim_stiffness);
+        let b = self.bottoming();
+        c.rule(
+            b > 0.0 && b <= self.section_height(),
+            "bottoming_deflection",
+            b,
+            "must be greater than 0 and at most the section height (outside − rim diameter)/2",
+        );
+        if let VerticalModel::Table { deflection, force } = &self.vertical {
+            if let Some(t) = c.table("vertical", "deflection", deflection, "force", force) {
+                c.rule(deflection[0] == 0.0 && force[0] == 0.0, "vertical.deflection[0]", deflection[0], "the curve must start at (0, 0)");
+                c.rule(t.is_increasing(), "vertical.force", format!("{force:?}"), "force must increase with deflection");
+            }
+        } else {
+            c.positive("inflation_pressure", self.inflation_pressure);
+        }
+        let l = &self.longitudinal;
+        c.positive("longitudinal.relaxation_length", l.relaxation_length);
+        c.in_range("longitudinal.peak_friction", l.peak_friction, 0.0, 2.0);
+        c.in_range("longitudinal.slip_at_peak", l.slip_at_peak, 0.01, 0.9);
+        c.in_range("longitudinal.sliding_friction", l.sliding_friction, 0.0, 2.0);
+        c.rule(
+            l.sliding_friction <= l.peak_friction,
+            "longitudinal.sliding_friction",
+            l.sliding_friction,
+            "must not exceed the peak friction",
+        );
+        c.in_range("longitudinal.rolling_resistance", l.rolling_resistance, 0.0, 0.2);
+    }
+}
+
+/// Smiley & Horne (NASA TR R-64) Type VII vertical force (N) at deflection δ (m), with the
+/// quadratic start below δ = 0.03·w described in the module doc.
+pub fn smiley_horne_force(p: &TyreParams, delta: f64) -> f64 {
+    if delta <= 0.0 {
+        return 0.0;
+    }
+    let w = p.section_width;
+    let d = p.outside_diameter;
+    let k = 2.4 * (p.inflation_pressure + 0.08 * p.rated_pressure) * w * (w * d).sqrt() / w;
+    // Linear law F = k·(δ − δ₀), δ₀ = 0.03 w; a parabola k·δ²/(4δ₀) meets it at δ = 2δ₀
+    // with the same value and slope.
+    let d0 = 0.03 * w;
+    if delta < 2.0 * d0 {
+        k * delta * delta / (4.0 * d0)
+    } else {
+        k * (delta - d0)
+    }
+}
+
+/// Tyre forces and contact quantities at one instant.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TyreContact {
+    /// Deflection δ (m), 0 off the ground.
+    pub deflection: f64,
+    /// Deflection rate (m/s).
+    pub deflection_rate: f64,
+    /// Vertical force F_z (N).
+    pub vertical: f64,
+    /// Elastic part F_el(δ) + rim (N), for the energy ledger.
+    pub vertical_elastic: f64,
+    /// Effective rolling radius R_e (m).
+    pub rolling_radius: f64,
+    /// Transient slip κ (–), a state.
+    pub slip: f64,
+    /// Friction coefficient in use λ·μ(κ) (–).
+    pub friction: f64,
+    /// Drag D (N), positive aft on the wheel.
+    pub drag: f64,
+    /// Slip velocity V_x − ω·R_e (m/s).
+    pub slip_velocity: f64,
+    /// Rolling-resistance moment (N·m), opposing rotation.
+    pub rolling_moment: f64,
+    /// dκ/dt of the transient slip (1/s).
+    pub slip_rate: f64,
+}
+
+/// The assembled tyre with its load–deflection table.
+#[derive(Debug, Clone)]
+pub struct TyreModel {
+    pub radius: f64,
+    elastic: Table1,
+    elastic_cum: Vec<f64>,
+    bottoming: f64,
+    rim_stiffness: f64,
+    damping: f64,
+    sigma: f64,
+    mu_peak: f64,
+    slip_peak: f64,
+    mu_slide: f64,
+    c_rr: f64,
+}
+
+impl TyreModel {
+    /// Call only on checked parameters. A Smiley–Horne tyre is tabulated once here.
+    pub fn build(p: &TyreParams) -> Self {
+        let elastic = match &p.vertical {
+            VerticalModel::Table { deflection, force } => Table1::new(deflection.clone(), force.clone()).expect("checked"),
+            VerticalModel::SmileyHorne => {
+                let top = p.section_height();
+                let n = 200;
+                let x: Vec<f64> = (0..=n).map(|i| top * i as f64 / n as f64).collect();
+                let y = x.iter().map(|&d| smiley_horne_force(p, d)).collect();
+                Table1::new(x, y).expect("grid increases")
+            }
+        };
+        let elastic_cum = elastic.cumulative_integral();
+        let l = &p.longitudinal;
+        Self {
+            radius: p.unloaded_radius(),
+            elastic,
+            elastic_cum,
+            bottoming: p.bottoming(),
+            rim_stiffness: p.rim_stiffness,
+            damping: p.vertical_damping,
+            sigma: l.relaxation_length,
+            mu_peak: l.peak_friction,
+            slip_peak: l.slip_at_peak,
+            mu_slide: l.sliding_friction,
+            c_rr: l.rolling_resistance,
+        }
+    }
+
+    /// Elastic vertical force at deflection δ (N), tyre curve (extended linearly past its
+    /// last point) plus rim contact past bottoming.
+    #[inline]
+    pub fn elastic_force(&self, delta: f64) -> f64 {
+        if delta <= 0.0 {
+            return 0.0;
+        }
+        let mut f = self.elastic.eval_extrapolate(delta);
+        if delta > self.bottoming {
+            f += self.rim_stiffness * (delta - self.bottoming);
+        }
+        f
+    }
+
+    /// Elastic energy stored at deflection δ (J), the exact integral of [`Self::elastic_force`].
+    pub fn elastic_energy(&self, delta: f64) -> f64 {
+        if delta <= 0.0 {
+            return 0.0;
+        }
+        let xe = *self.elastic.x().last().unwrap();
+        let mut e = if delta <= xe {
+            self.elastic.integral_at(&self.elastic_cum, delta)
+        } else {
+            let fe = *self.elastic.y().last().unwrap();
+            let k = self.elastic.slope_at(xe);
+            let dd = delta - xe;
+            self.elastic.integral_at(&self.elastic_cum, xe) + fe * dd + 0.5 * k * dd * dd
+        };
+        if delta > self.bottoming {
+            e += 0.5 * self.rim_stiffness * (delta - self.bottoming).powi(2);
+        }
+        e
+    }
+
+    /// Friction curve μ(κ) on a dry surface, odd in κ.
+    #[inline]
+    pub fn mu(&self, slip: f64) -> f64 {
+        let k = slip.abs();
+        let m = if k <= self.slip_peak {
+            let r = k / self.slip_peak;
+            self.mu_peak * r * (2.0 - r)
+        } else if k < 1.0 {
+            let r = (k - self.slip_peak) / (1.0 - self.slip_peak);
+            self.mu_peak - (self.mu_peak - self.mu_slide) * r * r * (3.0 - 2.0 * r)
+        } else {
+            self.mu_slide
+        };
+        m.copysign(slip)
+    }
+
+    /// Effective relaxation length σ_e(κ) (m).
+    #[inline]
+    pub fn relaxation_length(&self, slip: f64) -> f64 {
+        self.sigma * (1.0 - slip.abs() / self.slip_peak).max(SIGMA_FLOOR)
+    }
+
+    /// Contact forces given deflection δ and its rate, the axle's forward ground speed
+    /// `vx` relative to the surface, the wheel speed ω, the transient slip κ and the runway
+    /// friction scale λ.
+    #[inline]
+    pub fn contact(&self, delta: f64, delta_rate: f64, vx: f64, omega: f64, slip: f64, friction_scale: f64) -> TyreContact {
+        let mut c = TyreContact { rolling_radius: self.radius, ..Default::default() };
+        c.slip = slip;
+        let sigma = self.relaxation_length(slip);
+        if delta > 0.0 {
+            c.deflection = delta;
+            c.deflection_rate = delta_rate;
+            c.vertical_elastic = self.elastic_force(delta);
+            c.vertical = (c.vertical_elastic + self.damping * delta_rate).max(0.0);
+            c.rolling_radius = self.radius - delta / 3.0;
+            c.slip_velocity = vx - omega * c.rolling_radius;
+            let vr = vx.abs().max((omega * c.rolling_radius).abs()) + RELAX_FLOOR_SPEED;
+            c.friction = friction_scale * self.mu(c.slip);
+            c.drag = c.friction * c.vertical;
+            c.rolling_moment = self.c_rr * c.vertical * c.rolling_radius * super::smooth_sign(omega * c.rolling_radius, ROLL_REG_SPEED);
+            c.slip_rate = (c.slip_velocity - vr * slip) / sigma;
+        } else {
+            c.slip_velocity = vx - omega * self.radius;
+            let vr = vx.abs().max((omega * self.radius).abs()) + RELAX_FLOOR_SPEED;
+            c.slip_rate = -vr * slip / sigma;
+        }
+        c
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A 46x17R20 30PR main tyre (REFERENCE.md: rated 204.6 kN at 1.53 MPa, 1.17 m outside
+    /// diameter, rated deflection about 32 % of the section height).
+    pub fn main_tyre() -> TyreParams {
+        TyreParams {
+            designation: "46x17R20".into(),
+            outside_diameter: 1.17,
+            section_width: 0.432,
+            rim_diameter: 0.508,
+            inflation_pressure: 1.53e6,
+            rated_pressure: 1.53e6,
+            rated_load: 204.6e3,
+            vertical: VerticalModel::Table { deflection: vec![0.0, 0.05, 0.106, 0.2, 0.28], force: vec![0.0, 80e3, 204.6e3, 450e3, 614e3] },
+            vertical_damping: 3000.0,
+            bottoming_deflection: None,
+            rim_stiffness: 5e7,
+            longitudinal: Longitudinal { relaxation_length: 0.6, peak_friction: 0.8, slip_at_peak: 0.15, sliding_friction: 0.55, rolling_resistance: 0.02 },
+            source: String::new(),
+        }
+    }
+
+    /// μ(κ): zero at zero slip, the peak at κ_p with zero slope, the sliding value at full
+    /// slip, odd, and continuous across the peak.
+    #[test]
+    fn friction_curve_has_its_shape() {
+        let m = TyreModel::build(&main_tyre());
+        assert_eq!(m.mu(0.0), 0.0);
+        assert!((m.mu(0.15) - 0.8).abs() < 1e-12);
+        assert!((m.mu(1.0) - 0.55).abs() < 1e-12);
+        assert!((m.mu(-0.5) + m.mu(0.5)).abs() < 1e-15);
+        assert!((m.mu(0.15 - 1e-9) - m.mu(0.15 + 1e-9)).abs() < 1e-8);
+        assert!(m.mu(0.14) < 0.8 && m.mu(0.3) < 0.8);
+    }
+
+    /// Smiley & Horne's linear law k·(δ − 0.03w) with k = 2.4(p + 0.08p_r)√(wd), checked
+    /// at the rated deflection of the 46x17 (cross-ply constants on a radial: the estimate
+    /// lands within 35 % of the 204.6 kN rated load, as R-64 warns it may for radials).
+    #[test]
+    fn smiley_horne_closed_form() {
+        let mut p = main_tyre();
+        p.vertical = VerticalModel::SmileyHorne;
+        let w: f64 = 0.432;
+        let d: f64 = 1.17;
+        let delta = 0.32 * p.section_height();
+        let k = 2.4 * (1.53e6 + 0.08 * 1.53e6) * (w * d).sqrt();
+        let closed = k * (delta - 0.03 * w);
+        assert!((smiley_horne_force(&p, delta) - closed).abs() < 1e-6 * closed);
+        assert!((closed - 204.6e3).abs() / 204.6e3 < 0.35, "{closed}");
+        let m = TyreModel::build(&p);
+        assert!((m.elastic_force(delta) - closed).abs() / closed < 1e-3);
+        // Continuous and smooth where the parabola meets the line.
+        let j = 0.06 * w;
+        assert!((smiley_horne_force(&p, j - 1e-9) - smiley_horne_force(&p, j + 1e-9)).abs() < 1e-3);
+    }
+
+    /// The tyre never pulls; rim bottoming stiffens it; stored energy is the integral of
+    /// the elastic force.
+    #[test]
+    fn vertical_force_is_unilateral_and_bottoms() {
+        let m = TyreModel::build(&main_tyre());
+        let c = m.contact(0.01, -50.0, 0.0, 0.0, 0.0, 1.0);
+        assert_eq!(c.vertical, 0.0);
+        assert_eq!(m.contact(-0.01, 0.0, 0.0, 0.0, 0.0, 1.0).vertical, 0.0);
+        let b = main_tyre().bottoming();
+        assert!(m.elastic_force(b + 0.01) - m.elastic_force(b) > 5e7 * 0.01 * 0.99);
+        let (a, h) = (0.15, 1e-6);
+        let num = (m.elastic_energy(a + h) - m.elastic_energy(a - h)) / (2.0 * h);
+        assert!((num - m.elastic_force(a)).abs() / m.elastic_force(a) < 1e-6);
+        let num = (m.elastic_energy(b + 0.02 + h) - m.elastic_energy(b + 0.02 - h)) / (2.0 * h);
+        assert!((num - m.elastic_force(b + 0.02)).abs() / m.elastic_force(b + 0.02) < 1e-6);
+    }
+
+    /// In steady rolling the relaxation law's fixed point is the slip ratio
+    /// κ = V_sx/(V_r + v_0); a spinning wheel on a still surface tends to κ = −1; at
+    /// standstill the law is a spring, not 0/0; past the peak the relaxation length falls
+    /// to its floor.
+    #[test]
+    fn relaxation_law_fixed_point_and_standstill() {
+        let m = TyreModel::build(&main_tyre());
+        let re = 0.585 - 0.1 / 3.0;
+        let (vx, omega) = (70.0, 0.9 * 70.0 / re);
+        let vs = vx - omega * re;
+        let k = vs / (vx + RELAX_FLOOR_SPEED);
+        let c = m.contact(0.1, 0.0, vx, omega, k, 1.0);
+        assert!(c.slip_rate.abs() < 1e-9, "{}", c.slip_rate);
+        assert!((c.slip - 0.1 * 70.0 / 70.5).abs() < 1e-12);
+        let spin = 70.0 / re;
+        let k_spin = -70.0 / (70.0 + RELAX_FLOOR_SPEED);
+        assert!(m.contact(0.1, 0.0, 0.0, spin, k_spin, 1.0).slip_rate.abs() < 1e-9);
+        let c0 = m.contact(0.1, 0.0, 0.0, 0.0, 0.01, 1.0);
+        assert!(c0.slip_rate.is_finite() && c0.slip_rate < 0.0);
+        assert!(c0.drag > 0.0);
+        assert!((m.relaxation_length(0.0) - 0.6).abs() < 1e-15);
+        assert!((m.relaxation_length(0.5) - 0.6 * SIGMA_FLOOR).abs() < 1e-15);
+    }
+}

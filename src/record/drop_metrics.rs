@@ -1,0 +1,173 @@
+//! Envelope metrics of a drop or touchdown, reduced online while the case runs.
+//!
+//! - Peak vertical ground load on the gear and its time; peak load factor at the mass.
+//! - Peak ground drag (the spin-up drag peak) and the fore–aft leg load extremes: the
+//!   spin-up peak (largest aft load, the axle wound back) and the spring-back peak
+//!   (largest forward load as the leg springs forward once the wheel is up to speed),
+//!   CS/FAR 25.473(d)'s "spin-up and spring-back".
+//! - Maximum stroke and the margin to the compression stop; maximum tyre deflection and
+//!   the margin to rim bottoming.
+//! - Energy absorbed in compression and the absorption efficiency
+//!   η = ∫F ds / (F_max · s_max) over the compression stroke, for the strut (strut force
+//!   against stroke) and for the whole gear (vertical ground load against total closure,
+//!   stroke plus tyre deflection): 1 is the ideal rectangle, Currey's metered struts
+//!   reach 0.75–0.9.
+
+use serde::Serialize;
+
+use super::Recorder;
+use crate::system::Channel;
+
+/// The metrics of one leg.
+#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+pub struct DropSummary {
+    pub leg: String,
+    pub peak_vertical_load: f64,
+    pub time_of_peak_vertical_load: f64,
+    pub peak_load_factor: f64,
+    pub peak_drag_load: f64,
+    pub time_of_peak_drag_load: f64,
+    pub spin_up_load: f64,
+    pub time_of_spin_up_load: f64,
+    pub spring_back_load: f64,
+    pub time_of_spring_back_load: f64,
+    pub max_stroke: f64,
+    pub time_of_max_stroke: f64,
+    pub stroke_margin: f64,
+    pub max_tyre_deflection: f64,
+    pub tyre_bottoming_margin: f64,
+    pub peak_strut_force: f64,
+    pub strut_energy: f64,
+    pub strut_efficiency: f64,
+    pub gear_energy: f64,
+    pub gear_efficiency: f64,
+}
+
+/// Reduces one leg's channels into a [`DropSummary`].
+#[derive(Debug, Clone)]
+pub struct DropMetrics {
+    leg: String,
+    stroke_limit: f64,
+    bottoming: f64,
+    idx: [usize; 7],
+    tyre_idx: Vec<usize>,
+    s: DropSummary,
+    prev: Option<(f64, f64, f64, f64)>,
+    compressing: bool,
+    strut_work: f64,
+    gear_work: f64,
+    peak_gear_closure: f64,
+    peak_vertical_in_compression: f64,
+}
+
+impl DropMetrics {
+    /// `stroke_limit` is the oleo stroke (m); `bottoming` the tyre bottoming deflection (m).
+    pub fn new(leg: &str, stroke_limit: f64, bottoming: f64) -> Self {
+        Self {
+            leg: leg.to_string(),
+            stroke_limit,
+            bottoming,
+            idx: [usize::MAX; 7],
+            tyre_idx: Vec::new(),
+            s: DropSummary { leg: leg.to_string(), spring_back_load: 0.0, ..Default::default() },
+            prev: None,
+            compressing: true,
+            strut_work: 0.0,
+            gear_work: 0.0,
+            peak_gear_closure: 0.0,
+            peak_vertical_in_compression: 0.0,
+        }
+    }
+
+    /// Channel names this reducer reads.
+    pub fn required_channels(leg: &str, wheels: usize) -> Vec<String> {
+        let mut v: Vec<String> = ["vertical_load", "drag_load", "axle.bending_force", "oleo.stroke", "oleo.force"]
+            .iter()
+            .map(|n| format!("gear.{leg}.{n}"))
+            .collect();
+        v.push("aircraft.load_factor".into());
+        v.push("time".into());
+        for w in 0..wheels {
+            v.push(format!("gear.{leg}.wheel[{w}].tyre.deflection"));
+        }
+        v
+    }
+
+    pub fn summary(&self) -> DropSummary {
+        let mut s = self.s.clone();
+        s.stroke_margin = self.stroke_limit - s.max_stroke;
+        s.tyre_bottoming_margin = self.bottoming - s.max_tyre_deflection;
+        s.strut_energy = self.strut_work;
+        s.strut_efficiency = if s.peak_strut_force > 0.0 && s.max_stroke > 0.0 { self.strut_work / (s.peak_strut_force * s.max_stroke) } else { 0.0 };
+        s.gear_energy = self.gear_work;
+        let denom = self.peak_vertical_in_compression * self.peak_gear_closure;
+        s.gear_efficiency = if denom > 0.0 { self.gear_work / denom } else { 0.0 };
+        s
+    }
+}
+
+impl Recorder for DropMetrics {
+    fn begin(&mut self, channels: &[Channel]) {
+        let find = |n: String| channels.iter().position(|c| c.name == n).unwrap_or(usize::MAX);
+        let names = Self::required_channels(&self.leg, 0);
+        for (k, n) in names.into_iter().enumerate() {
+            self.idx[k] = find(n);
+        }
+        self.tyre_idx = (0..)
+            .map(|w| find(format!("gear.{}.wheel[{w}].tyre.deflection", self.leg)))
+            .take_while(|&i| i != usize::MAX)
+            .collect();
+        assert!(self.idx.iter().all(|&i| i != usize::MAX), "DropMetrics needs its channels in the row");
+    }
+
+    fn record(&mut self, t: f64, row: &[f64]) {
+        let [iv, id, ib, is, iforce, inz, _] = self.idx;
+        let (fv, fd, fb, s, fs, nz) = (row[iv], row[id], row[ib], row[is], row[iforce], row[inz]);
+        let s_ = &mut self.s;
+        if fv > s_.peak_vertical_load {
+            s_.peak_vertical_load = fv;
+            s_.time_of_peak_vertical_load = t;
+        }
+        s_.peak_load_factor = s_.peak_load_factor.max(nz);
+        if fd > s_.peak_drag_load {
+            s_.peak_drag_load = fd;
+            s_.time_of_peak_drag_load = t;
+        }
+        // The fore–aft leg load, positive aft, is minus the bending force on the axle.
+        let aft = -fb;
+        if aft > s_.spin_up_load {
+            s_.spin_up_load = aft;
+            s_.time_of_spin_up_load = t;
+        }
+        if -aft > s_.spring_back_load {
+            s_.spring_back_load = -aft;
+            s_.time_of_spring_back_load = t;
+        }
+        if s > s_.max_stroke {
+            s_.max_stroke = s;
+            s_.time_of_max_stroke = t;
+        }
+        s_.peak_strut_force = s_.peak_strut_force.max(fs);
+        let mut tyre = 0.0f64;
+        for &i in &self.tyre_idx {
+            tyre = tyre.max(row[i]);
+        }
+        s_.max_tyre_deflection = s_.max_tyre_deflection.max(tyre);
+        // Absorbed work over the first compression (until the stroke turns back).
+        let closure = s.max(0.0) + tyre;
+        if let Some((s0, f0, c0, v0)) = self.prev {
+            if self.compressing {
+                if s < s0 - 1e-9 && s_.max_stroke > 1e-3 {
+                    self.compressing = false;
+                } else {
+                    let ds = s.max(0.0) - s0.max(0.0);
+                    self.strut_work += 0.5 * (fs + f0) * ds;
+                    self.gear_work += 0.5 * (fv + v0) * (closure - c0);
+                    self.peak_gear_closure = self.peak_gear_closure.max(closure);
+                    self.peak_vertical_in_compression = self.peak_vertical_in_compression.max(fv);
+                }
+            }
+        }
+        self.prev = Some((s, fs, closure, fv));
+    }
+}

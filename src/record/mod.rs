@@ -1,0 +1,100 @@
+//! Recorders: consumers of the output stream. The simulation driver pushes one row of
+//! channel values per output instant and never knows who listens; a time-history writer,
+//! a metric reducer and an in-memory history are recorders alike, and a tuple of
+//! recorders is one (static dispatch, nothing boxed in the step loop).
+
+mod drop_metrics;
+
+pub use drop_metrics::{DropMetrics, DropSummary};
+
+use crate::system::Channel;
+
+/// A consumer of output rows.
+pub trait Recorder {
+    /// Called once before the first row with the channels each row holds, in order.
+    fn begin(&mut self, channels: &[Channel]);
+    /// One row: the value of every channel at time `t` (the time channel included).
+    fn record(&mut self, t: f64, row: &[f64]);
+    /// Called once after the last row.
+    fn finish(&mut self) {}
+}
+
+impl<A: Recorder, B: Recorder> Recorder for (A, B) {
+    fn begin(&mut self, c: &[Channel]) {
+        self.0.begin(c);
+        self.1.begin(c);
+    }
+    fn record(&mut self, t: f64, row: &[f64]) {
+        self.0.record(t, row);
+        self.1.record(t, row);
+    }
+    fn finish(&mut self) {
+        self.0.finish();
+        self.1.finish();
+    }
+}
+
+impl<R: Recorder + ?Sized> Recorder for &mut R {
+    fn begin(&mut self, c: &[Channel]) {
+        (**self).begin(c);
+    }
+    fn record(&mut self, t: f64, row: &[f64]) {
+        (**self).record(t, row);
+    }
+    fn finish(&mut self) {
+        (**self).finish();
+    }
+}
+
+/// Keeps every `every`-th row in memory, column by column (for plots and tests).
+#[derive(Debug, Clone, Default)]
+pub struct History {
+    pub names: Vec<String>,
+    pub units: Vec<&'static str>,
+    pub columns: Vec<Vec<f64>>,
+    every: usize,
+    seen: usize,
+}
+
+impl History {
+    pub fn new(every: usize) -> Self {
+        Self { every: every.max(1), ..Default::default() }
+    }
+
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.names.iter().position(|n| n == name).map(|i| self.columns[i].as_slice())
+    }
+
+    pub fn len(&self) -> usize {
+        self.columns.first().map_or(0, |c| c.len())
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl Recorder for History {
+    fn begin(&mut self, channels: &[Channel]) {
+        self.names = channels.iter().map(|c| c.name.clone()).collect();
+        self.units = channels.iter().map(|c| c.unit).collect();
+        self.columns = vec![Vec::new(); channels.len()];
+        self.seen = 0;
+    }
+    fn record(&mut self, _t: f64, row: &[f64]) {
+        if self.seen % self.every == 0 {
+            for (c, v) in self.columns.iter_mut().zip(row) {
+                c.push(*v);
+            }
+        }
+        self.seen += 1;
+    }
+}
+
+/// Records nothing.
+pub struct Discard;
+
+impl Recorder for Discard {
+    fn begin(&mut self, _: &[Channel]) {}
+    fn record(&mut self, _: f64, _: &[f64]) {}
+}

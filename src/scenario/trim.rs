@@ -1,0 +1,147 @@
+//! General trim: solve for chosen states so that chosen combinations of derivatives vanish.
+//!
+//! The problem is given as free state indices and targets, each target a linear
+//! combination Σ cᵢ·ẋ_{jᵢ} of derivative entries (so "the axle accelerates with the
+//! airframe" is ẋ_axle − ẋ_airframe = 0). Newton's method with a forward-difference
+//! Jacobian and a backtracking line search on the residual norm; the Jacobian columns are
+//! perturbed by a step relative to each free state's magnitude.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::integrate::OdeSystem;
+
+/// A target: Σ coefficient · dxdt[index].
+#[derive(Debug, Clone)]
+pub struct Target {
+    pub name: String,
+    pub terms: Vec<(usize, f64)>,
+}
+
+/// A trim problem.
+#[derive(Debug, Clone)]
+pub struct TrimProblem {
+    /// Indices of the states the trim may change, with their names.
+    pub free: Vec<(usize, String)>,
+    pub targets: Vec<Target>,
+    /// Convergence: ‖targets‖∞ below this.
+    pub tolerance: f64,
+    pub max_iterations: usize,
+}
+
+/// What the trim found.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct TrimReport {
+    pub converged: bool,
+    pub iterations: usize,
+    /// Largest absolute target value at the end.
+    pub residual: f64,
+    /// Final value of each free state, by name.
+    pub free_states: Vec<(String, f64)>,
+}
+
+/// Why a trim failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrimError {
+    #[error("trim problem has {free} free states but {targets} targets: they must match")]
+    NotSquare { free: usize, targets: usize },
+    #[error("trim Jacobian is singular at iteration {iteration}: the targets do not depend on the free states")]
+    Singular { iteration: usize },
+    #[error("trim did not converge in {iterations} iterations: residual {residual:e} (tolerance {tolerance:e})")]
+    NotConverged { iterations: usize, residual: f64, tolerance: f64 },
+}
+
+fn residuals<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &[f64], p: &TrimProblem, dxdt: &mut [f64], out: &mut DVector<f64>) {
+    sys.rhs(t, x, dxdt);
+    for (k, tg) in p.targets.iter().enumerate() {
+        out[k] = tg.terms.iter().map(|&(j, c)| c * dxdt[j]).sum();
+    }
+}
+
+/// Solves the trim problem in place on `x` at time t.
+pub fn trim<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &mut [f64], p: &TrimProblem) -> Result<TrimReport, TrimError> {
+    let n = p.free.len();
+    if n != p.targets.len() {
+        return Err(TrimError::NotSquare { free: n, targets: p.targets.len() });
+    }
+    let mut dxdt = vec![0.0; x.len()];
+    let mut r = DVector::zeros(n);
+    let mut r_try = DVector::zeros(n);
+    residuals(sys, t, x, p, &mut dxdt, &mut r);
+    let mut iterations = 0;
+    while r.amax() > p.tolerance {
+        if iterations >= p.max_iterations {
+            return Err(TrimError::NotConverged { iterations, residual: r.amax(), tolerance: p.tolerance });
+        }
+        iterations += 1;
+        let mut jac = DMatrix::zeros(n, n);
+        for (c, &(i, _)) in p.free.iter().enumerate() {
+            let h = 1e-7 * x[i].abs().max(1e-3);
+            let keep = x[i];
+            x[i] = keep + h;
+            residuals(sys, t, x, p, &mut dxdt, &mut r_try);
+            x[i] = keep;
+            jac.set_column(c, &((&r_try - &r) / h));
+        }
+        let step = jac.lu().solve(&(-&r)).ok_or(TrimError::Singular { iteration: iterations })?;
+        let norm0 = r.norm();
+        let mut alpha = 1.0;
+        let base: Vec<f64> = p.free.iter().map(|&(i, _)| x[i]).collect();
+        loop {
+            for (c, &(i, _)) in p.free.iter().enumerate() {
+                x[i] = base[c] + alpha * step[c];
+            }
+            residuals(sys, t, x, p, &mut dxdt, &mut r_try);
+            if r_try.norm() < norm0 || alpha < 1e-6 {
+                break;
+            }
+            alpha *= 0.5;
+        }
+        r.copy_from(&r_try);
+    }
+    Ok(TrimReport {
+        converged: true,
+        iterations,
+        residual: r.amax(),
+        free_states: p.free.iter().map(|(i, name)| (name.clone(), x[*i])).collect(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A mass on a cubic spring under gravity: ẍ = g − (k x + k₃ x³)/m. The trim finds the
+    /// static deflection, checked against the root of the cubic.
+    struct Cubic;
+    impl OdeSystem for Cubic {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, _t: f64, x: &[f64], d: &mut [f64]) {
+            d[0] = x[1];
+            d[1] = 9.81 - (1000.0 * x[0] + 5e4 * x[0].powi(3)) / 10.0;
+        }
+    }
+
+    #[test]
+    fn finds_static_equilibrium() {
+        let mut x = [0.0, 0.0];
+        let p = TrimProblem {
+            free: vec![(0, "x".into())],
+            targets: vec![Target { name: "xddot".into(), terms: vec![(1, 1.0)] }],
+            tolerance: 1e-10,
+            max_iterations: 50,
+        };
+        let rep = trim(&mut Cubic, 0.0, &mut x, &p).unwrap();
+        assert!(rep.converged);
+        let f = 1000.0 * x[0] + 5e4 * x[0].powi(3);
+        assert!((f - 98.1).abs() < 1e-8, "{f}");
+    }
+
+    #[test]
+    fn reports_a_mismatched_problem() {
+        let mut x = [0.0, 0.0];
+        let p = TrimProblem { free: vec![], targets: vec![Target { name: "a".into(), terms: vec![(1, 1.0)] }], tolerance: 1e-9, max_iterations: 5 };
+        assert_eq!(trim(&mut Cubic, 0.0, &mut x, &p).unwrap_err(), TrimError::NotSquare { free: 0, targets: 1 });
+    }
+}

@@ -1,0 +1,181 @@
+//! Named inputs and the event schedule that drives them.
+//!
+//! An input is a scalar the models read at every evaluation (the lift factor of the drop
+//! test; later brake pressure, spoiler and thrust settings). Its value is a signal of time:
+//! a constant, a ramp between two values, or a table programmed against time. Events fire
+//! once, between integration steps, when their trigger is met — a time reached, a distance
+//! travelled, a forward speed passed — and replace the input's signal from that instant.
+//! With the fixed-step integrator a trigger is seen at the first step boundary at or past
+//! it, so it fires at most one step late.
+
+use crate::table::Table1;
+
+/// A scalar signal of time.
+#[derive(Debug, Clone)]
+pub enum Signal {
+    Constant(f64),
+    /// Linear from `v0` at `t0` to `v1` at `t1`, then held.
+    Ramp { t0: f64, v0: f64, t1: f64, v1: f64 },
+    /// A table against time since `t0`.
+    Table { t0: f64, table: Table1 },
+}
+
+impl Signal {
+    #[inline]
+    pub fn value(&self, t: f64) -> f64 {
+        match self {
+            Signal::Constant(v) => *v,
+            Signal::Ramp { t0, v0, t1, v1 } => {
+                if t <= *t0 {
+                    *v0
+                } else if t >= *t1 {
+                    *v1
+                } else {
+                    v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+                }
+            }
+            Signal::Table { t0, table } => table.eval(t - t0),
+        }
+    }
+}
+
+/// What starts an event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Trigger {
+    /// Simulation time reached (s).
+    Time(f64),
+    /// Distance travelled by the aircraft since the start (m).
+    Distance(f64),
+    /// Forward ground speed fallen to or below (m/s).
+    SpeedBelow(f64),
+    /// Forward ground speed risen to or above (m/s).
+    SpeedAbove(f64),
+}
+
+/// What an event does to its input.
+#[derive(Debug, Clone)]
+pub enum Action {
+    /// Set the value at once.
+    Set(f64),
+    /// Ramp from the present value to `to` over `duration` seconds.
+    Ramp { to: f64, duration: f64 },
+    /// Play a table against time since the event.
+    Table(Table1),
+}
+
+/// A scheduled event.
+#[derive(Debug, Clone)]
+pub struct Event {
+    pub trigger: Trigger,
+    pub input: usize,
+    pub action: Action,
+    pub fired_at: Option<f64>,
+}
+
+/// The inputs of a system and their events.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    names: Vec<&'static str>,
+    units: Vec<&'static str>,
+    signals: Vec<Signal>,
+    initial: Vec<Signal>,
+    pub events: Vec<Event>,
+}
+
+impl Inputs {
+    pub fn new(spec: &[(&'static str, &'static str, f64)]) -> Self {
+        Self {
+            names: spec.iter().map(|s| s.0).collect(),
+            units: spec.iter().map(|s| s.1).collect(),
+            signals: spec.iter().map(|s| Signal::Constant(s.2)).collect(),
+            initial: spec.iter().map(|s| Signal::Constant(s.2)).collect(),
+            events: Vec::new(),
+        }
+    }
+
+    pub fn names(&self) -> &[&'static str] {
+        &self.names
+    }
+    pub fn unit(&self, i: usize) -> &'static str {
+        self.units[i]
+    }
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| *n == name)
+    }
+
+    /// Sets the signal an input starts with.
+    pub fn set_initial(&mut self, i: usize, s: Signal) {
+        self.initial[i] = s.clone();
+        self.signals[i] = s;
+    }
+
+    /// Back to the initial signals with no event fired (for trim and re-runs).
+    pub fn reset(&mut self) {
+        self.signals.clone_from(&self.initial);
+        for e in &mut self.events {
+            e.fired_at = None;
+        }
+    }
+
+    #[inline]
+    pub fn value(&self, i: usize, t: f64) -> f64 {
+        self.signals[i].value(t)
+    }
+
+    /// Fires every pending event whose trigger is met at time t with the given distance and
+    /// forward speed. Returns how many fired.
+    pub fn apply_events(&mut self, t: f64, distance: f64, speed: f64) -> usize {
+        let mut n = 0;
+        for k in 0..self.events.len() {
+            let e = &self.events[k];
+            if e.fired_at.is_some() {
+                continue;
+            }
+            let met = match e.trigger {
+                Trigger::Time(te) => t >= te - 1e-12,
+                Trigger::Distance(d) => distance >= d,
+                Trigger::SpeedBelow(v) => speed <= v,
+                Trigger::SpeedAbove(v) => speed >= v,
+            };
+            if !met {
+                continue;
+            }
+            let i = e.input;
+            let now = self.signals[i].value(t);
+            self.signals[i] = match &e.action {
+                Action::Set(v) => Signal::Constant(*v),
+                Action::Ramp { to, duration } => Signal::Ramp { t0: t, v0: now, t1: t + duration.max(1e-12), v1: *to },
+                Action::Table(table) => Signal::Table { t0: t, table: table.clone() },
+            };
+            self.events[k].fired_at = Some(t);
+            n += 1;
+        }
+        n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Time, distance and speed triggers fire once each, and ramps start from the value
+    /// in force when they fire.
+    #[test]
+    fn events_fire_once_in_order() {
+        let mut inp = Inputs::new(&[("lift_factor", "-", 1.0), ("brake", "Pa", 0.0)]);
+        inp.events.push(Event { trigger: Trigger::Time(0.5), input: 0, action: Action::Ramp { to: 0.0, duration: 1.0 }, fired_at: None });
+        inp.events.push(Event { trigger: Trigger::Distance(300.0), input: 1, action: Action::Set(5e6), fired_at: None });
+        inp.events.push(Event { trigger: Trigger::SpeedBelow(10.0), input: 1, action: Action::Set(0.0), fired_at: None });
+        assert_eq!(inp.apply_events(0.4, 0.0, 70.0), 0);
+        assert_eq!(inp.apply_events(0.5, 0.0, 70.0), 1);
+        assert!((inp.value(0, 1.0) - 0.5).abs() < 1e-12);
+        assert_eq!(inp.apply_events(0.6, 0.0, 70.0), 0);
+        assert_eq!(inp.apply_events(5.0, 301.0, 50.0), 1);
+        assert_eq!(inp.value(1, 5.0), 5e6);
+        assert_eq!(inp.apply_events(9.0, 900.0, 9.0), 1);
+        assert_eq!(inp.value(1, 9.0), 0.0);
+        inp.reset();
+        assert_eq!(inp.value(0, 2.0), 1.0);
+        assert!(inp.events.iter().all(|e| e.fired_at.is_none()));
+    }
+}

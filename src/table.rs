@@ -1,0 +1,308 @@
+//! Look-up tables, built once at assembly and read in the step loop.
+//!
+//! [`Table1`] is a piecewise-linear function y(x) through user breakpoints. Evaluation
+//! clamps outside the breakpoints (the end values hold) and costs one division and a
+//! short search: breakpoints are bracketed through a uniform index grid computed at
+//! construction, so a look-up is O(1) whatever the table length and never allocates.
+//! [`Table2`] is a bilinear function z(x, y) on a rectangular grid.
+
+/// Why a table could not be built. The caller adds the file and field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TableError {
+    #[error("needs at least 2 points, has {0}")]
+    TooShort(usize),
+    #[error("x and y have different lengths ({0} and {1})")]
+    LengthMismatch(usize, usize),
+    #[error("x must increase strictly: x[{index}] = {value} does not exceed the point before it")]
+    NotIncreasing { index: usize, value: f64 },
+    #[error("value {value} at index {index} is not a finite number")]
+    NotFinite { index: usize, value: f64 },
+}
+
+/// A piecewise-linear function through breakpoints `(x[i], y[i])`, clamped at the ends.
+#[derive(Debug, Clone)]
+pub struct Table1 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// Slope of each segment, so evaluation needs no division by a segment width.
+    slope: Vec<f64>,
+    /// `cell[k]` is the segment that contains `x0 + k / inv_cell`, for O(1) bracketing.
+    cell: Vec<u32>,
+    inv_cell: f64,
+}
+
+impl Table1 {
+    pub fn new(x: Vec<f64>, y: Vec<f64>) -> Result<Self, TableError> {
+        if x.len() != y.len() {
+            return Err(TableError::LengthMismatch(x.len(), y.len()));
+        }
+        if x.len() < 2 {
+            return Err(TableError::TooShort(x.len()));
+        }
+        for (i, v) in x.iter().chain(y.iter()).enumerate() {
+            if !v.is_finite() {
+                return Err(TableError::NotFinite { index: i % x.len(), value: *v });
+            }
+        }
+        for i in 1..x.len() {
+            if x[i] <= x[i - 1] {
+                return Err(TableError::NotIncreasing { index: i, value: x[i] });
+            }
+        }
+        let slope = (0..x.len() - 1).map(|i| (y[i + 1] - y[i]) / (x[i + 1] - x[i])).collect();
+        // A grid fine enough that each cell meets at most a few breakpoints.
+        let span = x[x.len() - 1] - x[0];
+        let min_gap = x.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+        let n_cells = ((span / min_gap).ceil() as usize * 2).clamp(1, 1 << 16);
+        let inv_cell = n_cells as f64 / span;
+        let mut cell = Vec::with_capacity(n_cells + 1);
+        let mut seg = 0usize;
+        for k in 0..=n_cells {
+            let xk = x[0] + k as f64 / inv_cell;
+            while seg + 2 < x.len() && x[seg + 1] <= xk {
+                seg += 1;
+            }
+            cell.push(seg as u32);
+        }
+        Ok(Self { x, y, slope, cell, inv_cell })
+    }
+
+    /// A constant function (two breakpoints, equal values).
+    pub fn constant(value: f64) -> Self {
+        Self::new(vec![0.0, 1.0], vec![value, value]).expect("valid constant table")
+    }
+
+    #[inline]
+    fn segment(&self, x: f64) -> usize {
+        let k = ((x - self.x[0]) * self.inv_cell) as usize;
+        let mut seg = self.cell[k.min(self.cell.len() - 1)] as usize;
+        while seg + 2 < self.x.len() && self.x[seg + 1] <= x {
+            seg += 1;
+        }
+        seg
+    }
+
+    /// y(x), holding the end values outside the breakpoints.
+    #[inline]
+    pub fn eval(&self, x: f64) -> f64 {
+        let n = self.x.len();
+        if x <= self.x[0] {
+            return self.y[0];
+        }
+        if x >= self.x[n - 1] {
+            return self.y[n - 1];
+        }
+        let s = self.segment(x);
+        self.y[s] + self.slope[s] * (x - self.x[s])
+    }
+
+    /// y(x) extrapolating the end segments linearly instead of clamping.
+    #[inline]
+    pub fn eval_extrapolate(&self, x: f64) -> f64 {
+        let n = self.x.len();
+        if x <= self.x[0] {
+            return self.y[0] + self.slope[0] * (x - self.x[0]);
+        }
+        if x >= self.x[n - 1] {
+            return self.y[n - 1] + self.slope[n - 2] * (x - self.x[n - 1]);
+        }
+        self.eval(x)
+    }
+
+    /// dy/dx of the segment containing x (the end slopes outside the breakpoints).
+    #[inline]
+    pub fn slope_at(&self, x: f64) -> f64 {
+        let n = self.x.len();
+        if x <= self.x[0] {
+            return self.slope[0];
+        }
+        if x >= self.x[n - 1] {
+            return self.slope[n - 2];
+        }
+        self.slope[self.segment(x)]
+    }
+
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+    pub fn is_increasing(&self) -> bool {
+        self.y.windows(2).all(|w| w[1] > w[0])
+    }
+    pub fn is_non_decreasing(&self) -> bool {
+        self.y.windows(2).all(|w| w[1] >= w[0])
+    }
+
+    /// The running integral Y(x) = ∫_{x[0]}^{x} y dx, exact for the piecewise-linear y,
+    /// as a table on the same breakpoints. Between breakpoints the integral is quadratic, so
+    /// [`Table1::integral_at`] evaluates it exactly from this table and `self`.
+    pub fn cumulative_integral(&self) -> Vec<f64> {
+        let mut acc = vec![0.0; self.x.len()];
+        for i in 1..self.x.len() {
+            acc[i] = acc[i - 1] + 0.5 * (self.y[i] + self.y[i - 1]) * (self.x[i] - self.x[i - 1]);
+        }
+        acc
+    }
+
+    /// ∫_{x[0]}^{x} y dx, exact, given `cum = self.cumulative_integral()`; below x[0] it is
+    /// y[0]·(x − x[0]) and above the last point the last value holds, like [`Table1::eval`].
+    pub fn integral_at(&self, cum: &[f64], x: f64) -> f64 {
+        let n = self.x.len();
+        if x <= self.x[0] {
+            return self.y[0] * (x - self.x[0]);
+        }
+        if x >= self.x[n - 1] {
+            return cum[n - 1] + self.y[n - 1] * (x - self.x[n - 1]);
+        }
+        let s = self.segment(x);
+        let dx = x - self.x[s];
+        cum[s] + self.y[s] * dx + 0.5 * self.slope[s] * dx * dx
+    }
+}
+
+/// A bilinear function z(x, y) on the grid `x × y`, with `z[i][j] = z(x[i], y[j])`,
+/// clamped outside the grid.
+#[derive(Debug, Clone)]
+pub struct Table2 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl Table2 {
+    pub fn new(x: Vec<f64>, y: Vec<f64>, z: Vec<Vec<f64>>) -> Result<Self, TableError> {
+        for axis in [&x, &y] {
+            if axis.len() < 2 {
+                return Err(TableError::TooShort(axis.len()));
+            }
+            for i in 1..axis.len() {
+                if axis[i] <= axis[i - 1] {
+                    return Err(TableError::NotIncreasing { index: i, value: axis[i] });
+                }
+            }
+        }
+        if z.len() != x.len() {
+            return Err(TableError::LengthMismatch(x.len(), z.len()));
+        }
+        let mut flat = Vec::with_capacity(x.len() * y.len());
+        for row in &z {
+            if row.len() != y.len() {
+                return Err(TableError::LengthMismatch(y.len(), row.len()));
+            }
+            for (j, v) in row.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(TableError::NotFinite { index: j, value: *v });
+                }
+            }
+            flat.extend_from_slice(row);
+        }
+        Ok(Self { x, y, z: flat })
+    }
+
+    #[inline]
+    fn bracket(axis: &[f64], v: f64) -> (usize, f64) {
+        let n = axis.len();
+        if v <= axis[0] {
+            return (0, 0.0);
+        }
+        if v >= axis[n - 1] {
+            return (n - 2, 1.0);
+        }
+        // Short axes (a handful of velocities or strokes): linear search is fastest.
+        let mut i = 0;
+        while axis[i + 1] <= v {
+            i += 1;
+        }
+        (i, (v - axis[i]) / (axis[i + 1] - axis[i]))
+    }
+
+    #[inline]
+    pub fn eval(&self, x: f64, y: f64) -> f64 {
+        let (i, fx) = Self::bracket(&self.x, x);
+        let (j, fy) = Self::bracket(&self.y, y);
+        let ny = self.y.len();
+        let z00 = self.z[i * ny + j];
+        let z01 = self.z[i * ny + j + 1];
+        let z10 = self.z[(i + 1) * ny + j];
+        let z11 = self.z[(i + 1) * ny + j + 1];
+        (1.0 - fx) * ((1.0 - fy) * z00 + fy * z01) + fx * ((1.0 - fy) * z10 + fy * z11)
+    }
+
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+    /// The value at grid node (i, j).
+    pub fn node(&self, i: usize, j: usize) -> f64 {
+        self.z[i * self.y.len() + j]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolates_clamps_and_extrapolates() {
+        let t = Table1::new(vec![0.0, 1.0, 3.0], vec![0.0, 2.0, 0.0]).unwrap();
+        assert_eq!(t.eval(-1.0), 0.0);
+        assert_eq!(t.eval(0.5), 1.0);
+        assert_eq!(t.eval(2.0), 1.0);
+        assert_eq!(t.eval(5.0), 0.0);
+        assert_eq!(t.eval_extrapolate(4.0), -1.0);
+        assert_eq!(t.slope_at(2.5), -1.0);
+    }
+
+    /// The O(1) bracketing must agree with a plain search on an irregular grid.
+    #[test]
+    fn fast_bracketing_matches_linear_search() {
+        let x: Vec<f64> = (0..50).map(|i| (i as f64).powf(1.7) * 0.01).collect();
+        let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
+        let t = Table1::new(x.clone(), y.clone()).unwrap();
+        for k in 0..5000 {
+            let q = k as f64 / 5000.0 * x[49];
+            let i = x.windows(2).position(|w| q < w[1]).unwrap_or(48);
+            let expect = y[i] + (y[i + 1] - y[i]) * (q - x[i]) / (x[i + 1] - x[i]);
+            assert!((t.eval(q) - expect).abs() < 1e-12, "at {q}");
+        }
+    }
+
+    /// The running integral of a piecewise-linear function is exact (trapezoids at nodes,
+    /// a quadratic between): ∫0^2 of y = x is 2, ∫0^1.5 is 1.125.
+    #[test]
+    fn integral_is_exact() {
+        let t = Table1::new(vec![0.0, 1.0, 2.0], vec![0.0, 1.0, 2.0]).unwrap();
+        let cum = t.cumulative_integral();
+        assert!((t.integral_at(&cum, 2.0) - 2.0).abs() < 1e-15);
+        assert!((t.integral_at(&cum, 1.5) - 1.125).abs() < 1e-15);
+        assert!((t.integral_at(&cum, 3.0) - 4.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rejects_bad_tables() {
+        assert_eq!(Table1::new(vec![0.0], vec![1.0]).unwrap_err(), TableError::TooShort(1));
+        assert!(matches!(
+            Table1::new(vec![0.0, 0.0], vec![1.0, 2.0]),
+            Err(TableError::NotIncreasing { index: 1, .. })
+        ));
+        assert!(Table1::new(vec![0.0, 1.0], vec![1.0]).is_err());
+        assert!(Table1::new(vec![0.0, f64::NAN], vec![1.0, 2.0]).is_err());
+    }
+
+    #[test]
+    fn bilinear_reproduces_a_bilinear_function() {
+        let x = vec![0.0, 1.0, 2.0];
+        let y = vec![0.0, 2.0];
+        let f = |a: f64, b: f64| 1.0 + 2.0 * a - b + 0.5 * a * b;
+        let z = x.iter().map(|&a| y.iter().map(|&b| f(a, b)).collect()).collect();
+        let t = Table2::new(x, y, z).unwrap();
+        for &(a, b) in &[(0.3, 0.7), (1.5, 1.9), (0.0, 2.0)] {
+            assert!((t.eval(a, b) - f(a, b)).abs() < 1e-12);
+        }
+        assert_eq!(t.eval(5.0, 5.0), f(2.0, 2.0));
+    }
+}
