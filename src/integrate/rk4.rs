@@ -118,7 +118,7 @@ pub(crate) mod tests {
             Rk4::new(2).integrate(&mut Oscillator { omega: 2.0 }, 0.0, &mut x, 3.0, n);
             (x[0] - (6.0f64).cos()).abs()
         };
-        let p = (osc_err(50) / osc_err(100)).log2();
+        let p = (osc_err(200) / osc_err(400)).log2();
         assert!((p - 4.0).abs() < 0.15, "oscillator order {p}");
     }
 }

@@ -88,7 +88,7 @@ impl DropTest {
         let mut x = vec![0.0; sys.dim()];
         let a = sys.aircraft_offset();
         // Trim high above the platform, where no tyre touches; shift down afterwards.
-        let z_high = -100.0;
+        let z_high = -10.0;
         x[a + ac::Z] = z_high;
         x[a + ac::U] = self.forward_speed;
         x[a + ac::W] = self.sink_rate;
@@ -111,7 +111,7 @@ impl DropTest {
             targets.push(Target { name: format!("gear.{name}.axle relative u̇"), terms: vec![(off + 2, 1.0), (a + ac::U, -1.0)] });
             targets.push(Target { name: format!("gear.{name}.axle relative ẇ"), terms: vec![(off + 3, 1.0), (a + ac::W, -1.0)] });
         }
-        let problem = TrimProblem { free, targets, tolerance: 1e-9, max_iterations: 50 };
+        let problem = TrimProblem { free, targets, tolerance: 1e-8, max_iterations: 50 };
         let report = trim(sys, 0.0, &mut x, &problem)?;
         // Place the lowest tyre at the clearance above the platform (z = 0, down positive).
         let mut lowest = f64::NEG_INFINITY;

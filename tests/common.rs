@@ -1,0 +1,59 @@
+//! Helpers shared by the integration tests.
+
+use std::path::{Path, PathBuf};
+
+use gearsim::config::{self, Config};
+use gearsim::job::{simulate_case, CaseResult};
+use gearsim::record::Discard;
+
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+pub fn example(name: &str) -> PathBuf {
+    root().join("studies/configs").join(format!("{name}.toml"))
+}
+
+pub fn load(name: &str, overrides: &[&str]) -> Config {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    config::load(&example(name), &o).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn run(cfg: &Config) -> CaseResult {
+    simulate_case::<Discard>(cfg, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn column<'a>(r: &'a CaseResult, name: &str) -> &'a [f64] {
+    r.history.column(name).unwrap_or_else(|| panic!("no channel {name}"))
+}
+
+/// Copies studies/ into a temporary folder so a test can break one file.
+pub fn scratch_studies() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    copy_dir(&root().join("studies"), &dir.path().join("studies"));
+    dir
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let p = e.path();
+        if p.is_dir() {
+            copy_dir(&p, &to.join(e.file_name()));
+        } else {
+            std::fs::copy(&p, to.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+/// Replaces `from` by `to` in a file, asserting it was there.
+pub fn edit(path: &Path, from: &str, to: &str) {
+    let s = std::fs::read_to_string(path).unwrap();
+    assert!(s.contains(from), "{} does not contain {from:?}", path.display());
+    std::fs::write(path, s.replacen(from, to, 1)).unwrap();
+}
+
+pub fn gearsim() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_gearsim"))
+}

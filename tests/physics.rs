@@ -1,0 +1,161 @@
+//! Physics validation of the drop test: conservation laws, closed forms, convergence.
+
+use gearsim::model::oleo::{static_stroke_closed_form, OleoParams};
+use gearsim::model::G;
+use gearsim::scenario::RunStatus;
+
+use crate::common::{column, load, run};
+
+/// Energy balance of a spin-up drop: kinetic and potential energy given up, plus the work
+/// of lift, equals the energy stored in the gas, tyres and leg plus everything dissipated
+/// (orifice, friction, tyre damping and slip, rolling resistance, leg damping). The issue
+/// asks 0.5 %; the ledger integrates the dissipations alongside the states, so the balance
+/// closes to integration accuracy — we require 1e-6 of the energy to absorb.
+#[test]
+fn drop_energy_balance_closes() {
+    for name in ["main_gear_drop_3p05_spinup", "main_gear_drop_3p66_vertical", "main_gear_drop_3p05_prespun"] {
+        let r = run(&load(name, &[]));
+        assert_eq!(r.outcome.status, RunStatus::Completed);
+        assert!(r.energy_balance_error < 1e-6, "{name}: energy balance error {}", r.energy_balance_error);
+    }
+}
+
+/// The ledger is not a tautology: the orifice energy it integrates equals ∫F_h·ṡ dt taken
+/// from the recorded force and stroke-rate channels (trapezoids at the 0.2 ms step), and
+/// the total absorbed matches ½·m·v² of the drop within what the gas still stores.
+#[test]
+fn orifice_energy_matches_recorded_power() {
+    let r = run(&load("main_gear_drop_3p05_vertical", &["output.every=1", "output.channels=[\"all\"]"]));
+    let t = column(&r, "time");
+    let f = column(&r, "gear.main.oleo.orifice_force");
+    let v = column(&r, "gear.main.oleo.stroke_rate");
+    let mut e = 0.0;
+    for i in 1..t.len() {
+        e += 0.5 * (f[i] * v[i] + f[i - 1] * v[i - 1]) * (t[i] - t[i - 1]);
+    }
+    let ledger = *column(&r, "energy.orifice").last().unwrap();
+    assert!((e - ledger).abs() / ledger < 1e-4, "{e} vs ledger {ledger}");
+    // Most of the 157 kJ drop energy (½·33.9 t·3.05²) goes through the orifice.
+    let ke = 0.5 * 33_900.0 * 3.05f64.powi(2);
+    assert!(ledger > 0.6 * ke && ledger < ke, "orifice took {ledger} J of {ke} J");
+}
+
+/// Angular impulse of spin-up: ∫D·R_e dt = I·Δω for each wheel (rolling resistance set to
+/// zero so the drag is the only moment). The issue asks 0.5 %; the trapezoid rule on the
+/// 0.2 ms samples does far better, and we require 0.005 %.
+#[test]
+fn spin_up_angular_impulse_equals_change_of_spin() {
+    let cfg = load("main_gear_drop_3p05_spinup", &["tyre.longitudinal.rolling_resistance=0", "output.every=1", "output.channels=[\"all\"]"]);
+    let inertia = cfg.system.legs[0].wheels[0].1.inertia;
+    let r = run(&cfg);
+    let t = column(&r, "time");
+    for w in 0..2 {
+        let d = column(&r, &format!("gear.main.wheel[{w}].tyre.drag"));
+        let re = column(&r, &format!("gear.main.wheel[{w}].tyre.rolling_radius"));
+        let om = column(&r, &format!("gear.main.wheel[{w}].omega"));
+        let mut impulse = 0.0;
+        for i in 1..t.len() {
+            impulse += 0.5 * (d[i] * re[i] + d[i - 1] * re[i - 1]) * (t[i] - t[i - 1]);
+        }
+        let change = inertia * (om[om.len() - 1] - om[0]);
+        assert!(change > 1000.0, "the wheel must spin up: I·Δω = {change}");
+        assert!((impulse - change).abs() / change < 0.005 * 0.01, "wheel {w}: ∫D·R dt = {impulse}, I·Δω = {change}");
+    }
+}
+
+/// With the lift removed and friction off, the gear settles where the gas spring carries
+/// the sprung weight: the static stroke of the polytropic gas law,
+/// s = (V₀/A)·(1 − (p₀/(p_atm + W/A))^(1/n)), within 0.5 mm. Quadratic orifice damping
+/// lets the last millimetre ring down only as 1/t, so the settled value is the mean over
+/// the last 5 s of a 20 s run (the residual swing there is a few millimetres; the mean is settled far better).
+#[test]
+fn settled_static_stroke_matches_gas_law() {
+    let cfg = load(
+        "main_gear_drop_3p05_vertical",
+        &["scenario.lift_factor=0", "scenario.sink_rate=0", "scenario.duration=20", "output.every=1", "oleo.friction.seal_coefficient=0", "oleo.friction.bearing_coefficient=0"],
+    );
+    let r = run(&cfg);
+    let t = column(&r, "time");
+    let tail: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 15.0).collect();
+    let mean = |c: &[f64]| tail.iter().map(|&i| c[i]).sum::<f64>() / tail.len() as f64;
+    let stroke = column(&r, "gear.main.oleo.stroke");
+    let s = mean(stroke);
+    let swing = tail.iter().map(|&i| (stroke[i] - s).abs()).fold(0.0, f64::max);
+    let OleoParams::Physical(o) = &cfg.system.legs[0].oleo else { panic!("physical oleo") };
+    let expect = static_stroke_closed_form(&o.gas, o.pneumatic_area, cfg.system.aircraft.mass * G);
+    assert!(swing < 1e-2, "not settled: swing {swing} m");
+    assert!((s - expect).abs() < 5e-4, "settled stroke {s} vs gas law {expect}");
+    // And the tyres carry the whole dropped weight, shared equally.
+    let fz = mean(column(&r, "gear.main.vertical_load"));
+    let w = r.system.drop_weight();
+    assert!((fz - w).abs() / w < 1e-3, "{fz} vs {w}");
+}
+
+/// Halving the RK4 step moves the peak vertical load by less than 0.1 % (issue target),
+/// and the adaptive Dormand–Prince solution at tight tolerance agrees with RK4 to 0.1 %.
+#[test]
+fn peak_load_converges_with_step() {
+    let peak = |ov: &[&str]| run(&load("main_gear_drop_3p05_spinup", ov)).summary[0].peak_vertical_load;
+    let p1 = peak(&["solver.step=2e-4"]);
+    let p2 = peak(&["solver.step=1e-4"]);
+    assert!((p1 - p2).abs() / p2 < 1e-3, "{p1} vs {p2}");
+    let pd = run(&load("main_gear_drop_3p05_spinup", &[])).summary[0].peak_vertical_load;
+    let cfg = {
+        let mut c = load("main_gear_drop_3p05_spinup", &[]);
+        c.solver = gearsim::scenario::Solver::Dopri5 { rtol: 1e-8, atol: 1e-10, max_step: 1e-3 };
+        c
+    };
+    let pdp = run(&cfg).summary[0].peak_vertical_load;
+    assert!((pd - pdp).abs() / pdp < 1e-3, "rk4 {pd} vs dopri5 {pdp}");
+}
+
+/// Released from a clearance h with lift factor 0, the gear is in free fall until the
+/// tyre touches: first contact at t = (−v + √(v² + 2gh))/g, to within one step.
+#[test]
+fn free_fall_to_first_contact() {
+    let (h, v) = (0.3, 1.0);
+    let cfg = load("main_gear_drop_3p05_vertical", &["scenario.lift_factor=0", "scenario.sink_rate=1.0", "scenario.initial_clearance=0.3", "output.every=1"]);
+    let r = run(&cfg);
+    let t = column(&r, "time");
+    let fz = column(&r, "gear.main.vertical_load");
+    let first = t[fz.iter().position(|&f| f > 0.0).unwrap()];
+    let expect = (-v + (v * v + 2.0 * G * h).sqrt()) / G;
+    assert!((first - expect).abs() <= 2.0e-4 + 1e-12, "{first} vs {expect}");
+}
+
+/// Same inputs, same bits.
+#[test]
+fn runs_are_bitwise_reproducible() {
+    let cfg = load("main_gear_drop_3p05_spinup", &[]);
+    let a = run(&cfg);
+    let b = run(&cfg);
+    assert_eq!(a.outcome.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.outcome.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+    assert_eq!(a.summary, b.summary);
+}
+
+/// The trim hangs the gear at full extension: the extension stop holds the gas pre-load
+/// plus the unsprung weight, k_stop·(−s) = F_gas(s) + m_u·g with the closed-form gas law.
+#[test]
+fn trim_hangs_the_gear_on_its_extension_stop() {
+    let cfg = load("main_gear_drop_3p05_vertical", &["output.every=1"]);
+    let r = run(&cfg);
+    let s0 = column(&r, "gear.main.oleo.stroke")[0];
+    let OleoParams::Physical(o) = &cfg.system.legs[0].oleo else { panic!() };
+    let fgas = gearsim::model::oleo::gas_force_closed_form(&o.gas, o.pneumatic_area, s0);
+    let mu = r.system.leg_unsprung_mass(0);
+    let imbalance = -o.end_stops.extension_stiffness * s0 - fgas - mu * G;
+    assert!(r.trim.converged && r.trim.residual < 1e-8);
+    assert!(s0 < 0.0 && imbalance.abs() < 1.0, "stroke {s0}: force imbalance {imbalance} N");
+}
+
+/// A case that runs away is a recorded result, not a crash: a strut with almost no gas and
+/// a huge orifice bottoms through its stops and the run reports divergence.
+#[test]
+fn runaway_case_is_reported_not_panicked() {
+    let cfg = load(
+        "main_gear_drop_3p05_vertical",
+        &["scenario.sink_rate=9.5", "oleo.end_stops.compression_stiffness=1e3", "oleo.orifice.net_area=[0.019,0.019,0.019,0.019]", "oleo.recoil_area=0.018"],
+    );
+    let r = run(&cfg);
+    assert!(matches!(r.outcome.status, RunStatus::Diverged { .. }), "{:?}", r.outcome.status);
+}
