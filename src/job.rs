@@ -105,7 +105,8 @@ fn layout(cfg: &Config, sys: &System) -> Result<(Vec<Channel>, Vec<usize>), JobE
     } else {
         cfg.output.channels.clone()
     };
-    let mut names = wanted.clone();
+    let mut names = vec!["time".to_string()];
+    names.extend(wanted.iter().cloned());
     for l in 0..sys.leg_count() {
         let n = sys.leg_name(l).to_string();
         names.extend(DropMetrics::required_channels(&n, sys.wheel_offsets(l).len()));

@@ -1,0 +1,105 @@
+//! Bad input: every class of configuration error gives a message naming the file, the
+//! field, the value and the rule, exit code 2, and writes nothing.
+
+use crate::common::{edit, gearsim, scratch_studies};
+
+/// Runs `gearsim run` on the (broken) spin-up example in a scratch copy; returns stderr
+/// after checking the exit code and that no results folder was created.
+fn run_broken(dir: &tempfile::TempDir, extra: &[&str]) -> String {
+    let out = dir.path().join("results/should_not_exist");
+    let cfg = dir.path().join("studies/configs/main_gear_drop_3p05_spinup.toml");
+    let o = gearsim().arg("run").arg(&cfg).arg("--out").arg(&out).args(extra).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "exit code, stderr: {err}");
+    assert!(!out.exists(), "a failing configuration must write nothing");
+    let chk = gearsim().arg("check").arg(&cfg).args(extra).output().unwrap();
+    assert_eq!(chk.status.code(), Some(2), "check must fail too");
+    err
+}
+
+fn comp(dir: &tempfile::TempDir, rel: &str) -> std::path::PathBuf {
+    dir.path().join("studies/components").join(rel)
+}
+
+#[test]
+fn unknown_field_names_file_and_field() {
+    let d = scratch_studies();
+    edit(&comp(&d, "oleo/single_aisle_main.toml"), "discharge_coefficient = 0.69", "discharge_coeficient = 0.69");
+    let e = run_broken(&d, &[]);
+    assert!(e.contains("single_aisle_main.toml") && e.contains("discharge_coeficient") && e.contains("unknown field"), "{e}");
+}
+
+#[test]
+fn missing_file_names_the_reference() {
+    let d = scratch_studies();
+    edit(&d.path().join("studies/configs/main_gear_drop_3p05_spinup.toml"), "tyre/46x17R20.toml", "tyre/46x17R21.toml");
+    let e = run_broken(&d, &[]);
+    assert!(e.contains("gear.main.tyre") && e.contains("46x17R21.toml") && e.contains("cannot be read"), "{e}");
+}
+
+#[test]
+fn non_positive_mass_is_refused() {
+    let d = scratch_studies();
+    edit(&comp(&d, "aircraft/single_aisle_main_drop.toml"), "mass = 33370.0", "mass = -5.0");
+    let e = run_broken(&d, &[]);
+    assert!(e.contains("single_aisle_main_drop.toml") && e.contains("`mass` = -5") && e.contains("greater than 0"), "{e}");
+}
+
+#[test]
+fn orifice_not_smaller_than_hydraulic_area_is_refused() {
+    let d = scratch_studies();
+    edit(&comp(&d, "oleo/single_aisle_main.toml"), "net_area = [4.7e-4, 4.7e-4,", "net_area = [4.7e-4, 0.02,");
+    let e = run_broken(&d, &[]);
+    assert!(e.contains("orifice.net_area[1]") && e.contains("0.02") && e.contains("smaller than the hydraulic area"), "{e}");
+}
+
+#[test]
+fn swept_volume_beyond_gas_volume_is_refused() {
+    let d = scratch_studies();
+    edit(&comp(&d, "oleo/single_aisle_main.toml"), "volume = 0.0179", "volume = 0.012");
+    let e = run_broken(&d, &[]);
+    assert!(e.contains("gas.volume") && e.contains("0.012") && e.contains("swept gas volume"), "{e}");
+}
+
+#[test]
+fn non_monotonic_tables_are_refused() {
+    let d = scratch_studies();
+    edit(&comp(&d, "tyre/46x17R20.toml"), "340e3, 480e3", "340e3, 300e3");
+    edit(&comp(&d, "oleo/single_aisle_main.toml"), "stroke   = [0.0,    0.22,   0.24,", "stroke   = [0.0,    0.24,   0.22,");
+    let e = run_broken(&d, &[]);
+    assert!(e.contains("46x17R20.toml") && e.contains("vertical.force") && e.contains("increase with deflection"), "{e}");
+    assert!(e.contains("orifice.stroke[2]") && e.contains("increase strictly"), "{e}");
+    assert!(e.contains("2 problems") || e.contains("problems:"), "all problems are reported at once: {e}");
+}
+
+#[test]
+fn syntax_error_gives_the_line() {
+    let d = scratch_studies();
+    edit(&comp(&d, "wheel/single_aisle_main.toml"), "inertia = 25.0", "inertia = = 25.0");
+    let e = run_broken(&d, &[]);
+    assert!(e.contains("wheel/single_aisle_main.toml") && e.contains("not valid TOML") && e.contains("line 2"), "{e}");
+}
+
+#[test]
+fn bad_overrides_name_the_path() {
+    let d = scratch_studies();
+    let e = run_broken(&d, &["--set", "gear.main.olео.stroke=0.4"]);
+    assert!(e.contains("--set gear.main.olео.stroke=0.4") && e.contains("no `olео` here"), "{e}");
+    let e = run_broken(&d, &["--set", "oleo.discharge_coefficient=\"high\""]);
+    assert!(e.contains("discharge_coefficient") && e.contains("string"), "{e}");
+    let e = run_broken(&d, &["--set", "scenario.sink_rate=-3"]);
+    assert!(e.contains("scenario.sink_rate") && e.contains("-3"), "{e}");
+    let e = run_broken(&d, &["--set", "nonsense"]);
+    assert!(e.contains("PATH=VALUE"), "{e}");
+}
+
+#[test]
+fn overrides_change_the_run() {
+    let d = scratch_studies();
+    let cfg = d.path().join("studies/configs/main_gear_drop_3p05_spinup.toml");
+    let o = gearsim().arg("check").arg(&cfg).args(["--set", "oleo.discharge_coefficient=0.72"]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let c = gearsim::config::load(&cfg, &["oleo.discharge_coefficient=0.72".into()]).unwrap();
+    let gearsim::model::oleo::OleoParams::Physical(p) = &c.system.legs[0].oleo else { panic!() };
+    assert_eq!(p.discharge_coefficient, 0.72);
+}

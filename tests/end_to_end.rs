@@ -1,0 +1,111 @@
+//! End to end: `gearsim run` on the shipped example into a temporary folder, then the
+//! files, the Parquet schema, the summary, the manifest and the plots are checked.
+
+use std::fs::File;
+
+use arrow_array::Float64Array;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+
+use crate::common::{example, gearsim};
+
+#[test]
+fn run_writes_parquet_summary_manifest_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("drop");
+    let o = gearsim().arg("run").arg(example("main_gear_drop_3p05_spinup")).arg("--out").arg(&out).output().unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("peak vertical load") && stdout.contains("spin-up"), "{stdout}");
+    for f in ["time_history.parquet", "summary.json", "manifest.json", "time_history.png", "time_history.svg", "load_stroke.png", "load_stroke.svg"] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    assert!(std::fs::read_dir(&out).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().contains("partial")));
+
+    // Parquet: Float64 columns named as channels with units; 1 s at 0.2 ms, every 5th row.
+    let r = ParquetRecordBatchReaderBuilder::try_new(File::open(out.join("time_history.parquet")).unwrap()).unwrap();
+    let schema = r.schema().clone();
+    let unit = |name: &str| schema.field_with_name(name).unwrap_or_else(|_| panic!("no column {name}")).metadata().get("unit").cloned();
+    assert_eq!(schema.field(0).name(), "time");
+    assert_eq!(unit("time").as_deref(), Some("s"));
+    assert_eq!(unit("gear.main.vertical_load").as_deref(), Some("N"));
+    assert_eq!(unit("gear.main.oleo.stroke").as_deref(), Some("m"));
+    assert_eq!(unit("gear.main.wheel[1].omega").as_deref(), Some("rad/s"));
+    assert!(schema.fields().iter().all(|f| f.data_type() == &arrow_schema::DataType::Float64));
+    let mut rows = 0;
+    let mut t_last = 0.0;
+    for b in r.build().unwrap() {
+        let b = b.unwrap();
+        rows += b.num_rows();
+        let t = b.column(0).as_any().downcast_ref::<Float64Array>().unwrap();
+        t_last = t.value(t.len() - 1);
+    }
+    assert_eq!(rows, 5000 / 5 + 1);
+    assert!((t_last - 1.0).abs() < 1e-12);
+
+    // Summary and manifest.
+    let s: serde_json::Value = serde_json::from_reader(File::open(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"]["status"], "completed");
+    let leg = &s["legs"][0];
+    assert!(leg["peak_vertical_load"].as_f64().unwrap() > 3e5);
+    assert!(leg["stroke_margin"].as_f64().unwrap() > 0.0);
+    assert!(leg["strut_efficiency"].as_f64().unwrap() > 0.7 && leg["strut_efficiency"].as_f64().unwrap() < 1.0);
+    let m: serde_json::Value = serde_json::from_reader(File::open(out.join("manifest.json")).unwrap()).unwrap();
+    assert!(m["gearsim_version"].as_str().unwrap().starts_with(env!("CARGO_PKG_VERSION")));
+    assert_eq!(m["trim"]["converged"], true);
+    assert!(m["inputs"].as_array().unwrap().len() >= 6, "config and every component file");
+    assert!(m["inputs"][0]["text"].as_str().unwrap().contains("[scenario]"));
+    assert!(m["energy_balance_error"].as_f64().unwrap() < 1e-6);
+
+    // Plots: a real PNG of the requested size and an SVG with text.
+    let png = std::fs::read(out.join("time_history.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let (w, h) = (u32::from_be_bytes(png[16..20].try_into().unwrap()), u32::from_be_bytes(png[20..24].try_into().unwrap()));
+    assert_eq!((w, h), (1000, 1200));
+    let svg = std::fs::read_to_string(out.join("load_stroke.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("efficiency"));
+}
+
+#[test]
+fn quiet_run_prints_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gearsim().arg("run").arg(example("main_gear_drop_3p05_vertical")).arg("--out").arg(dir.path().join("q")).arg("--quiet").output().unwrap();
+    assert!(o.status.success());
+    assert!(o.stdout.is_empty() && o.stderr.is_empty());
+}
+
+#[test]
+fn channels_lists_every_channel_with_its_unit() {
+    let o = gearsim().arg("channels").arg(example("main_gear_drop_3p05_spinup")).output().unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines.len() > 50, "{} channels", lines.len());
+    for needle in ["gear.main.oleo.gas_pressure", "gear.main.wheel[1].tyre.slip", "energy.orifice", "aircraft.load_factor"] {
+        assert!(lines.iter().any(|l| l.starts_with(needle) && l.split_whitespace().count() == 2), "{needle} missing");
+    }
+}
+
+#[test]
+fn every_shipped_configuration_checks() {
+    for e in std::fs::read_dir(crate::common::root().join("studies/configs")).unwrap() {
+        let p = e.unwrap().path();
+        let o = gearsim().arg("check").arg(&p).output().unwrap();
+        assert!(o.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&o.stderr));
+    }
+}
+
+#[test]
+fn unknown_output_channel_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gearsim()
+        .arg("run")
+        .arg(example("main_gear_drop_3p05_spinup"))
+        .arg("--out")
+        .arg(dir.path().join("x"))
+        .args(["--set", "output.channels=[\"gear.main.oleo.strok\"]"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("gear.main.oleo.strok") && e.contains("gearsim channels"), "{e}");
+}

@@ -159,7 +159,7 @@ impl Loader {
         let Some(v) = table.get(key) else { return };
         match v {
             Value::String(rel) => {
-                let p = base.join(rel);
+                let p = normalise(&base.join(rel));
                 match self.read(&p) {
                     Ok(Value::Table(t)) => {
                         table.insert(key.to_string(), Value::Table(t));
@@ -199,6 +199,21 @@ impl Loader {
         }
         best.cloned().unwrap_or_else(|| default.to_path_buf())
     }
+}
+
+/// Removes `.` and `name/..` components lexically, so messages show plain paths.
+fn normalise(p: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir if matches!(out.components().next_back(), Some(std::path::Component::Normal(_))) => {
+                out.pop();
+            }
+            other => out.push(other),
+        }
+    }
+    out
 }
 
 fn location(text: &str, span: Option<std::ops::Range<usize>>) -> String {
@@ -299,7 +314,15 @@ fn typed<T: DeserializeOwned>(v: &Value, file: &Path, prefix: &str, errors: &mut
                 (false, ".") => prefix.to_string(),
                 (false, _) => format!("{prefix}.{inner}"),
             };
-            errors.push(ConfigError::Field { file: file.to_path_buf(), field, message: e.into_inner().message().to_string() });
+            let message = e.into_inner().message().to_string();
+            // serde names an unknown field in its message; make it the field path.
+            let field = match message.strip_prefix("unknown field `").and_then(|r| r.split('`').next()) {
+                Some(name) if field == "(top level)" => name.to_string(),
+                Some(name) if field == prefix && !prefix.is_empty() => format!("{prefix}.{name}"),
+                Some(name) if !field.ends_with(name) => format!("{field}.{name}"),
+                _ => field,
+            };
+            errors.push(ConfigError::Field { file: file.to_path_buf(), field, message });
             None
         }
     }
@@ -522,8 +545,9 @@ fn build(path: &Path, doc: Value, loader: Loader, overrides: Vec<String>) -> Res
             errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "output.every".into(), value: "0".into(), rule: "must be at least 1".into() });
         }
     }
-    // Consistency across components: the strut must carry the static weight within its stroke.
-    if let (Some(a), [leg]) = (&aircraft, legs.as_slice()) {
+    // Consistency across components (only on data that passed its own checks): the strut
+    // must carry the static weight within its stroke.
+    if let (true, Some(a), [leg]) = (errors.is_empty(), &aircraft, legs.as_slice()) {
         let m = crate::model::oleo::OleoModel::build(&leg.oleo);
         let w = a.mass * crate::model::G;
         if m.static_stroke(w).is_none() {
