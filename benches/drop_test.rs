@@ -1,13 +1,15 @@
 //! Drop-test benchmarks on the shipped example (spin-up drop at 3.05 m/s, 1 s, RK4 at
-//! 0.2 ms: 5000 steps).
+//! 0.4 ms: 2500 steps).
 //!
-//! - `drop_case`: one whole case — trim, integration, online metrics — as a study runs it.
+//! - `drop_case`: one whole case — assembly, trim, integration, online metrics — as a study
+//!   runs it (no time history kept).
+//! - `drop_case_with_history`: the same plus the in-memory history `gearsim run` plots from.
 //! - `rhs`: one derivative evaluation of the same system, so the case time can be compared
 //!   with steps × 4 × rhs (the integration loop's own overhead).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use gearsim::integrate::OdeSystem;
-use gearsim::job::simulate_case;
+use gearsim::job::{simulate_case, simulate_metrics};
 use gearsim::record::Discard;
 use gearsim::system::System;
 
@@ -18,7 +20,8 @@ fn config() -> gearsim::config::Config {
 
 fn bench(c: &mut Criterion) {
     let cfg = config();
-    c.bench_function("drop_case", |b| b.iter(|| black_box(simulate_case::<Discard>(&cfg, None).unwrap().summary[0].peak_vertical_load)));
+    c.bench_function("drop_case", |b| b.iter(|| black_box(simulate_metrics(&cfg).unwrap().1.peak_vertical_load)));
+    c.bench_function("drop_case_with_history", |b| b.iter(|| black_box(simulate_case::<Discard>(&cfg, None).unwrap().summary[0].peak_vertical_load)));
 
     // A state mid-impact, where every force is active.
     let r = simulate_case::<Discard>(&cfg, None).unwrap();
@@ -27,8 +30,8 @@ fn bench(c: &mut Criterion) {
     let (x0, _) = d.initial_state(&mut sys).unwrap();
     let mut x = x0.clone();
     let mut rk = gearsim::integrate::Rk4::new(x.len());
-    for i in 0..300 {
-        rk.step(&mut sys, i as f64 * 2e-4, &mut x, 2e-4);
+    for i in 0..150 {
+        rk.step(&mut sys, i as f64 * 4e-4, &mut x, 4e-4);
     }
     let mut dx = vec![0.0; x.len()];
     c.bench_function("rhs", |b| b.iter(|| sys.rhs(black_box(0.06), black_box(&x), &mut dx)));
@@ -39,8 +42,8 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut x = x0.clone();
             let mut rk = gearsim::integrate::Rk4::new(x.len());
-            for i in 0..5000 {
-                rk.step(&mut sys, i as f64 * 2e-4, &mut x, 2e-4);
+            for i in 0..2500 {
+                rk.step(&mut sys, i as f64 * 4e-4, &mut x, 4e-4);
             }
             black_box(x[0])
         })

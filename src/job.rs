@@ -127,6 +127,20 @@ fn layout(cfg: &Config, sys: &System) -> Result<(Vec<Channel>, Vec<usize>), JobE
     Ok((channels, selected))
 }
 
+/// The study path: one case with its metrics reduced online and no time history kept.
+pub fn simulate_metrics(cfg: &Config) -> Result<(RunOutcome, DropSummary), JobError> {
+    let mut sys = System::assemble(&cfg.system);
+    let leg = &cfg.system.legs[0];
+    let channels = select_channels(&sys, &DropMetrics::required_channels(&leg.name, leg.wheels.len()))
+        .map_err(|name| JobError::UnknownChannel { file: cfg.path.clone(), name })?;
+    let Scenario::DropTest(drop) = &cfg.scenario;
+    let (x0, _) = drop.initial_state(&mut sys).map_err(|source| JobError::Trim { file: cfg.path.clone(), source })?;
+    let bottoming = leg.wheels.iter().map(|(t, _)| t.bottoming()).fold(f64::INFINITY, f64::min);
+    let mut metrics = DropMetrics::new(&leg.name, leg.oleo.stroke(), bottoming);
+    let outcome = simulate(&mut sys, &x0, 0.0, cfg.scenario.duration(), &cfg.solver, &channels, &mut metrics);
+    Ok((outcome, metrics.summary()))
+}
+
 /// Simulates the configured case, with metrics and an in-memory history for plots;
 /// `writer`, when given, receives the selected time-history columns.
 pub fn simulate_case<R: Recorder>(cfg: &Config, writer: Option<R>) -> Result<CaseResult, JobError> {

@@ -32,6 +32,15 @@ pub struct Table1 {
 }
 
 impl Table1 {
+    /// A table through the points; x must increase strictly.
+    ///
+    /// ```
+    /// use gearsim::table::Table1;
+    /// let t = Table1::new(vec![0.0, 0.22, 0.24, 0.5], vec![470e-6, 470e-6, 320e-6, 320e-6]).unwrap();
+    /// assert_eq!(t.eval(0.1), 470e-6);
+    /// assert!((t.eval(0.23) - 395e-6).abs() < 1e-12);
+    /// assert!(Table1::new(vec![0.0, 0.0], vec![1.0, 2.0]).is_err());
+    /// ```
     pub fn new(x: Vec<f64>, y: Vec<f64>) -> Result<Self, TableError> {
         if x.len() != y.len() {
             return Err(TableError::LengthMismatch(x.len(), y.len()));

@@ -21,7 +21,7 @@ fn run_writes_parquet_summary_manifest_and_plots() {
     }
     assert!(std::fs::read_dir(&out).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().contains("partial")));
 
-    // Parquet: Float64 columns named as channels with units; 1 s at 0.2 ms, every 5th row.
+    // Parquet: Float64 columns named as channels with units; 1 s at 0.4 ms, every 5th row.
     let r = ParquetRecordBatchReaderBuilder::try_new(File::open(out.join("time_history.parquet")).unwrap()).unwrap();
     let schema = r.schema().clone();
     let unit = |name: &str| schema.field_with_name(name).unwrap_or_else(|_| panic!("no column {name}")).metadata().get("unit").cloned();
@@ -39,7 +39,7 @@ fn run_writes_parquet_summary_manifest_and_plots() {
         let t = b.column(0).as_any().downcast_ref::<Float64Array>().unwrap();
         t_last = t.value(t.len() - 1);
     }
-    assert_eq!(rows, 5000 / 5 + 1);
+    assert_eq!(rows, 2500 / 5 + 1);
     assert!((t_last - 1.0).abs() < 1e-12);
 
     // Summary and manifest.

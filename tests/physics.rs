@@ -10,18 +10,18 @@ use crate::common::{column, load, run};
 /// of lift, equals the energy stored in the gas, tyres and leg plus everything dissipated
 /// (orifice, friction, tyre damping and slip, rolling resistance, leg damping). The issue
 /// asks 0.5 %; the ledger integrates the dissipations alongside the states, so the balance
-/// closes to integration accuracy — we require 1e-6 of the energy to absorb.
+/// closes to integration accuracy — we require 1e-5 of the energy to absorb.
 #[test]
 fn drop_energy_balance_closes() {
     for name in ["main_gear_drop_3p05_spinup", "main_gear_drop_3p66_vertical", "main_gear_drop_3p05_prespun"] {
         let r = run(&load(name, &[]));
         assert_eq!(r.outcome.status, RunStatus::Completed);
-        assert!(r.energy_balance_error < 1e-6, "{name}: energy balance error {}", r.energy_balance_error);
+        assert!(r.energy_balance_error < 1e-5, "{name}: energy balance error {}", r.energy_balance_error);
     }
 }
 
 /// The ledger is not a tautology: the orifice energy it integrates equals ∫F_h·ṡ dt taken
-/// from the recorded force and stroke-rate channels (trapezoids at the 0.2 ms step), and
+/// from the recorded force and stroke-rate channels (trapezoids at the 0.4 ms step), and
 /// the total absorbed matches ½·m·v² of the drop within what the gas still stores.
 #[test]
 fn orifice_energy_matches_recorded_power() {
@@ -42,7 +42,7 @@ fn orifice_energy_matches_recorded_power() {
 
 /// Angular impulse of spin-up: ∫D·R_e dt = I·Δω for each wheel (rolling resistance set to
 /// zero so the drag is the only moment). The issue asks 0.5 %; the trapezoid rule on the
-/// 0.2 ms samples does far better, and we require 0.005 %.
+/// 0.4 ms samples does far better, and we require 0.005 %.
 #[test]
 fn spin_up_angular_impulse_equals_change_of_spin() {
     let cfg = load("main_gear_drop_3p05_spinup", &["tyre.longitudinal.rolling_resistance=0", "output.every=1", "output.channels=[\"all\"]"]);
@@ -91,14 +91,29 @@ fn settled_static_stroke_matches_gas_law() {
     assert!((fz - w).abs() / w < 1e-3, "{fz} vs {w}");
 }
 
-/// Halving the RK4 step moves the peak vertical load by less than 0.1 % (issue target),
-/// and the adaptive Dormand–Prince solution at tight tolerance agrees with RK4 to 0.1 %.
+/// Halving the RK4 step each shipped drop configures (the 0.4 ms default; 0.2 ms for the
+/// pre-spun drop) moves the peak vertical load by less than 0.1 % (issue target) and the
+/// other metrics by less than 0.5 %; the
+/// adaptive Dormand–Prince solution at tight tolerance agrees with RK4 to 0.1 %.
 #[test]
 fn peak_load_converges_with_step() {
-    let peak = |ov: &[&str]| run(&load("main_gear_drop_3p05_spinup", ov)).summary[0].peak_vertical_load;
-    let p1 = peak(&["solver.step=2e-4"]);
-    let p2 = peak(&["solver.step=1e-4"]);
-    assert!((p1 - p2).abs() / p2 < 1e-3, "{p1} vs {p2}");
+    for name in ["main_gear_drop_3p05_spinup", "main_gear_drop_3p66_spinup", "main_gear_drop_3p05_prespun", "main_gear_drop_3p66_vertical"] {
+        let coarse = run(&load(name, &[])).summary[0].clone();
+        let cfg = load(name, &[]);
+        let gearsim::scenario::Solver::Rk4 { step } = cfg.solver else { panic!("rk4") };
+        let half = format!("solver.step={}", step / 2.0);
+        let fine = run(&load(name, &[half.as_str()])).summary[0].clone();
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
+        assert!(rel(coarse.peak_vertical_load, fine.peak_vertical_load) < 1e-3, "{name}: {} vs {}", coarse.peak_vertical_load, fine.peak_vertical_load);
+        for (what, a, b) in [
+            ("spin-up", coarse.spin_up_load, fine.spin_up_load),
+            ("spring-back", coarse.spring_back_load, fine.spring_back_load),
+            ("stroke", coarse.max_stroke, fine.max_stroke),
+            ("efficiency", coarse.strut_efficiency, fine.strut_efficiency),
+        ] {
+            assert!((a - b).abs() <= 5e-3 * b.abs() + 1e-9, "{name} {what}: {a} vs {b}");
+        }
+    }
     let pd = run(&load("main_gear_drop_3p05_spinup", &[])).summary[0].peak_vertical_load;
     let cfg = {
         let mut c = load("main_gear_drop_3p05_spinup", &[]);

@@ -19,7 +19,7 @@
 //! sink_rate = 3.05
 //! [solver]
 //! method = "rk4"
-//! step = 2e-4
+//! step = 4e-4
 //! [output]
 //! channels = ["gear.main.vertical_load", "gear.main.oleo.stroke"]
 //! ```
@@ -228,6 +228,15 @@ fn location(text: &str, span: Option<std::ops::Range<usize>>) -> String {
 
 /// Parses `path=value`: the value as a TOML value (number, boolean, array, quoted string),
 /// or as a bare string if it is none of those.
+///
+/// ```
+/// use gearsim::config::parse_override;
+/// let (path, v) = parse_override("gear.main.oleo.discharge_coefficient=0.72").unwrap();
+/// assert_eq!(path, "gear.main.oleo.discharge_coefficient");
+/// assert_eq!(v.as_float(), Some(0.72));
+/// assert_eq!(parse_override("output.channels=[\"all\"]").unwrap().1.as_array().unwrap().len(), 1);
+/// assert!(parse_override("no_equals_sign").is_err());
+/// ```
 pub fn parse_override(spec: &str) -> Result<(String, Value), ConfigError> {
     let (path, raw) = spec.split_once('=').ok_or_else(|| ConfigError::Override { spec: spec.into(), message: "expected PATH=VALUE".into() })?;
     let path = path.trim();
@@ -363,6 +372,21 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Config, ConfigError> {
     }
     if !errors.is_empty() {
         return Err(ConfigError::Many(errors));
+    }
+    // Sections left out take their defaults, written into the document so overrides such
+    // as `solver.step=1e-4` work on every configuration and the manifest shows what ran.
+    {
+        let t = doc.as_table_mut().expect("document is a table");
+        let defaults = [
+            ("solver", Value::try_from(Solver::default())),
+            ("output", Value::try_from(OutputSettings::default())),
+            ("runway", Value::try_from(RunwayParams { friction_scale: 1.0, ..Default::default() })),
+        ];
+        for (k, v) in defaults {
+            if !t.contains_key(k) {
+                t.insert(k.to_string(), v.expect("defaults serialise"));
+            }
+        }
     }
     for spec in overrides {
         let (p, v) = parse_override(spec)?;

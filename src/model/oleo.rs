@@ -504,7 +504,8 @@ impl OleoModel {
                     let bearing = q.abs() * (l / d + (l + d) / d);
                     let coulomb = f.seal_coefficient * spring.abs() + f.bearing_coefficient * bearing;
                     let r = sdot / f.stribeck_velocity;
-                    let stribeck = 1.0 + (f.breakout_factor - 1.0) * (-r * r).exp();
+                    // exp(−r²) is below 1e-11 past |r| = 5: skip it on fast strokes.
+                    let stribeck = if f.breakout_factor > 1.0 && r.abs() < 5.0 { 1.0 + (f.breakout_factor - 1.0) * (-r * r).exp() } else { 1.0 };
                     ff = coulomb * stribeck * smooth_sign(sdot, f.regularisation_velocity);
                 }
                 (fh, ff, spring / pneumatic_area + atmospheric)

@@ -32,10 +32,11 @@ pub enum Solver {
     },
 }
 
-/// The default RK4 step (s): resolves the tyre–unsprung-mass mode (≈ 20 Hz) and the wheel
-/// spin-up transient with margin, and is stable for the strut friction regularisation.
+/// The default RK4 step (s): 0.4 ms resolves the tyre–unsprung-mass mode (≈ 20 Hz), the
+/// 50–100 ms spin-up and the end-stop contact (≈ 100 Hz) with margin; on the shipped drops
+/// halving it moves no reported metric in its fourth digit (see tests/physics.rs).
 pub fn default_step() -> f64 {
-    2.0e-4
+    4.0e-4
 }
 fn default_rtol() -> f64 {
     1e-6
@@ -102,6 +103,22 @@ fn diverged(sys: &System, x: &[f64]) -> Option<String> {
     None
 }
 
+/// One output instant: fire due events, evaluate the system at (t, x) into `k1` (which the
+/// next RK4 step reuses), check for divergence, push the row. Returns how many events fired.
+fn sample<R: Recorder>(sys: &mut System, t: f64, x: &[f64], k1: &mut [f64], sources: &[Source], row: &mut [f64], rec: &mut R) -> Result<usize, String> {
+    let (dist, speed) = sys.distance_and_speed(x);
+    let fired = sys.inputs.apply_events(t, dist, speed);
+    sys.rhs(t, x, k1);
+    if let Some(reason) = diverged(sys, x) {
+        return Err(reason);
+    }
+    for (v, s) in row.iter_mut().zip(sources) {
+        *v = sys.channel_value(*s, x);
+    }
+    rec.record(t, row);
+    Ok(fired)
+}
+
 /// Integrates the system from (t0, x0) for `duration` seconds, pushing a row of the given
 /// channels at every step to `rec`. Events fire between steps.
 pub fn simulate<R: Recorder>(sys: &mut System, x0: &[f64], t0: f64, duration: f64, solver: &Solver, channels: &[Channel], rec: &mut R) -> RunOutcome {
@@ -117,12 +134,6 @@ pub fn simulate<R: Recorder>(sys: &mut System, x0: &[f64], t0: f64, duration: f6
     let mut steps = 0;
     let mut evaluations = 0;
     let mut t = t0;
-    let emit = |sys: &System, x: &[f64], row: &mut [f64], rec: &mut R, t: f64| {
-        for (v, s) in row.iter_mut().zip(&sources) {
-            *v = sys.channel_value(*s, x);
-        }
-        rec.record(t, row);
-    };
     match *solver {
         Solver::Rk4 { step } => {
             let count = (duration / step).round().max(1.0) as usize;
@@ -130,15 +141,11 @@ pub fn simulate<R: Recorder>(sys: &mut System, x0: &[f64], t0: f64, duration: f6
             let mut rk = Rk4::new(n);
             for i in 0..=count {
                 t = t0 + i as f64 * h;
-                let (dist, speed) = sys.distance_and_speed(&x);
-                sys.inputs.apply_events(t, dist, speed);
-                sys.rhs(t, &x, &mut k1);
                 evaluations += 1;
-                if let Some(reason) = diverged(sys, &x) {
+                if let Err(reason) = sample(sys, t, &x, &mut k1, &sources, &mut row, rec) {
                     status = RunStatus::Diverged { time: t, reason };
                     break;
                 }
-                emit(sys, &x, &mut row, rec, t);
                 if i == count {
                     break;
                 }
@@ -150,32 +157,30 @@ pub fn simulate<R: Recorder>(sys: &mut System, x0: &[f64], t0: f64, duration: f6
         Solver::Dopri5 { rtol, atol, max_step } => {
             let opts = Dopri5Options { rtol, atol, h_max: max_step, ..Default::default() };
             let mut d = Dopri5::new(n, opts);
-            let (dist, speed) = sys.distance_and_speed(&x);
-            sys.inputs.apply_events(t, dist, speed);
-            d.init(sys, &mut NoEvents, t0, &x, t_end);
-            sys.rhs(t0, &x, &mut k1);
-            emit(sys, &x, &mut row, rec, t0);
+            let mut restart = true;
             loop {
+                evaluations += 1;
+                match sample(sys, t, &x, &mut k1, &sources, &mut row, rec) {
+                    Err(reason) => {
+                        status = RunStatus::Diverged { time: t, reason };
+                        break;
+                    }
+                    // An input jumped: restart so no step straddles the discontinuity.
+                    Ok(fired) if fired > 0 || restart => d.init(sys, &mut NoEvents, t, &x, t_end),
+                    Ok(_) => {}
+                }
+                restart = false;
                 match d.step(sys, &mut NoEvents) {
                     Ok(outcome) => {
                         steps += 1;
                         t = d.time();
                         x.copy_from_slice(d.state());
-                        let (dist, speed) = sys.distance_and_speed(&x);
-                        let fired = sys.inputs.apply_events(t, dist, speed);
-                        sys.rhs(t, &x, &mut k1);
-                        evaluations += 1;
-                        if let Some(reason) = diverged(sys, &x) {
-                            status = RunStatus::Diverged { time: t, reason };
-                            break;
-                        }
-                        emit(sys, &x, &mut row, rec, t);
                         if outcome == StepOutcome::Finished {
+                            evaluations += 1;
+                            if let Err(reason) = sample(sys, t, &x, &mut k1, &sources, &mut row, rec) {
+                                status = RunStatus::Diverged { time: t, reason };
+                            }
                             break;
-                        }
-                        if fired > 0 {
-                            // An input jumped: restart so no step straddles the discontinuity.
-                            d.init(sys, &mut NoEvents, t, &x, t_end);
                         }
                     }
                     Err(e) => {
