@@ -127,9 +127,16 @@ fn layout(cfg: &Config, sys: &System) -> Result<(Vec<Channel>, Vec<usize>), JobE
     Ok((channels, selected))
 }
 
+/// The assembled system with the configuration's events scheduled.
+pub fn assemble(cfg: &Config) -> System {
+    let mut sys = System::assemble(&cfg.system);
+    sys.inputs.events = cfg.events.clone();
+    sys
+}
+
 /// The study path: one case with its metrics reduced online and no time history kept.
 pub fn simulate_metrics(cfg: &Config) -> Result<(RunOutcome, DropSummary), JobError> {
-    let mut sys = System::assemble(&cfg.system);
+    let mut sys = assemble(cfg);
     let leg = &cfg.system.legs[0];
     let channels = select_channels(&sys, &DropMetrics::required_channels(&leg.name, leg.wheels.len()))
         .map_err(|name| JobError::UnknownChannel { file: cfg.path.clone(), name })?;
@@ -145,7 +152,7 @@ pub fn simulate_metrics(cfg: &Config) -> Result<(RunOutcome, DropSummary), JobEr
 /// `writer`, when given, receives the selected time-history columns.
 pub fn simulate_case<R: Recorder>(cfg: &Config, writer: Option<R>) -> Result<CaseResult, JobError> {
     let start = std::time::Instant::now();
-    let mut sys = System::assemble(&cfg.system);
+    let mut sys = assemble(cfg);
     let (channels, selected) = layout(cfg, &sys)?;
     let Scenario::DropTest(drop) = &cfg.scenario;
     let (x0, trim) = drop.initial_state(&mut sys).map_err(|source| JobError::Trim { file: cfg.path.clone(), source })?;

@@ -103,3 +103,15 @@ fn overrides_change_the_run() {
     let gearsim::model::oleo::OleoParams::Physical(p) = &c.system.legs[0].oleo else { panic!() };
     assert_eq!(p.discharge_coefficient, 0.72);
 }
+
+#[test]
+fn bad_events_are_refused() {
+    let d = scratch_studies();
+    let cfg = d.path().join("studies/configs/main_gear_drop_3p05_spinup.toml");
+    let mut s = std::fs::read_to_string(&cfg).unwrap();
+    s.push_str("\n[[events]]\ninput = \"brake\"\nwhen = { time = 0.1 }\nset = 1.0\n\n[[events]]\ninput = \"lift_factor\"\nwhen = { time = 0.1, distance = 3.0 }\nset = 0.0\n");
+    std::fs::write(&cfg, s).unwrap();
+    let e = run_broken(&d, &[]);
+    assert!(e.contains("events[0].input") && e.contains("\"brake\""), "{e}");
+    assert!(e.contains("events[1].when") && e.contains("exactly one"), "{e}");
+}

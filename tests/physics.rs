@@ -174,3 +174,32 @@ fn runaway_case_is_reported_not_panicked() {
     let r = run(&cfg);
     assert!(matches!(r.outcome.status, RunStatus::Diverged { .. }), "{:?}", r.outcome.status);
 }
+
+/// Events from the configuration act on named inputs: a time trigger sets the lift factor
+/// to zero at the first step at or past 0.1 s, a distance trigger ramps the runway
+/// friction down once the mass has travelled 2.8 m (0.04 s at 70 m/s), and both show in
+/// the input channels.
+#[test]
+fn configured_events_drive_inputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = std::fs::read_to_string(crate::common::example("main_gear_drop_3p05_spinup")).unwrap();
+    let text = src.replace("../components", &crate::common::root().join("studies/components").display().to_string())
+        + "\n[[events]]\ninput = \"lift_factor\"\nwhen = { time = 0.1 }\nset = 0.0\n\n[[events]]\ninput = \"friction_scale\"\nwhen = { distance = 2.8 }\nramp_to = 0.5\nramp_time = 0.01\n";
+    let p = dir.path().join("events.toml");
+    std::fs::write(&p, text).unwrap();
+    let cfg = gearsim::config::load(&p, &["output.every=1".into(), "output.channels=[\"all\"]".into()]).unwrap();
+    let r = run(&cfg);
+    let t = column(&r, "time");
+    let lift = column(&r, "input.lift_factor");
+    let fr = column(&r, "input.friction_scale");
+    for i in 0..t.len() {
+        let expect_lift = if t[i] >= 0.1 - 1e-12 { 0.0 } else { 1.0 };
+        assert_eq!(lift[i], expect_lift, "lift at t = {}", t[i]);
+    }
+    let fired = t[fr.iter().position(|&f| f < 1.0).unwrap()];
+    assert!(fired > 0.04 && fired <= 0.04 + 2.0 * 4e-4, "friction event at {fired}");
+    assert!((fr[fr.len() - 1] - 0.5).abs() < 1e-12);
+    // Off its lift the mass falls back onto the gear: the stroke ends far deeper than with lift.
+    let s_end = *column(&r, "gear.main.oleo.stroke").last().unwrap();
+    assert!(s_end > 0.3, "{s_end}");
+}

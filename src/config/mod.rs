@@ -22,6 +22,11 @@
 //! step = 4e-4
 //! [output]
 //! channels = ["gear.main.vertical_load", "gear.main.oleo.stroke"]
+//! [[events]]                                  # inputs changed during the run
+//! input = "lift_factor"                       # or "friction_scale"
+//! when = { time = 0.3 }                       # or distance = m, speed_below / speed_above = m/s
+//! ramp_to = 0.0                               # or set = value
+//! ramp_time = 0.5
 //! ```
 //!
 //! Component references are paths relative to the file that names them; a component may
@@ -120,6 +125,66 @@ impl Default for OutputSettings {
     }
 }
 
+/// An event as written in a configuration's `[[events]]`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventSpec {
+    /// The input it acts on: `lift_factor` or `friction_scale`.
+    pub input: String,
+    pub when: When,
+    /// Set the input to this value at once.
+    #[serde(default)]
+    pub set: Option<f64>,
+    /// Or ramp it from its present value to this one...
+    #[serde(default)]
+    pub ramp_to: Option<f64>,
+    /// ...over this time (s).
+    #[serde(default)]
+    pub ramp_time: Option<f64>,
+}
+
+/// An event trigger: exactly one of its fields.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct When {
+    /// Simulation time (s).
+    pub time: Option<f64>,
+    /// Distance travelled since the start (m).
+    pub distance: Option<f64>,
+    /// Forward speed at or below (m/s).
+    pub speed_below: Option<f64>,
+    /// Forward speed at or above (m/s).
+    pub speed_above: Option<f64>,
+}
+
+/// Names of the inputs events may act on, in input-index order.
+pub const INPUT_NAMES: [&str; 2] = ["lift_factor", "friction_scale"];
+
+impl EventSpec {
+    /// The runtime event, or the field and rule it breaks.
+    pub fn to_event(&self) -> Result<crate::system::Event, (String, String, String)> {
+        use crate::system::{Action, Event, Trigger};
+        let input = INPUT_NAMES
+            .iter()
+            .position(|n| *n == self.input)
+            .ok_or_else(|| ("input".to_string(), format!("\"{}\"", self.input), format!("must be one of {INPUT_NAMES:?}")))?;
+        let w = &self.when;
+        let triggers: Vec<Trigger> = [w.time.map(Trigger::Time), w.distance.map(Trigger::Distance), w.speed_below.map(Trigger::SpeedBelow), w.speed_above.map(Trigger::SpeedAbove)]
+            .into_iter()
+            .flatten()
+            .collect();
+        let [trigger] = triggers[..] else {
+            return Err(("when".into(), format!("{} triggers", triggers.len()), "give exactly one of time, distance, speed_below, speed_above".into()));
+        };
+        let action = match (self.set, self.ramp_to, self.ramp_time) {
+            (Some(v), None, None) => Action::Set(v),
+            (None, Some(to), Some(d)) if d > 0.0 => Action::Ramp { to, duration: d },
+            _ => return Err(("set".into(), "-".into(), "give either `set`, or `ramp_to` with a `ramp_time` > 0".into())),
+        };
+        Ok(Event { trigger, input, action, fired_at: None })
+    }
+}
+
 /// A loaded, validated configuration.
 #[derive(Debug, Clone)]
 pub struct Config {
@@ -130,6 +195,7 @@ pub struct Config {
     pub scenario: Scenario,
     pub solver: Solver,
     pub output: OutputSettings,
+    pub events: Vec<crate::system::Event>,
     /// The resolved document after overrides, as simulated.
     pub resolved: Value,
     /// Every file read, with its text as read.
@@ -310,17 +376,39 @@ fn apply_override(doc: &mut Value, path: &str, value: Value) -> Result<(), Strin
     set_path(doc, path, value)
 }
 
+/// A non-table value (an array of events, say) is deserialised inside this wrapper, since
+/// a TOML document must be a table.
+#[derive(Deserialize)]
+struct Wrapped<T> {
+    value: T,
+}
+
 fn typed<T: DeserializeOwned>(v: &Value, file: &Path, prefix: &str, errors: &mut Vec<ConfigError>) -> Option<T> {
-    let text = toml::to_string(v).unwrap_or_default();
+    let wrapped = !v.is_table();
+    let text = if wrapped {
+        let mut t = toml::Table::new();
+        t.insert("value".into(), v.clone());
+        toml::to_string(&t).unwrap_or_default()
+    } else {
+        toml::to_string(v).unwrap_or_default()
+    };
     let de = toml::Deserializer::new(&text);
-    match serde_path_to_error::deserialize::<_, T>(de) {
+    let result = if wrapped { serde_path_to_error::deserialize::<_, Wrapped<T>>(de).map(|w| w.value) } else { serde_path_to_error::deserialize::<_, T>(de) };
+    match result {
         Ok(t) => Some(t),
         Err(e) => {
-            let inner = e.path().to_string();
+            let mut inner = e.path().to_string();
+            if wrapped {
+                inner = inner.strip_prefix("value").unwrap_or(&inner).trim_start_matches('.').to_string();
+                if inner.is_empty() {
+                    inner = ".".into();
+                }
+            }
             let field = match (prefix.is_empty(), inner.as_str()) {
                 (true, ".") => "(top level)".to_string(),
                 (true, _) => inner,
                 (false, ".") => prefix.to_string(),
+                (false, i) if i.starts_with('[') => format!("{prefix}{i}"),
                 (false, _) => format!("{prefix}.{inner}"),
             };
             let message = e.into_inner().message().to_string();
@@ -416,6 +504,9 @@ struct Top {
     #[serde(default)]
     #[allow(dead_code)]
     output: Option<Value>,
+    #[serde(default)]
+    #[allow(dead_code)]
+    events: Option<Value>,
 }
 
 #[derive(Deserialize)]
@@ -569,6 +660,17 @@ fn build(path: &Path, doc: Value, loader: Loader, overrides: Vec<String>) -> Res
             errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "output.every".into(), value: "0".into(), rule: "must be at least 1".into() });
         }
     }
+    let mut events = Vec::new();
+    if let Some(v) = doc.get("events") {
+        if let Some(list) = typed::<Vec<EventSpec>>(v, path, "events", &mut errors) {
+            for (i, e) in list.iter().enumerate() {
+                match e.to_event() {
+                    Ok(ev) => events.push(ev),
+                    Err((field, value, rule)) => errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("events[{i}].{field}"), value, rule }),
+                }
+            }
+        }
+    }
     // Consistency across components (only on data that passed its own checks): the strut
     // must carry the static weight within its stroke.
     if let (true, Some(a), [leg]) = (errors.is_empty(), &aircraft, legs.as_slice()) {
@@ -595,6 +697,7 @@ fn build(path: &Path, doc: Value, loader: Loader, overrides: Vec<String>) -> Res
         scenario: scenario.expect("checked"),
         solver: solver.expect("checked"),
         output: output.expect("checked"),
+        events,
         resolved: doc,
         files: loader.files,
         overrides,

@@ -98,6 +98,7 @@ pub struct Dopri5 {
     k1_valid: bool,
     g_old: Vec<f64>,
     g_new: Vec<f64>,
+    g_probe: Vec<f64>,
     stats: Dopri5Stats,
 }
 
@@ -121,6 +122,7 @@ impl Dopri5 {
             k1_valid: false,
             g_old: Vec::new(),
             g_new: Vec::new(),
+            g_probe: Vec::new(),
             stats: Dopri5Stats::default(),
         }
     }
@@ -143,6 +145,7 @@ impl Dopri5 {
         self.h = if self.opts.h_init > 0.0 { self.opts.h_init } else { self.initial_step(sys) };
         self.g_old.resize(events.len(), 0.0);
         self.g_new.resize(events.len(), 0.0);
+        self.g_probe.resize(events.len(), 0.0);
         events.eval(t0, &self.x, &mut self.g_old);
         self.fac_old = 1e-4;
     }
@@ -331,7 +334,7 @@ impl Dopri5 {
         events.eval(t1, &self.x, &mut self.g_new);
         let mut best: Option<(f64, usize)> = None;
         let mut xs = std::mem::take(&mut self.tmp);
-        let mut g = vec![0.0; events.len()];
+        let mut g = std::mem::take(&mut self.g_probe);
         for i in 0..events.len() {
             let (g0, g1) = (self.g_old[i], self.g_new[i]);
             if !events.direction(i).matches(g0, g1) {
@@ -380,6 +383,7 @@ impl Dopri5 {
             }
         }
         self.tmp = xs;
+        self.g_probe = g;
         if best.is_none() {
             self.g_old.copy_from_slice(&self.g_new);
         }
