@@ -10,7 +10,7 @@ use crate::output::manifest::{write_atomic, Manifest};
 use crate::output::parquet::TimeHistoryWriter;
 use crate::output::plot::{self, Panel};
 use crate::output::OutputError;
-use crate::record::{DropMetrics, DropSummary, History, Recorder};
+use crate::record::{ChannelReducers, DropMetrics, DropSummary, History, Recorder, Reduce};
 use crate::scenario::trim::{TrimError, TrimReport};
 use crate::scenario::{select_channels, simulate, RunOutcome, RunStatus};
 use crate::system::{Channel, System};
@@ -136,16 +136,27 @@ pub fn assemble(cfg: &Config) -> System {
 
 /// The study path: one case with its metrics reduced online and no time history kept.
 pub fn simulate_metrics(cfg: &Config) -> Result<(RunOutcome, DropSummary), JobError> {
+    simulate_metrics_with(cfg, &[]).map(|(o, s, _)| (o, s))
+}
+
+/// As [`simulate_metrics`], plus generic reducers over named channels.
+pub fn simulate_metrics_with(cfg: &Config, reducers: &[(String, Reduce)]) -> Result<(RunOutcome, DropSummary, Vec<f64>), JobError> {
     let mut sys = assemble(cfg);
     let leg = &cfg.system.legs[0];
-    let channels = select_channels(&sys, &DropMetrics::required_channels(&leg.name, leg.wheels.len()))
-        .map_err(|name| JobError::UnknownChannel { file: cfg.path.clone(), name })?;
+    let mut names = DropMetrics::required_channels(&leg.name, leg.wheels.len());
+    for (c, _) in reducers {
+        if !names.contains(c) {
+            names.push(c.clone());
+        }
+    }
+    let channels = select_channels(&sys, &names).map_err(|name| JobError::UnknownChannel { file: cfg.path.clone(), name })?;
     let Scenario::DropTest(drop) = &cfg.scenario;
     let (x0, _) = drop.initial_state(&mut sys).map_err(|source| JobError::Trim { file: cfg.path.clone(), source })?;
     let bottoming = leg.wheels.iter().map(|(t, _)| t.bottoming()).fold(f64::INFINITY, f64::min);
     let mut metrics = DropMetrics::new(&leg.name, leg.oleo.stroke(), bottoming);
-    let outcome = simulate(&mut sys, &x0, 0.0, cfg.scenario.duration(), &cfg.solver, &channels, &mut metrics);
-    Ok((outcome, metrics.summary()))
+    let mut generic = ChannelReducers::new(reducers);
+    let outcome = simulate(&mut sys, &x0, 0.0, cfg.scenario.duration(), &cfg.solver, &channels, &mut (&mut metrics, &mut generic));
+    Ok((outcome, metrics.summary(), generic.values()))
 }
 
 /// Simulates the configured case, with metrics and an in-memory history for plots;

@@ -15,6 +15,7 @@ pub mod model;
 pub mod output;
 pub mod record;
 pub mod scenario;
+pub mod study;
 pub mod system;
 pub mod table;
 

@@ -50,6 +50,57 @@ enum Command {
         #[arg(long = "set", value_name = "PATH=VALUE")]
         overrides: Vec<String>,
     },
+    /// Parametric studies: sweeps, Monte Carlo and sensitivity over a configuration.
+    #[command(subcommand)]
+    Study(StudyCommand),
+}
+
+#[derive(Subcommand)]
+enum StudyCommand {
+    /// Check a study file, its base configuration and a sample of its cases.
+    Check { study: PathBuf },
+    /// Print how many cases the study has and what they vary, without running them.
+    Plan { study: PathBuf },
+    /// Run the cases in parallel into results/<study>/ (a hive-partitioned Parquet dataset
+    /// cases/shard=K/part-*.parquet, one row per case), then write the envelopes, sensitivity
+    /// indices and critical-case time histories. Ctrl-C stops after the running cases,
+    /// keeping every finished batch; --resume finishes an interrupted run.
+    Run {
+        study: PathBuf,
+        /// Results folder (default: results/<study name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Run shard i of N (contiguous case ranges), e.g. --shard 3/8. Without it, the
+        /// index is read from SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX or
+        /// AWS_BATCH_JOB_ARRAY_INDEX when set.
+        #[arg(long, value_name = "i/N")]
+        shard: Option<String>,
+        /// The shard count for schedulers whose index variable does not carry it
+        /// (Kubernetes Indexed Jobs, AWS Batch); also GEARSIM_SHARD_COUNT.
+        #[arg(long)]
+        shard_count: Option<usize>,
+        /// Finish an interrupted run: batches already written are kept, not recomputed.
+        #[arg(long)]
+        resume: bool,
+        /// Exit with code 3 if any case failed (by default failures are rows, exit 0).
+        #[arg(long)]
+        fail_on_case_error: bool,
+        /// No progress bar or summary.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Check that every case of the plan is in the dataset exactly once (after sharded runs).
+    Verify { dir: PathBuf },
+    /// Compute envelopes, sensitivity indices and critical histories of a complete dataset
+    /// (after the shards of a sharded run are all in).
+    Envelope {
+        study: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 /// Exit code for invalid input (configuration errors).
@@ -100,6 +151,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
+        Command::Study(sc) => study(sc),
         Command::Run { config, out, overrides, quiet } => {
             let cfg = match load(&config, &overrides) {
                 Ok(c) => c,
@@ -109,6 +161,156 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             let w = gearsim::job::run_to_folder(&cfg, &dir).with_context(|| format!("running {}", config.display()))?;
             if !quiet {
                 print_summary(&cfg, &w);
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn load_study(path: &PathBuf) -> Result<gearsim::study::Study, ExitCode> {
+    gearsim::study::Study::load(path).map_err(|e| {
+        let problems = e.problems();
+        eprintln!("error: {} has {} problem{}:", path.display(), problems.len(), if problems.len() == 1 { "" } else { "s" });
+        for p in problems {
+            eprintln!("  {p}");
+        }
+        ExitCode::from(EXIT_INVALID)
+    })
+}
+
+fn print_post(pp: &gearsim::study::PostProcess, dir: &std::path::Path) {
+    println!("envelope (cases with status ok):");
+    for e in &pp.extremes {
+        if e.stat == "max" {
+            println!("  {:<34} max {:>14.6e}  case {}", e.metric, e.value, e.case_id);
+        }
+    }
+    for (name, df) in &pp.grouped {
+        println!("grouped envelope {name}:\n{df}");
+    }
+    if !pp.sensitivity.is_empty() {
+        println!("Sobol' indices (95 % bootstrap intervals):");
+        for (m, p, i) in &pp.sensitivity {
+            println!("  {m:<30} {p:<12} S1 {:6.3} [{:6.3}, {:6.3}]  ST {:6.3} [{:6.3}, {:6.3}]", i.first_order, i.first_order_low, i.first_order_high, i.total, i.total_low, i.total_high);
+        }
+    }
+    for h in &pp.histories {
+        println!("time history: {}", h.display());
+    }
+    println!("wrote {}/", dir.display());
+}
+
+fn study(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
+    use gearsim::study::{post_process, runner, RunOptions, Shard};
+    match cmd {
+        StudyCommand::Check { study } => {
+            let s = match load_study(&study) {
+                Ok(s) => s,
+                Err(c) => return Ok(c),
+            };
+            if let Err(e) = runner::columns(&s) {
+                eprintln!("error: {e}");
+                return Ok(ExitCode::from(EXIT_INVALID));
+            }
+            println!("{}: ok — {} cases", study.display(), s.cases());
+            Ok(ExitCode::SUCCESS)
+        }
+        StudyCommand::Plan { study } => {
+            let s = match load_study(&study) {
+                Ok(s) => s,
+                Err(c) => return Ok(c),
+            };
+            println!("{} — {}", s.file.name, s.file.description);
+            for l in gearsim::study::describe_plan(&s) {
+                println!("  {l}");
+            }
+            println!("  first case: {}", s.describe_case(0));
+            Ok(ExitCode::SUCCESS)
+        }
+        StudyCommand::Verify { dir } => {
+            let total = runner::recorded_cases(&dir).map_err(anyhow::Error::msg)?;
+            let v = gearsim::study::dataset::verify(&dir, total)?;
+            let show = |ids: &[u64]| ids.iter().take(20).map(|i| i.to_string()).collect::<Vec<_>>().join(", ") + if ids.len() > 20 { ", …" } else { "" };
+            println!("{}: {} parts, {} cases planned", dir.display(), v.parts, total);
+            if v.is_complete() {
+                println!("complete: every case is present exactly once");
+                return Ok(ExitCode::SUCCESS);
+            }
+            if !v.missing.is_empty() {
+                println!("missing {} cases: {}", v.missing.len(), show(&v.missing));
+            }
+            if !v.duplicated.is_empty() {
+                println!("duplicated {} cases: {}", v.duplicated.len(), show(&v.duplicated));
+            }
+            if !v.unexpected.is_empty() {
+                println!("{} case ids outside the plan: {}", v.unexpected.len(), show(&v.unexpected));
+            }
+            Ok(ExitCode::from(4))
+        }
+        StudyCommand::Envelope { study, out } => {
+            let s = match load_study(&study) {
+                Ok(s) => s,
+                Err(c) => return Ok(c),
+            };
+            let dir = out.unwrap_or_else(|| PathBuf::from("results").join(&s.file.name));
+            let v = gearsim::study::dataset::verify(&dir, s.cases())?;
+            if !v.is_complete() {
+                eprintln!("error: {} is incomplete ({} missing, {} duplicated): run `gearsim study verify {}`", dir.display(), v.missing.len(), v.duplicated.len(), dir.display());
+                return Ok(ExitCode::from(4));
+            }
+            let pp = post_process(&s, &dir)?;
+            print_post(&pp, &dir);
+            Ok(ExitCode::SUCCESS)
+        }
+        StudyCommand::Run { study, out, threads, shard, shard_count, resume, fail_on_case_error, quiet } => {
+            let s = match load_study(&study) {
+                Ok(s) => s,
+                Err(c) => return Ok(c),
+            };
+            let shard = match shard {
+                Some(text) => Shard::parse(&text).map_err(anyhow::Error::msg)?,
+                None => Shard::from_env(|k| std::env::var(k).ok(), shard_count).map_err(anyhow::Error::msg)?.unwrap_or_default(),
+            };
+            let dir = out.unwrap_or_else(|| PathBuf::from("results").join(&s.file.name));
+            let _ = ctrlc::set_handler(|| gearsim::study::STOP.store(true, std::sync::atomic::Ordering::Relaxed));
+            use std::io::IsTerminal;
+            let opts = RunOptions { out: dir.clone(), threads, shard, resume, progress: !quiet && std::io::stderr().is_terminal() };
+            let report = match runner::run(&s, &opts) {
+                Ok(r) => r,
+                Err(e @ gearsim::study::StudyError::Invalid { .. }) => {
+                    eprintln!("error: {e}");
+                    return Ok(ExitCode::from(EXIT_INVALID));
+                }
+                Err(e) => return Err(e.into()),
+            };
+            if !quiet {
+                println!(
+                    "{}: shard {}/{}: {} cases ({} run, {} resumed), {} failed, {:.1} s wall ({:.2} ms per case)",
+                    s.file.name,
+                    shard.index,
+                    shard.count,
+                    report.cases_in_shard,
+                    report.ran,
+                    report.resumed,
+                    report.failed,
+                    report.wall_time_s,
+                    if report.ran > 0 { report.wall_time_s * 1e3 / report.ran as f64 } else { 0.0 }
+                );
+            }
+            if report.stopped {
+                eprintln!("stopped: finished batches are kept in {}; finish with --resume", dir.display());
+                return Ok(ExitCode::from(130));
+            }
+            if shard.count == 1 {
+                let pp = post_process(&s, &dir)?;
+                if !quiet {
+                    print_post(&pp, &dir);
+                }
+            } else if !quiet {
+                println!("shard done; when every shard is in: gearsim study verify {0} && gearsim study envelope {1} --out {0}", dir.display(), study.display());
+            }
+            if fail_on_case_error && report.failed > 0 {
+                return Ok(ExitCode::from(3));
             }
             Ok(ExitCode::SUCCESS)
         }

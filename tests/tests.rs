@@ -4,3 +4,4 @@ mod common;
 mod config_errors;
 mod end_to_end;
 mod physics;
+mod study;

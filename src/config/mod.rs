@@ -206,6 +206,7 @@ pub struct Config {
 /// Component keys of a leg that may name a file.
 const LEG_COMPONENTS: [&str; 4] = ["oleo", "structure", "tyre", "wheel"];
 
+#[derive(Debug, Clone)]
 struct Loader {
     files: Vec<(PathBuf, String)>,
     /// Which file each component (by dotted path in the resolved document) came from.
@@ -385,15 +386,13 @@ struct Wrapped<T> {
 
 fn typed<T: DeserializeOwned>(v: &Value, file: &Path, prefix: &str, errors: &mut Vec<ConfigError>) -> Option<T> {
     let wrapped = !v.is_table();
-    let text = if wrapped {
+    let result = if wrapped {
         let mut t = toml::Table::new();
         t.insert("value".into(), v.clone());
-        toml::to_string(&t).unwrap_or_default()
+        serde_path_to_error::deserialize::<_, Wrapped<T>>(Value::Table(t)).map(|w| w.value)
     } else {
-        toml::to_string(v).unwrap_or_default()
+        serde_path_to_error::deserialize::<_, T>(v.clone())
     };
-    let de = toml::Deserializer::new(&text);
-    let result = if wrapped { serde_path_to_error::deserialize::<_, Wrapped<T>>(de).map(|w| w.value) } else { serde_path_to_error::deserialize::<_, T>(de) };
     match result {
         Ok(t) => Some(t),
         Err(e) => {
@@ -434,6 +433,48 @@ fn push_checks(c: Checks, file: &Path, prefix: &str, errors: &mut Vec<ConfigErro
 
 /// Loads and checks a configuration file with overrides (`path=value` strings).
 pub fn load(path: &Path, overrides: &[String]) -> Result<Config, ConfigError> {
+    let resolved = resolve(path)?;
+    let mut parsed = Vec::with_capacity(overrides.len());
+    for spec in overrides {
+        let (p, v) = parse_override(spec)?;
+        parsed.push((spec.clone(), p, v));
+    }
+    resolved.build(&parsed)
+}
+
+/// A configuration with every component file read and included and the default sections
+/// filled in, before overrides and checks: what a study patches once per case.
+#[derive(Debug, Clone)]
+pub struct Resolved {
+    pub path: PathBuf,
+    pub doc: Value,
+    loader: Loader,
+}
+
+impl Resolved {
+    /// Applies overrides — (label for messages, dotted path, value) — and checks the result.
+    pub fn build(&self, overrides: &[(String, String, Value)]) -> Result<Config, ConfigError> {
+        let mut doc = self.doc.clone();
+        for (label, p, v) in overrides {
+            apply_override(&mut doc, p, v.clone()).map_err(|message| ConfigError::Override { spec: label.clone(), message })?;
+        }
+        build(&self.path, doc, &self.loader, overrides.iter().map(|o| o.0.clone()).collect())
+    }
+
+    /// Every file read, with its text as read.
+    pub fn files(&self) -> &[(PathBuf, String)] {
+        &self.loader.files
+    }
+
+    /// Reads a component file as a value to set at a path (a study's file parameter).
+    pub fn read_component(path: &Path) -> Result<Value, ConfigError> {
+        let mut l = Loader { files: Vec::new(), origin: BTreeMap::new() };
+        l.read(path)
+    }
+}
+
+/// Reads a configuration and every file it names, and fills in default sections.
+pub fn resolve(path: &Path) -> Result<Resolved, ConfigError> {
     let mut loader = Loader { files: Vec::new(), origin: BTreeMap::new() };
     let mut doc = loader.read(path)?;
     let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
@@ -476,11 +517,7 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Config, ConfigError> {
             }
         }
     }
-    for spec in overrides {
-        let (p, v) = parse_override(spec)?;
-        apply_override(&mut doc, &p, v).map_err(|message| ConfigError::Override { spec: spec.clone(), message })?;
-    }
-    build(path, doc, loader, overrides.to_vec())
+    Ok(Resolved { path: path.to_path_buf(), doc, loader })
 }
 
 #[derive(Deserialize)]
@@ -526,7 +563,7 @@ struct LegTop {
     tyre_at: BTreeMap<String, Value>,
 }
 
-fn build(path: &Path, doc: Value, loader: Loader, overrides: Vec<String>) -> Result<Config, ConfigError> {
+fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Result<Config, ConfigError> {
     let mut errors = Vec::new();
     let top: Option<Top> = typed(&doc, path, "", &mut errors);
     let Some(top) = top else { return Err(ConfigError::Many(errors)) };
@@ -699,7 +736,7 @@ fn build(path: &Path, doc: Value, loader: Loader, overrides: Vec<String>) -> Res
         output: output.expect("checked"),
         events,
         resolved: doc,
-        files: loader.files,
+        files: loader.files.clone(),
         overrides,
     })
 }

@@ -60,6 +60,12 @@ pub struct TyreParams {
     /// Rated load (N), for checks and summaries.
     pub rated_load: f64,
     pub vertical: VerticalModel,
+    /// Inflation pressure (gauge, Pa) at which a `table` curve was measured; the rated
+    /// pressure if omitted. At another inflation pressure p the table's forces scale by
+    /// (p + 0.08·p_r)/(p_table + 0.08·p_r), Smiley & Horne's pressure dependence, so a
+    /// ±5 % pressure study moves a tabulated tyre too.
+    #[serde(default)]
+    pub table_pressure: Option<f64>,
     /// Vertical damping c (N·s/m).
     #[serde(default)]
     pub vertical_damping: f64,
@@ -123,6 +129,12 @@ impl TyreParams {
 
     pub fn unloaded_radius(&self) -> f64 {
         0.5 * self.outside_diameter
+    }
+
+    /// Force scale of a tabulated curve at the inflation pressure (see `table_pressure`).
+    pub fn pressure_scale(&self) -> f64 {
+        let p0 = 0.08 * self.rated_pressure;
+        (self.inflation_pressure + p0) / (self.table_pressure.unwrap_or(self.rated_pressure) + p0)
     }
 
     pub fn bottoming(&self) -> f64 {
@@ -240,7 +252,10 @@ impl TyreModel {
     /// Call only on checked parameters. A Smiley–Horne tyre is tabulated once here.
     pub fn build(p: &TyreParams) -> Self {
         let elastic = match &p.vertical {
-            VerticalModel::Table { deflection, force } => Table1::new(deflection.clone(), force.clone()).expect("checked"),
+            VerticalModel::Table { deflection, force } => {
+                let scale = p.pressure_scale();
+                Table1::new(deflection.clone(), force.iter().map(|f| f * scale).collect()).expect("checked")
+            }
             VerticalModel::SmileyHorne => {
                 let top = p.section_height();
                 let n = 200;
@@ -367,6 +382,7 @@ pub(crate) mod tests {
             rated_pressure: 1.53e6,
             rated_load: 204.6e3,
             vertical: VerticalModel::Table { deflection: vec![0.0, 0.05, 0.106, 0.2, 0.28], force: vec![0.0, 80e3, 204.6e3, 450e3, 614e3] },
+            table_pressure: None,
             vertical_damping: 3000.0,
             bottoming_deflection: None,
             rim_stiffness: 5e7,
@@ -407,6 +423,18 @@ pub(crate) mod tests {
         // Continuous and smooth where the parabola meets the line.
         let j = 0.06 * w;
         assert!((smiley_horne_force(&p, j - 1e-9) - smiley_horne_force(&p, j + 1e-9)).abs() < 1e-2);
+    }
+
+    /// A tabulated tyre inflated 5 % below its table pressure carries (0.95 p + 0.08 p)/(1.08 p)
+    /// of the tabulated force at each deflection.
+    #[test]
+    fn table_scales_with_inflation_pressure() {
+        let mut p = main_tyre();
+        let m0 = TyreModel::build(&p);
+        p.inflation_pressure *= 0.95;
+        let m1 = TyreModel::build(&p);
+        let expect = (0.95 + 0.08) / 1.08;
+        assert!((m1.elastic_force(0.106) / m0.elastic_force(0.106) - expect).abs() < 1e-12);
     }
 
     /// The tyre never pulls; rim bottoming stiffens it; stored energy is the integral of

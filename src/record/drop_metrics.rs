@@ -43,6 +43,34 @@ pub struct DropSummary {
     pub gear_efficiency: f64,
 }
 
+impl DropSummary {
+    /// The built-in drop metrics as (column suffix, unit, value).
+    pub fn fields(&self) -> [(&'static str, &'static str, f64); 19] {
+        [
+            ("peak_vertical_load", "N", self.peak_vertical_load),
+            ("time_of_peak_vertical_load", "s", self.time_of_peak_vertical_load),
+            ("peak_load_factor", "g", self.peak_load_factor),
+            ("peak_drag_load", "N", self.peak_drag_load),
+            ("time_of_peak_drag_load", "s", self.time_of_peak_drag_load),
+            ("spin_up_load", "N", self.spin_up_load),
+            ("time_of_spin_up_load", "s", self.time_of_spin_up_load),
+            ("spring_back_load", "N", self.spring_back_load),
+            ("time_of_spring_back_load", "s", self.time_of_spring_back_load),
+            ("max_stroke", "m", self.max_stroke),
+            ("time_of_max_stroke", "s", self.time_of_max_stroke),
+            ("stroke_margin", "m", self.stroke_margin),
+            ("max_tyre_deflection", "m", self.max_tyre_deflection),
+            ("tyre_bottoming_margin", "m", self.tyre_bottoming_margin),
+            ("peak_strut_force", "N", self.peak_strut_force),
+            ("strut_energy", "J", self.strut_energy),
+            ("strut_efficiency", "-", self.strut_efficiency),
+            ("gear_energy", "J", self.gear_energy),
+            ("gear_efficiency", "-", self.gear_efficiency),
+        ]
+    }
+
+}
+
 /// Reduces one leg's channels into a [`DropSummary`].
 #[derive(Debug, Clone)]
 pub struct DropMetrics {

@@ -4,8 +4,10 @@
 //! recorders is one (static dispatch, nothing boxed in the step loop).
 
 mod drop_metrics;
+mod reducers;
 
 pub use drop_metrics::{DropMetrics, DropSummary};
+pub use reducers::{ChannelReducers, Reduce};
 
 use crate::system::Channel;
 

@@ -1,0 +1,309 @@
+//! The study engine end to end: determinism across threads, shards and resume; verify;
+//! failures as rows; an independent Parquet reader; designs through the CLI.
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+
+use crate::common::{gearsim, root};
+
+/// A small study over the shipped spin-up drop: 2 weight/sink rows × 2 speeds × 5 Monte
+/// Carlo samples of C_d and seal friction = 20 cases in parts of 4.
+fn small_study(dir: &Path, extra: &str) -> PathBuf {
+    let cfg = root().join("studies/configs/main_gear_drop_3p05_spinup.toml");
+    let text = format!(
+        r#"name = "small"
+config = "{}"
+seed = 11
+batch_size = 4
+
+[[parameters]]
+name = "drop_mass"
+path = "aircraft.mass"
+[[parameters]]
+name = "sink_rate"
+path = "scenario.sink_rate"
+[[parameters]]
+name = "forward_speed"
+path = "scenario.forward_speed"
+values = [0.0, 70.0]
+[[parameters]]
+name = "cd"
+path = "oleo.discharge_coefficient"
+distribution = {{ kind = "normal", mean = 0.69, sd = 0.03 }}
+[[parameters]]
+name = "seal_friction"
+path = "oleo.friction.seal_coefficient"
+distribution = {{ kind = "uniform", low = 0.01, high = 0.04 }}
+
+[[design]]
+kind = "list"
+parameters = ["drop_mass", "sink_rate"]
+rows = [[33370.0, 3.05], [38470.0, 1.83]]
+[[design]]
+kind = "grid"
+parameters = ["forward_speed"]
+[[design]]
+kind = "monte_carlo"
+parameters = ["cd", "seal_friction"]
+samples = 5
+
+[[metrics]]
+name = "max_gas_pressure"
+channel = "gear.main.oleo.gas_pressure"
+reduce = "max"
+{extra}
+"#,
+        cfg.display()
+    );
+    let p = dir.join("small.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn run(study: &Path, out: &Path, args: &[&str]) -> std::process::Output {
+    let o = gearsim().args(["study", "run"]).arg(study).arg("--out").arg(out).args(args).output().unwrap();
+    assert!(o.status.success(), "study run failed: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+/// Every row of a dataset, as text cells keyed by case id, sorted, without the wall time.
+fn rows(dir: &Path) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    for p in gearsim::study::dataset::parts(dir) {
+        let r = ParquetRecordBatchReaderBuilder::try_new(File::open(&p).unwrap()).unwrap();
+        for b in r.build().unwrap() {
+            let b: RecordBatch = b.unwrap();
+            for i in 0..b.num_rows() {
+                let mut row = Vec::new();
+                for (k, f) in b.schema().fields().iter().enumerate() {
+                    if f.name() == "wall_time_s" {
+                        continue;
+                    }
+                    let c = b.column(k);
+                    row.push(if let Some(a) = c.as_any().downcast_ref::<Float64Array>() {
+                        format!("{:016x}", a.value(i).to_bits())
+                    } else if let Some(a) = c.as_any().downcast_ref::<UInt64Array>() {
+                        format!("{:020}", a.value(i))
+                    } else {
+                        c.as_any().downcast_ref::<StringArray>().unwrap().value(i).to_string()
+                    });
+                }
+                out.push(row);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// One thread and two threads give bitwise-identical rows (after sorting by case id);
+/// three shards run as separate processes give the same dataset as one run.
+#[test]
+fn rows_are_identical_across_threads_and_shards() {
+    let d = tempfile::tempdir().unwrap();
+    let s = small_study(d.path(), "");
+    run(&s, &d.path().join("t1"), &["--threads", "1", "--quiet"]);
+    run(&s, &d.path().join("t2"), &["--threads", "2", "--quiet"]);
+    let a = rows(&d.path().join("t1"));
+    assert_eq!(a.len(), 20);
+    assert_eq!(a, rows(&d.path().join("t2")));
+    let sharded = d.path().join("sharded");
+    let kids: Vec<_> = (0..3)
+        .map(|i| gearsim().args(["study", "run"]).arg(&s).arg("--out").arg(&sharded).args(["--shard", &format!("{i}/3"), "--quiet"]).spawn().unwrap())
+        .collect();
+    for mut k in kids {
+        assert!(k.wait().unwrap().success());
+    }
+    assert_eq!(a, rows(&sharded));
+    let v = gearsim().args(["study", "verify"]).arg(&sharded).output().unwrap();
+    assert!(v.status.success(), "{}", String::from_utf8_lossy(&v.stdout));
+    // The scheduler's index variable selects the shard as --shard does.
+    let slurm = d.path().join("slurm");
+    for i in 0..2 {
+        let o = gearsim()
+            .args(["study", "run"])
+            .arg(&s)
+            .arg("--out")
+            .arg(&slurm)
+            .arg("--quiet")
+            .env("SLURM_ARRAY_TASK_ID", i.to_string())
+            .env("SLURM_ARRAY_TASK_COUNT", "2")
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert_eq!(a, rows(&slurm));
+}
+
+/// `study verify` reports a missing part's cases and a duplicated part's cases.
+#[test]
+fn verify_catches_missing_and_duplicated_parts() {
+    let d = tempfile::tempdir().unwrap();
+    let s = small_study(d.path(), "");
+    let out = d.path().join("r");
+    run(&s, &out, &["--quiet"]);
+    let ok = gearsim().args(["study", "verify"]).arg(&out).output().unwrap();
+    assert!(ok.status.success());
+    std::fs::remove_file(out.join("cases/shard=0/part-000002.parquet")).unwrap();
+    let o = gearsim().args(["study", "verify"]).arg(&out).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(4));
+    assert!(text.contains("missing 4 cases: 8, 9, 10, 11"), "{text}");
+    std::fs::create_dir_all(out.join("cases/shard=1")).unwrap();
+    std::fs::copy(out.join("cases/shard=0/part-000001.parquet"), out.join("cases/shard=1/part-000000.parquet")).unwrap();
+    let o = gearsim().args(["study", "verify"]).arg(&out).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("duplicated 4 cases: 4, 5, 6, 7"), "{text}");
+}
+
+/// A run killed with SIGKILL part-way, then resumed, equals an uninterrupted run, and the
+/// resume does not recompute the batches already written.
+#[test]
+fn resume_after_sigkill_equals_uninterrupted_run() {
+    let d = tempfile::tempdir().unwrap();
+    let s = small_study(d.path(), "");
+    let full = d.path().join("full");
+    run(&s, &full, &["--quiet", "--threads", "1"]);
+    let killed = d.path().join("killed");
+    let mut child = gearsim().args(["study", "run"]).arg(&s).arg("--out").arg(&killed).args(["--quiet", "--threads", "1"]).spawn().unwrap();
+    let first = killed.join("cases/shard=0/part-000001.parquet");
+    let t0 = std::time::Instant::now();
+    while !first.exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    Command::new("kill").args(["-9", &child.id().to_string()]).status().unwrap();
+    let _ = child.wait();
+    let before = gearsim::study::dataset::parts(&killed).len();
+    assert!(before >= 2, "the kill came after two parts");
+    // Without --resume the folder is refused, so nothing is mixed.
+    let o = gearsim().args(["study", "run"]).arg(&s).arg("--out").arg(&killed).arg("--quiet").output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let o = run(&s, &killed, &["--resume", "--threads", "2"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("resumed"), "{text}");
+    assert_eq!(rows(&full), rows(&killed));
+}
+
+/// Cases whose sampled inputs fail validation, or that diverge, are rows with their
+/// status and reason; the study goes on, and exits 0 unless --fail-on-case-error.
+#[test]
+fn failed_cases_are_rows() {
+    let d = tempfile::tempdir().unwrap();
+    // C_d sampled past 1 for some cases: those fail the oleo check.
+    let s = small_study(d.path(), "").to_string_lossy().to_string();
+    let text = std::fs::read_to_string(&s).unwrap().replace("kind = \"normal\", mean = 0.69, sd = 0.03", "kind = \"uniform\", low = 0.5, high = 1.2");
+    std::fs::write(&s, text).unwrap();
+    let out = d.path().join("f");
+    let o = run(Path::new(&s), &out, &[]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let r = rows(&out);
+    assert_eq!(r.len(), 20, "every case is a row");
+    let status_col = 1 + 5 + 19 + 1; // case_id, 5 parameters, 19 drop metrics, 1 custom
+    let invalid = r.iter().filter(|row| row[status_col] == "invalid").count();
+    let ok = r.iter().filter(|row| row[status_col] == "ok").count();
+    assert!(invalid > 0 && ok > 0 && invalid + ok == 20, "{invalid} invalid, {ok} ok: {stdout}");
+    assert!(r.iter().any(|row| row[status_col + 1].contains("discharge_coefficient") && row[status_col + 1].contains("[0.001, 1]")), "the reason names the field");
+    let o = gearsim().args(["study", "run"]).arg(&s).arg("--out").arg(d.path().join("g")).args(["--quiet", "--fail-on-case-error"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(3));
+}
+
+/// pyarrow (an independent reader, installed by .ci/run) reads the hive-partitioned
+/// dataset as one table with the right types and units. Required under CI; elsewhere the
+/// test says so and passes only if pyarrow is missing.
+#[test]
+fn pyarrow_reads_the_dataset_as_one_table() {
+    let d = tempfile::tempdir().unwrap();
+    let s = small_study(d.path(), "");
+    let out = d.path().join("py");
+    run(&s, &out, &["--quiet", "--shard", "0/2"]);
+    run(&s, &out, &["--quiet", "--shard", "1/2"]);
+    let script = r#"
+import sys, pyarrow.dataset as ds
+t = ds.dataset(sys.argv[1], format="parquet", partitioning="hive").to_table()
+assert t.num_rows == 20, t.num_rows
+s = t.schema
+assert str(s.field("case_id").type) == "uint64"
+assert str(s.field("cd").type) == "double"
+assert str(s.field("status").type) == "string"
+assert s.field("main_peak_vertical_load").metadata[b"unit"] == b"N"
+assert s.field("max_gas_pressure").metadata[b"unit"] == b"Pa"
+assert sorted(t.column("case_id").to_pylist()) == list(range(20))
+assert set(t.column("shard").to_pylist()) == {0, 1}
+print("pyarrow ok")
+"#;
+    match Command::new("python3").arg("-c").arg(script).arg(out.join("cases")).output() {
+        Ok(o) if o.status.success() => assert!(String::from_utf8_lossy(&o.stdout).contains("pyarrow ok")),
+        Ok(o) => {
+            let err = String::from_utf8_lossy(&o.stderr);
+            if err.contains("No module named 'pyarrow'") && std::env::var("CI").is_err() {
+                eprintln!("pyarrow is not installed here: skipped (.ci/run installs it)");
+            } else {
+                panic!("pyarrow check failed: {err}");
+            }
+        }
+        Err(e) => assert!(std::env::var("CI").is_err(), "python3 missing under CI: {e}"),
+    }
+}
+
+/// `study check` names bad fields; `study plan` prints the case count.
+#[test]
+fn study_check_and_plan() {
+    let d = tempfile::tempdir().unwrap();
+    let s = small_study(d.path(), "");
+    let o = gearsim().args(["study", "plan"]).arg(&s).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && text.contains("20 cases in all") && text.contains("monte_carlo"), "{text}");
+    let bad = std::fs::read_to_string(&s).unwrap().replace("path = \"oleo.discharge_coefficient\"", "path = \"oleo.discharge_coeficient\"").replace("parameters = [\"forward_speed\"]", "parameters = [\"forward_sped\"]");
+    std::fs::write(&s, bad).unwrap();
+    let o = gearsim().args(["study", "check"]).arg(&s).output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("design[1].parameters") && e.contains("forward_sped") && e.contains("not a declared parameter"), "{e}");
+    let fixed = std::fs::read_to_string(&s).unwrap().replace("forward_sped", "forward_speed");
+    std::fs::write(&s, fixed).unwrap();
+    let o = gearsim().args(["study", "check"]).arg(&s).output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("discharge_coeficient") && e.contains("case 0"), "{e}");
+}
+
+/// The shipped example studies check.
+#[test]
+fn shipped_studies_check() {
+    for name in ["drop_envelope", "drop_sobol"] {
+        let o = gearsim().args(["study", "check"]).arg(root().join(format!("studies/{name}.toml"))).output().unwrap();
+        assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+}
+
+/// A complete run writes the envelope with the critical case, grouped envelopes, and the
+/// critical cases' time histories re-run exactly: the history's peak equals the row's.
+#[test]
+fn envelope_and_critical_histories() {
+    let d = tempfile::tempdir().unwrap();
+    let s = small_study(d.path(), "\n[[envelopes]]\nname = \"by_sink\"\nby = [\"sink_rate\"]\nmetrics = [\"main_peak_vertical_load\"]\n\n[time_histories]\ncases = \"critical\"\n");
+    let out = d.path().join("e");
+    let o = run(&s, &out, &[]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("main_peak_vertical_load") && text.contains("by_sink"), "{text}");
+    for f in ["envelope.parquet", "envelope_by_sink.parquet"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let r = ParquetRecordBatchReaderBuilder::try_new(File::open(out.join("envelope.parquet")).unwrap()).unwrap().build().unwrap().next().unwrap().unwrap();
+    let metric = r.column_by_name("metric").unwrap().as_any().downcast_ref::<StringArray>().unwrap();
+    let stat = r.column_by_name("stat").unwrap().as_any().downcast_ref::<StringArray>().unwrap();
+    let value = r.column_by_name("value").unwrap().as_any().downcast_ref::<Float64Array>().unwrap();
+    let case = r.column_by_name("case_id").unwrap().as_any().downcast_ref::<UInt64Array>().unwrap();
+    let k = (0..r.num_rows()).find(|&i| metric.value(i) == "main_peak_vertical_load" && stat.value(i) == "max").unwrap();
+    let (peak, id) = (value.value(k), case.value(k));
+    // The maximum over all rows.
+    let all = rows(&out);
+    let col = 1 + 5; // first metric column after case_id and 5 parameters
+    let max_row = all.iter().map(|row| f64::from_bits(u64::from_str_radix(&row[col], 16).unwrap())).fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(peak, max_row);
+    let summary: serde_json::Value = serde_json::from_reader(File::open(out.join(format!("histories/case_{id}/summary.json"))).unwrap()).unwrap();
+    assert_eq!(summary["legs"][0]["peak_vertical_load"].as_f64().unwrap(), peak, "the re-run reproduces the row");
+}
