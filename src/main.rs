@@ -179,11 +179,12 @@ fn load_study(path: &PathBuf) -> Result<gearsim::study::Study, ExitCode> {
 }
 
 fn print_post(pp: &gearsim::study::PostProcess, dir: &std::path::Path) {
-    println!("envelope (cases with status ok):");
-    for e in &pp.extremes {
-        if e.stat == "max" {
-            println!("  {:<34} max {:>14.6e}  case {}", e.metric, e.value, e.case_id);
-        }
+    println!("envelope over the cases with status ok (envelope.parquet has each critical case's parameters):");
+    println!("  {:<34} {:>14} {:>8} {:>14} {:>8}", "metric", "max", "case", "min", "case");
+    for e in pp.extremes.iter().filter(|e| e.stat == "max") {
+        let min = pp.extremes.iter().find(|m| m.stat == "min" && m.metric == e.metric);
+        let (mv, mc) = min.map(|m| (format!("{:.6e}", m.value), m.case_id.to_string())).unwrap_or_default();
+        println!("  {:<34} {:>14.6e} {:>8} {:>14} {:>8}", e.metric, e.value, e.case_id, mv, mc);
     }
     for (name, df) in &pp.grouped {
         println!("grouped envelope {name}:\n{df}");

@@ -2,7 +2,8 @@
 //!
 //! With f_A, f_B and f_ABᵢ the model outputs on the rows of A, B and A-with-column-i-from-B
 //! (N each), and V the variance of f over A ∪ B:
-//! - first order (Saltelli et al. 2010, eq. (b)): Sᵢ = (1/N)·Σ f_B·(f_ABᵢ − f_A) / V;
+//! - first order (Saltelli et al. 2010, eq. (b)): Sᵢ = (1/N)·Σ (f_B − f̄)·(f_ABᵢ − f_A) / V,
+//!   with f_B centred on the sample mean f̄;
 //! - total (Jansen 1999): S_Tᵢ = (1/2N)·Σ (f_A − f_ABᵢ)² / V.
 //!
 //! Confidence intervals are percentile bootstrap intervals (95 %) over resamples of the N
@@ -31,7 +32,10 @@ fn estimate(fa: &[f64], fb: &[f64], fab: &[f64], rows: &[usize]) -> (f64, f64) {
     if var <= 0.0 {
         return (0.0, 0.0);
     }
-    let s1 = rows.iter().map(|&j| fb[j] * (fab[j] - fa[j])).sum::<f64>() / n / var;
+    // Centring f_B leaves the estimator's expectation unchanged (Σ(f_ABᵢ − f_A) → 0) but
+    // removes the mean's contribution to its variance: loads of 4e5 N varying by a few
+    // percent otherwise swamp the signal.
+    let s1 = rows.iter().map(|&j| (fb[j] - mean) * (fab[j] - fa[j])).sum::<f64>() / n / var;
     let st = rows.iter().map(|&j| (fa[j] - fab[j]).powi(2)).sum::<f64>() / (2.0 * n) / var;
     (s1, st)
 }
@@ -104,5 +108,13 @@ mod tests {
             assert!(idx[i].total_low <= st[i] + 0.01 && idx[i].total_high >= st[i] - 0.01, "{:?}", idx[i]);
         }
         assert_eq!(idx, sobol_indices(&f, d, 200, 3), "bootstrap reproduces");
+        // Adding a large constant to f (a load of 4e5 N varying by a few kN) changes neither
+        // the indices nor, much, their intervals: the estimator is centred.
+        let shifted: Vec<f64> = f.iter().map(|v| v + 4e5).collect();
+        let idx2 = sobol_indices(&shifted, d, 200, 3);
+        for i in 0..3 {
+            assert!((idx2[i].first_order - idx[i].first_order).abs() < 1e-6);
+            assert!(idx2[i].first_order_high - idx2[i].first_order_low < 0.1, "{:?}", idx2[i]);
+        }
     }
 }
