@@ -307,3 +307,66 @@ fn envelope_and_critical_histories() {
     let summary: serde_json::Value = serde_json::from_reader(File::open(out.join(format!("histories/case_{id}/summary.json"))).unwrap()).unwrap();
     assert_eq!(summary["legs"][0]["peak_vertical_load"].as_f64().unwrap(), peak, "the re-run reproduces the row");
 }
+
+/// The Gaussian copula correlates two sampled inputs: with ρ = 0.7 on two normals the
+/// sample correlation of 4000 Monte Carlo cases is 0.7 ± 0.05, the marginals keep their
+/// means and deviations; a file parameter picks whole component files.
+#[test]
+fn copula_correlates_and_file_parameters_choose_components() {
+    let d = tempfile::tempdir().unwrap();
+    let cfg = root().join("studies/configs/main_gear_drop_3p05_spinup.toml");
+    let tyres = root().join("studies/components/tyre");
+    let text = format!(
+        r#"name = "corr"
+config = "{}"
+[[parameters]]
+name = "cd"
+path = "oleo.discharge_coefficient"
+distribution = {{ kind = "normal", mean = 0.69, sd = 0.02 }}
+[[parameters]]
+name = "seal"
+path = "oleo.friction.seal_coefficient"
+distribution = {{ kind = "normal", mean = 0.03, sd = 0.005 }}
+[[parameters]]
+name = "tyre"
+path = "tyre"
+files = ["{}", "{}"]
+[[design]]
+kind = "grid"
+parameters = ["tyre"]
+[[design]]
+kind = "monte_carlo"
+parameters = ["cd", "seal"]
+samples = 4000
+[[correlations]]
+parameters = ["cd", "seal"]
+coefficient = 0.7
+"#,
+        cfg.display(),
+        tyres.join("46x17R20.toml").display(),
+        tyres.join("46x17_smiley_horne.toml").display()
+    );
+    let p = d.path().join("corr.toml");
+    std::fs::write(&p, text).unwrap();
+    let s = gearsim::study::Study::load(&p).unwrap();
+    assert_eq!(s.cases(), 8000);
+    let num = |v: &gearsim::study::spec::ParamValue| match v {
+        gearsim::study::spec::ParamValue::Number(x) => *x,
+        _ => panic!(),
+    };
+    let pairs: Vec<(f64, f64)> = (0..4000).map(|c| { let v = s.case_values(c); (num(&v[0]), num(&v[1])) }).collect();
+    let n = pairs.len() as f64;
+    let (ma, mb) = (pairs.iter().map(|p| p.0).sum::<f64>() / n, pairs.iter().map(|p| p.1).sum::<f64>() / n);
+    let (sa, sb) = (
+        (pairs.iter().map(|p| (p.0 - ma).powi(2)).sum::<f64>() / n).sqrt(),
+        (pairs.iter().map(|p| (p.1 - mb).powi(2)).sum::<f64>() / n).sqrt(),
+    );
+    let r = pairs.iter().map(|p| (p.0 - ma) * (p.1 - mb)).sum::<f64>() / n / (sa * sb);
+    assert!((r - 0.7).abs() < 0.05, "correlation {r}");
+    assert!((ma - 0.69).abs() < 0.002 && (sa - 0.02).abs() < 0.002, "{ma} {sa}");
+    // Case 0 uses the table tyre, case 4000 the Smiley & Horne one: their configurations differ.
+    let t0 = &s.case_config(0).unwrap().system.legs[0].wheels[0].0;
+    let t1 = &s.case_config(4000).unwrap().system.legs[0].wheels[0].0;
+    assert!(matches!(t0.vertical, gearsim::model::tyre::VerticalModel::Table { .. }));
+    assert!(matches!(t1.vertical, gearsim::model::tyre::VerticalModel::SmileyHorne));
+}

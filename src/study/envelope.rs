@@ -8,7 +8,7 @@ use std::path::Path;
 use polars::prelude::*;
 
 use super::dataset::{write_part, Cell, Column, ColumnKind};
-use super::spec::Study;
+use super::spec::{ParamKind, ParamValue, Study};
 
 /// One envelope entry: the extreme of a metric and the case that reaches it.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,38 +31,38 @@ pub fn scan(dir: &Path) -> Result<LazyFrame, String> {
     LazyFrame::scan_parquet(PlRefPath::new(glob.as_str()), args).map_err(pl_err)
 }
 
-fn cell(df: &DataFrame, name: &str, kind: ColumnKind) -> Result<Cell, String> {
-    let c = df.column(name).map_err(pl_err)?;
-    Ok(match kind {
-        ColumnKind::Id => Cell::Id(c.u64().map_err(pl_err)?.get(0).unwrap_or(0)),
-        ColumnKind::Float => Cell::Float(c.f64().map_err(pl_err)?.get(0).unwrap_or(f64::NAN)),
-        ColumnKind::Text => Cell::Text(c.str().map_err(pl_err)?.get(0).unwrap_or("").to_string()),
-    })
-}
-
-/// The maximum and minimum of every metric column over the cases with status `ok`.
-pub fn extremes(dir: &Path, columns: &[Column], metrics: &[String], params: &[Column]) -> Result<Vec<Extreme>, String> {
-    let ok = scan(dir)?.filter(col("status").eq(lit("ok")));
+/// The maximum and minimum of every metric column over the cases with status `ok`, in one
+/// scan of the dataset (an arg-max per metric, no sort); the critical cases' parameters
+/// are recomputed from the study, since every case is a pure function of its id.
+pub fn extremes(dir: &Path, study: &Study, metrics: &[String]) -> Result<Vec<Extreme>, String> {
+    let mut exprs = Vec::new();
+    for m in metrics {
+        let v = || col(m.as_str()).fill_nan(lit(NULL));
+        exprs.push(v().max().alias(format!("{m}__max")));
+        exprs.push(col("case_id").gather(v().arg_max(), true).first().alias(format!("{m}__max_case")));
+        exprs.push(v().min().alias(format!("{m}__min")));
+        exprs.push(col("case_id").gather(v().arg_min(), true).first().alias(format!("{m}__min_case")));
+    }
+    let df = scan(dir)?.filter(col("status").eq(lit("ok"))).select(exprs).collect().map_err(pl_err)?;
     let mut out = Vec::new();
     for m in metrics {
-        for (stat, descending) in [("max", true), ("min", false)] {
-            let df = ok
-                .clone()
-                .filter(col(m.as_str()).is_not_nan())
-                .sort([m.as_str()], SortMultipleOptions::default().with_order_descending(descending).with_maintain_order(true))
-                .limit(1)
-                .collect()
-                .map_err(pl_err)?;
-            if df.height() == 0 {
-                continue;
-            }
-            let Cell::Float(value) = cell(&df, m, ColumnKind::Float)? else { unreachable!() };
-            let Cell::Id(case_id) = cell(&df, "case_id", ColumnKind::Id)? else { unreachable!() };
-            let p = params.iter().map(|c| cell(&df, &c.name, c.kind)).collect::<Result<Vec<_>, _>>()?;
+        for stat in ["max", "min"] {
+            let value = df.column(&format!("{m}__{stat}")).map_err(pl_err)?.f64().map_err(pl_err)?.get(0);
+            let case = df.column(&format!("{m}__{stat}_case")).map_err(pl_err)?.u64().map_err(pl_err)?.get(0);
+            let (Some(value), Some(case_id)) = (value, case) else { continue };
+            let p = study
+                .params
+                .iter()
+                .zip(study.case_values(case_id))
+                .map(|(p, v)| match (&p.kind, v) {
+                    (_, ParamValue::Number(x)) => Cell::Float(x),
+                    (ParamKind::File { names, .. }, ParamValue::File(i)) => Cell::Text(names[i].clone()),
+                    _ => unreachable!(),
+                })
+                .collect();
             out.push(Extreme { metric: m.clone(), stat, value, case_id, params: p });
         }
     }
-    let _ = columns;
     Ok(out)
 }
 

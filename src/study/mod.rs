@@ -45,7 +45,7 @@ pub fn post_process(study: &Study, dir: &Path) -> Result<PostProcess, StudyError
     let metrics = metric_columns(study, &cols);
     let names: Vec<String> = metrics.iter().map(|c| c.name.clone()).collect();
     let params = cols[1..1 + study.params.len()].to_vec();
-    let mut pp = PostProcess { extremes: envelope::extremes(dir, &cols, &names, &params).map_err(io)?, ..Default::default() };
+    let mut pp = PostProcess { extremes: envelope::extremes(dir, study, &names).map_err(io)?, ..Default::default() };
     let unit_of = |m: &str| metrics.iter().find(|c| c.name == m).map(|c| c.unit.clone()).unwrap_or_default();
     envelope::write_extremes(&dir.join("envelope.parquet"), &pp.extremes, &unit_of, &params).map_err(io)?;
     pp.grouped = envelope::grouped(dir, study, &names, dir).map_err(io)?;

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::dataset::{part_path, schema, write_part, Cell, Column, ColumnKind};
-use super::spec::{ParamKind, ParamValue, Study, StudyError};
+use super::spec::{MetricSpec, ParamKind, ParamValue, Study, StudyError};
 use crate::job::simulate_metrics_with;
 use crate::output::manifest::{utc_now, write_atomic};
 use crate::output::OutputError;
@@ -123,22 +123,9 @@ pub fn columns(study: &Study) -> Result<Vec<Column>, StudyError> {
         };
         c.push(Column { name: p.name.clone(), unit: p.unit.clone(), kind });
     }
-    let cfg = study.case_config(0)?;
-    for leg in &cfg.system.legs {
-        for (suffix, unit, _) in DropSummary::default().fields() {
-            c.push(Column { name: format!("{}_{suffix}", leg.name), unit: unit.into(), kind: ColumnKind::Float });
-        }
-    }
-    let sys = crate::job::assemble(&cfg);
-    for (i, m) in study.file.metrics.iter().enumerate() {
-        let ch = sys.channel_index(&m.channel).ok_or_else(|| StudyError::Invalid {
-            file: study.path.clone(),
-            field: format!("metrics[{i}].channel"),
-            value: format!("\"{}\"", m.channel),
-            rule: format!("is not an output channel (list them with `gearsim channels {}`)", study.base.path.display()),
-        })?;
-        c.push(Column { name: m.name.clone(), unit: m.reduce.unit(sys.channels()[ch].unit), kind: ColumnKind::Float });
-    }
+    // The base configuration fixes the legs and channels; parameters only change values.
+    let cfg = study.base.build(&study.base_overrides)?;
+    c.extend(metric_columns(&cfg, &study.file.metrics, &study.path)?);
     for n in ["status", "message"] {
         c.push(Column { name: n.into(), unit: String::new(), kind: ColumnKind::Text });
     }
@@ -150,6 +137,42 @@ pub fn columns(study: &Study) -> Result<Vec<Column>, StudyError> {
         }
     }
     Ok(c)
+}
+
+/// The metric columns a case of configuration `cfg` produces: every leg's built-in drop
+/// metrics (`<leg>_<metric>`), then the generic reducers of `metrics` (declared in `file`).
+pub fn metric_columns(cfg: &crate::config::Config, metrics: &[MetricSpec], file: &Path) -> Result<Vec<Column>, StudyError> {
+    let mut c = Vec::new();
+    for leg in &cfg.system.legs {
+        for (suffix, unit, _) in DropSummary::default().fields() {
+            c.push(Column { name: format!("{}_{suffix}", leg.name), unit: unit.into(), kind: ColumnKind::Float });
+        }
+    }
+    let sys = crate::job::assemble(cfg);
+    for (i, m) in metrics.iter().enumerate() {
+        let ch = sys.channel_index(&m.channel).ok_or_else(|| StudyError::Invalid {
+            file: file.to_path_buf(),
+            field: format!("metrics[{i}].channel"),
+            value: format!("\"{}\"", m.channel),
+            rule: format!("is not an output channel (list them with `gearsim channels {}`)", cfg.path.display()),
+        })?;
+        c.push(Column { name: m.name.clone(), unit: m.reduce.unit(sys.channels()[ch].unit), kind: ColumnKind::Float });
+    }
+    Ok(c)
+}
+
+/// Simulates one checked configuration into its metric values (in [`metric_columns`]
+/// order) and run status; a panic is caught and returned as an error like any other.
+pub fn evaluate(cfg: &crate::config::Config, reducers: &[(String, Reduce)]) -> Result<(RunStatus, Vec<f64>), String> {
+    match catch_unwind(AssertUnwindSafe(|| simulate_metrics_with(cfg, reducers))) {
+        Ok(Ok((outcome, summary, generic))) => {
+            let mut m: Vec<f64> = summary.fields().iter().map(|f| f.2).collect();
+            m.extend(generic);
+            Ok((outcome.status, m))
+        }
+        Ok(Err(e)) => Err(e.to_string()),
+        Err(p) => Err(format!("panicked: {}", panic_message(p.as_ref()))),
+    }
 }
 
 fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
@@ -168,18 +191,15 @@ pub fn run_case(study: &Study, case: u64, n_metrics: usize) -> Vec<Cell> {
             _ => unreachable!(),
         });
     }
-    let result = catch_unwind(AssertUnwindSafe(|| -> Result<(RunStatus, Vec<f64>), (String, String)> {
-        let cfg = study.case_config(case).map_err(|e| ("invalid".to_string(), e.problems().iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; ")))?;
-        let (outcome, summary, generic) = simulate_metrics_with(&cfg, &reducers).map_err(|e| ("error".to_string(), e.to_string()))?;
-        let mut m: Vec<f64> = summary.fields().iter().map(|f| f.2).collect();
-        m.extend(generic);
-        Ok((outcome.status, m))
-    }));
+    let result = match catch_unwind(AssertUnwindSafe(|| study.case_config(case))) {
+        Ok(Ok(cfg)) => evaluate(&cfg, &reducers).map_err(|m| ("error".to_string(), m)),
+        Ok(Err(e)) => Err(("invalid".to_string(), e.problems().iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; "))),
+        Err(p) => Err(("error".to_string(), format!("panicked: {}", panic_message(p.as_ref())))),
+    };
     let (status, message, metrics) = match result {
-        Ok(Ok((RunStatus::Completed, m))) => ("ok".to_string(), String::new(), m),
-        Ok(Ok((RunStatus::Diverged { time, reason }, m))) => ("diverged".to_string(), format!("at t = {time:.4} s: {reason}"), m),
-        Ok(Err((status, message))) => (status, message, vec![f64::NAN; n_metrics]),
-        Err(p) => ("error".to_string(), format!("panicked: {}", panic_message(p.as_ref())), vec![f64::NAN; n_metrics]),
+        Ok((RunStatus::Completed, m)) => ("ok".to_string(), String::new(), m),
+        Ok((RunStatus::Diverged { time, reason }, m)) => ("diverged".to_string(), format!("at t = {time:.4} s: {reason}"), m),
+        Err((status, message)) => (status, message, vec![f64::NAN; n_metrics]),
     };
     row.extend(metrics.into_iter().map(Cell::Float));
     row.push(Cell::Text(status));
