@@ -12,6 +12,7 @@ pub mod config;
 pub mod integrate;
 pub mod job;
 pub mod model;
+pub mod optimise;
 pub mod output;
 pub mod record;
 pub mod scenario;

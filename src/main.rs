@@ -53,6 +53,28 @@ enum Command {
     /// Parametric studies: sweeps, Monte Carlo and sensitivity over a configuration.
     #[command(subcommand)]
     Study(StudyCommand),
+    /// Tune design variables (any numeric value by dotted path: orifice areas, a metering-pin
+    /// profile, gas pre-charge, damper coefficients) to minimise a metric over load cases
+    /// (minimax or weighted sum) under constraints, by trust-region SQP with clarabel QPs.
+    /// Writes results/<problem>/: history.parquet, <component>_optimised.toml ready to use,
+    /// before_after.png/.svg, recheck.toml and its study-engine re-run, manifest.json.
+    #[command(alias = "optimise")]
+    Optimize {
+        /// Problem file, e.g. studies/oleo_tune.toml
+        problem: PathBuf,
+        /// Results folder (default: results/<problem name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads for the load cases and finite differences (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Check the problem file and exit.
+        #[arg(long)]
+        check: bool,
+        /// No per-iteration progress or summary.
+        #[arg(long, short)]
+        quiet: bool,
+    },
 }
 
 #[derive(Subcommand)]
@@ -152,6 +174,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Study(sc) => study(sc),
+        Command::Optimize { problem, out, threads, check, quiet } => optimize(problem, out, threads, check, quiet),
         Command::Run { config, out, overrides, quiet } => {
             let cfg = match load(&config, &overrides) {
                 Ok(c) => c,
@@ -337,4 +360,50 @@ fn print_summary(cfg: &gearsim::config::Config, w: &gearsim::job::Written) {
     }
     println!("  energy balance error  {:.2e} of the energy to absorb", r.energy_balance_error);
     println!("  wrote {}/", w.dir.display());
+}
+
+fn optimize(path: PathBuf, out: Option<PathBuf>, threads: Option<usize>, check: bool, quiet: bool) -> anyhow::Result<ExitCode> {
+    let problem = match gearsim::optimise::DesignProblem::load(&path) {
+        Ok(p) => p,
+        Err(e) => {
+            let problems = e.problems();
+            eprintln!("error: {} has {} problem{}:", path.display(), problems.len(), if problems.len() == 1 { "" } else { "s" });
+            for p in problems {
+                eprintln!("  {p}");
+            }
+            return Ok(ExitCode::from(EXIT_INVALID));
+        }
+    };
+    if check {
+        println!(
+            "{}: ok ({} variables in {} entries, {} load cases, {} constraint values)",
+            path.display(),
+            problem.variables.len(),
+            problem.x0.len(),
+            problem.cases.len(),
+            problem.constraints.iter().map(|c| c.cases.len()).sum::<usize>()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let dir = out.unwrap_or_else(|| PathBuf::from("results").join(&problem.file.name));
+    let opts = gearsim::optimise::OptimiseOptions { out: dir.clone(), threads, progress: !quiet };
+    let r = gearsim::optimise::run(&problem, &opts).with_context(|| format!("optimising {}", path.display()))?;
+    if !quiet {
+        println!("{}: {} after {} iterations, {} simulations, {:.1} s", problem.file.name, r.termination, r.iterations, r.simulations, r.wall_time_s);
+        println!("objective {} ({}): baseline {:.6} → optimum {:.6} ({:+.2} %)", problem.file.objective.metric, r.objective_unit, r.baseline_objective, r.optimum_objective, 100.0 * (r.optimum_objective / r.baseline_objective - 1.0));
+        println!("  {:<28} {:>14} {:>14}", "variable", "baseline", "optimum");
+        for (n, a, b) in &r.variables {
+            println!("  {n:<28} {a:>14.6e} {b:>14.6e}");
+        }
+        println!("  {:<14} {:<28} {:>12} {:>12} {:>12}  {}", "load case", "metric", "baseline", "optimum", "re-check", "constraint");
+        for c in &r.comparisons {
+            let bound = match (&c.bound, c.holds) {
+                (Some(b), Some(h)) => format!("{b} {}", if h { "holds" } else { "VIOLATED" }),
+                _ => "objective".into(),
+            };
+            println!("  {:<14} {:<28} {:>12.6} {:>12.6} {:>12.6}  {bound}", c.case, c.metric, c.baseline, c.optimum, c.recheck);
+        }
+        println!("results in {}", dir.display());
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -3,5 +3,6 @@
 mod common;
 mod config_errors;
 mod end_to_end;
+mod optimise;
 mod physics;
 mod study;

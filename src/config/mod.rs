@@ -461,6 +461,32 @@ impl Resolved {
         build(&self.path, doc, &self.loader, overrides.iter().map(|o| o.0.clone()).collect())
     }
 
+    /// The value at a dotted path after `overrides` (the leg-component shorthand `oleo.…`
+    /// reads the first leg's), or why there is none.
+    pub fn value_at(&self, overrides: &[(String, String, Value)], path: &str) -> Result<Value, String> {
+        let mut doc = self.doc.clone();
+        for (_, p, v) in overrides {
+            apply_override(&mut doc, p, v.clone())?;
+        }
+        let first = path.split('.').next().unwrap_or("");
+        let is_root = doc.as_table().is_some_and(|t| t.contains_key(first));
+        let full = if !is_root && (LEG_COMPONENTS.contains(&first) || first == "wheel_count") {
+            let leg = doc.get("gear").and_then(|g| g.as_table()).and_then(|g| g.keys().next().cloned()).ok_or("the configuration has no [gear] legs")?;
+            format!("gear.{leg}.{path}")
+        } else {
+            path.to_string()
+        };
+        let mut cur = &doc;
+        for part in full.split('.') {
+            cur = match cur {
+                Value::Table(t) => t.get(part).ok_or_else(|| format!("no `{part}` here (known: {:?})", t.keys().collect::<Vec<_>>()))?,
+                Value::Array(a) => part.parse::<usize>().ok().and_then(|i| a.get(i)).ok_or_else(|| format!("`{part}` is not an index into this array of {}", a.len()))?,
+                other => return Err(format!("`{part}` is inside a {}, not a table", other.type_str())),
+            };
+        }
+        Ok(cur.clone())
+    }
+
     /// Every file read, with its text as read.
     pub fn files(&self) -> &[(PathBuf, String)] {
         &self.loader.files
