@@ -308,6 +308,25 @@ fn envelope_and_critical_histories() {
     assert_eq!(summary["legs"][0]["peak_vertical_load"].as_f64().unwrap(), peak, "the re-run reproduces the row");
 }
 
+/// `time_histories.cases = "all"` writes a time history for every case, and each re-run
+/// reproduces its row's peak vertical load bit for bit.
+#[test]
+fn all_histories_are_written_and_reproduce_their_rows() {
+    let d = tempfile::tempdir().unwrap();
+    let s = small_study(d.path(), "\n[time_histories]\ncases = \"all\"\n");
+    let out = d.path().join("h");
+    run(&s, &out, &["--quiet"]);
+    let all = rows(&out);
+    assert_eq!(all.len(), 20);
+    for row in &all {
+        let id: u64 = row[0].parse().unwrap();
+        let peak = f64::from_bits(u64::from_str_radix(&row[1 + 5], 16).unwrap());
+        let summary: serde_json::Value = serde_json::from_reader(File::open(out.join(format!("histories/case_{id}/summary.json"))).unwrap()).unwrap();
+        assert_eq!(summary["legs"][0]["peak_vertical_load"].as_f64().unwrap(), peak, "case {id}");
+        assert!(out.join(format!("histories/case_{id}/time_history.parquet")).is_file());
+    }
+}
+
 /// The Gaussian copula correlates two sampled inputs: with ρ = 0.7 on two normals the
 /// sample correlation of 4000 Monte Carlo cases is 0.7 ± 0.05, the marginals keep their
 /// means and deviations; a file parameter picks whole component files.

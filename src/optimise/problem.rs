@@ -49,7 +49,7 @@ use super::sqp::{self, Point, Sense};
 use crate::config::Resolved;
 use crate::record::Reduce;
 use crate::scenario::RunStatus;
-use crate::study::spec::{is_identifier, MetricSpec, StudyError};
+use crate::study::spec::{is_identifier, parse_overrides, read_file, MetricSpec, StudyError};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -276,14 +276,7 @@ fn numbers_of(v: &Value) -> Option<Vec<f64>> {
 impl DesignProblem {
     /// Reads and checks a problem file; every problem is reported at once.
     pub fn load(path: &Path) -> Result<Self, StudyError> {
-        let text = std::fs::read_to_string(path).map_err(|e| StudyError::Io { file: path.to_path_buf(), message: e.to_string() })?;
-        let file: ProblemFile = match toml::from_str::<Value>(&text) {
-            Err(e) => return Err(StudyError::Field { file: path.to_path_buf(), field: "(syntax)".into(), message: e.to_string() }),
-            Ok(v) => serde_path_to_error::deserialize(v).map_err(|e| {
-                let field = e.path().to_string();
-                StudyError::Field { file: path.to_path_buf(), field, message: e.into_inner().message().to_string() }
-            })?,
-        };
+        let (text, file): (String, ProblemFile) = read_file(path)?;
         let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         let mut errs = Vec::new();
         let inv = |field: String, value: String, rule: String| StudyError::Invalid { file: path.to_path_buf(), field, value, rule };
@@ -291,13 +284,7 @@ impl DesignProblem {
         if !is_identifier(&file.name) {
             errs.push(inv("name".into(), format!("\"{}\"", file.name), "must be letters, digits and _ (it names the results folder)".into()));
         }
-        let mut base_overrides = Vec::new();
-        for (i, o) in file.overrides.iter().enumerate() {
-            match crate::config::parse_override(o) {
-                Ok((p, v)) => base_overrides.push((o.clone(), p, v)),
-                Err(e) => errs.push(inv(format!("overrides[{i}]"), format!("\"{o}\""), e.to_string())),
-            }
-        }
+        let base_overrides = parse_overrides(path, "overrides", &file.overrides, &mut errs);
         // Variables.
         let (mut variables, mut x0, mut lower, mut upper, mut scale, mut linear) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         if file.variables.is_empty() {
@@ -390,13 +377,7 @@ impl DesignProblem {
             if !is_identifier(&c.name) || file.load_cases[..i].iter().any(|d| d.name == c.name) {
                 errs.push(inv(format!("load_cases[{i}].name"), format!("\"{}\"", c.name), "must be letters, digits and _, and unique".into()));
             }
-            let mut o = Vec::new();
-            for (k, s) in c.set.iter().enumerate() {
-                match crate::config::parse_override(s) {
-                    Ok((p, v)) => o.push((format!("load case {} ({s})", c.name), p, v)),
-                    Err(e) => errs.push(inv(format!("load_cases[{i}].set[{k}]"), format!("\"{s}\""), e.to_string())),
-                }
-            }
+            let o = parse_overrides(path, &format!("load_cases[{i}].set"), &c.set, &mut errs);
             cases.push(LoadCase { name: c.name.clone(), overrides: o });
         }
         let case_index = |names: &[String], field: &str, errs: &mut Vec<StudyError>| -> Vec<usize> {

@@ -31,9 +31,16 @@ pub fn scan(dir: &Path) -> Result<LazyFrame, String> {
     LazyFrame::scan_parquet(PlRefPath::new(glob.as_str()), args).map_err(pl_err)
 }
 
-/// The maximum and minimum of every metric column over the cases with status `ok`, in one
-/// scan of the dataset (an arg-max per metric, no sort); the critical cases' parameters
-/// are recomputed from the study, since every case is a pure function of its id.
+/// Scans one part file.
+fn scan_part(part: &Path) -> Result<LazyFrame, String> {
+    LazyFrame::scan_parquet(PlRefPath::new(part.to_string_lossy().as_ref()), ScanArgsParquet::default()).map_err(pl_err)
+}
+
+/// The maximum and minimum of every metric column over the cases with status `ok`: one
+/// polars query per part (an arg-max per metric, no sort), merged here, so memory stays
+/// that of one part however many cases the study has. Ties go to the lowest case id. The
+/// critical cases' parameters are recomputed from the study (each case is a pure function
+/// of its id).
 pub fn extremes(dir: &Path, study: &Study, metrics: &[String]) -> Result<Vec<Extreme>, String> {
     let mut exprs = Vec::new();
     for m in metrics {
@@ -43,13 +50,29 @@ pub fn extremes(dir: &Path, study: &Study, metrics: &[String]) -> Result<Vec<Ext
         exprs.push(v().min().alias(format!("{m}__min")));
         exprs.push(col("case_id").gather(v().arg_min(), true).first().alias(format!("{m}__min_case")));
     }
-    let df = scan(dir)?.filter(col("status").eq(lit("ok"))).select(exprs).collect().map_err(pl_err)?;
+    // best[metric][0 = max, 1 = min] = (value, case id)
+    let mut best: Vec<[Option<(f64, u64)>; 2]> = vec![[None, None]; metrics.len()];
+    for part in super::dataset::parts(dir) {
+        let df = scan_part(&part)?.filter(col("status").eq(lit("ok"))).select(exprs.clone()).collect().map_err(|e| format!("{}: {e}", part.display()))?;
+        for (k, m) in metrics.iter().enumerate() {
+            for (si, stat) in ["max", "min"].iter().enumerate() {
+                let value = df.column(&format!("{m}__{stat}")).map_err(pl_err)?.f64().map_err(pl_err)?.get(0);
+                let case = df.column(&format!("{m}__{stat}_case")).map_err(pl_err)?.u64().map_err(pl_err)?.get(0);
+                let (Some(v), Some(c)) = (value, case) else { continue };
+                let better = match best[k][si] {
+                    None => true,
+                    Some((bv, bc)) => (if si == 0 { v > bv } else { v < bv }) || (v == bv && c < bc),
+                };
+                if better {
+                    best[k][si] = Some((v, c));
+                }
+            }
+        }
+    }
     let mut out = Vec::new();
-    for m in metrics {
-        for stat in ["max", "min"] {
-            let value = df.column(&format!("{m}__{stat}")).map_err(pl_err)?.f64().map_err(pl_err)?.get(0);
-            let case = df.column(&format!("{m}__{stat}_case")).map_err(pl_err)?.u64().map_err(pl_err)?.get(0);
-            let (Some(value), Some(case_id)) = (value, case) else { continue };
+    for (k, m) in metrics.iter().enumerate() {
+        for (si, stat) in ["max", "min"].into_iter().enumerate() {
+            let Some((value, case_id)) = best[k][si] else { continue };
             let p = study
                 .params
                 .iter()
@@ -95,12 +118,24 @@ pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Res
     for e in &study.file.envelopes {
         let ms: Vec<&String> = if e.metrics.is_empty() { metrics.iter().collect() } else { e.metrics.iter().collect() };
         let by: Vec<Expr> = e.by.iter().map(|b| col(b.as_str())).collect();
-        let mut aggs: Vec<Expr> = ms.iter().map(|m| col(m.as_str()).max().alias(format!("max_{m}"))).collect();
-        aggs.push(len().alias("cases"));
-        let mut df = scan(dir)?
-            .filter(col("status").eq(lit("ok")))
+        let mut aggs: Vec<Expr> = ms.iter().map(|m| col(m.as_str()).fill_nan(lit(NULL)).max().alias(format!("max_{m}"))).collect();
+        aggs.push(len().cast(DataType::UInt64).alias("cases"));
+        // Per part, then the per-part groups merged (a max of maxima, a sum of counts), so
+        // memory stays that of one part.
+        let mut partial = Vec::new();
+        for part in super::dataset::parts(dir) {
+            let df = scan_part(&part)?.filter(col("status").eq(lit("ok"))).group_by(by.clone()).agg(aggs.clone()).collect().map_err(|e| format!("{}: {e}", part.display()))?;
+            partial.push(df.lazy());
+        }
+        if partial.is_empty() {
+            continue;
+        }
+        let mut merge: Vec<Expr> = ms.iter().map(|m| col(format!("max_{m}").as_str()).max()).collect();
+        merge.push(col("cases").sum());
+        let mut df = concat(partial, UnionArgs::default())
+            .map_err(pl_err)?
             .group_by(by)
-            .agg(aggs)
+            .agg(merge)
             .sort(e.by.iter().map(|s| s.as_str()).collect::<Vec<_>>(), SortMultipleOptions::default())
             .collect()
             .map_err(pl_err)?;

@@ -97,13 +97,23 @@ pub fn post_process(study: &Study, dir: &Path) -> Result<PostProcess, StudyError
             }
         }
     }
-    // Time histories of the critical cases, re-run exactly (the cases are deterministic).
-    if study.file.time_histories.cases == HistoryCases::Critical {
-        let mut ids: Vec<u64> = pp.extremes.iter().filter(|e| e.stat == "max").map(|e| e.case_id).collect();
-        ids.sort();
-        ids.dedup();
-        for id in ids {
-            pp.histories.push(write_history(study, id, dir)?);
+    // Time histories, re-run exactly (the cases are deterministic): of the critical cases,
+    // or of every case whose inputs are valid (in parallel; a case that fails is already a
+    // row with its reason, and gets no history).
+    match study.file.time_histories.cases {
+        HistoryCases::None => {}
+        HistoryCases::Critical => {
+            let mut ids: Vec<u64> = pp.extremes.iter().filter(|e| e.stat == "max").map(|e| e.case_id).collect();
+            ids.sort();
+            ids.dedup();
+            for id in ids {
+                pp.histories.push(write_history(study, id, dir)?);
+            }
+        }
+        HistoryCases::All => {
+            use rayon::prelude::*;
+            let written: Vec<Option<PathBuf>> = (0..study.cases()).into_par_iter().map(|id| write_history(study, id, dir).ok()).collect();
+            pp.histories.extend(written.into_iter().flatten());
         }
     }
     Ok(pp)

@@ -243,30 +243,44 @@ pub fn is_identifier(s: &str) -> bool {
     matches!(c.next(), Some(ch) if ch.is_ascii_alphabetic() || ch == '_') && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
 }
 
+/// Reads a TOML file of gearsim's (a study or a design problem) into its typed form; a
+/// syntax error or a wrong field names the file and the field path.
+pub fn read_file<T: serde::de::DeserializeOwned>(path: &Path) -> Result<(String, T), StudyError> {
+    let text = std::fs::read_to_string(path).map_err(|e| StudyError::Io { file: path.to_path_buf(), message: e.to_string() })?;
+    let file = match toml::from_str::<Value>(&text) {
+        Err(e) => return Err(StudyError::Field { file: path.to_path_buf(), field: "(syntax)".into(), message: e.to_string() }),
+        Ok(v) => serde_path_to_error::deserialize(v).map_err(|e| {
+            let field = e.path().to_string();
+            StudyError::Field { file: path.to_path_buf(), field, message: e.into_inner().message().to_string() }
+        })?,
+    };
+    Ok((text, file))
+}
+
+/// Parses `path=value` overrides listed at `field` of `file` into (the text as written, path,
+/// value); a bad one is pushed to `errs`, naming `field[i]`.
+pub fn parse_overrides(file: &Path, field: &str, specs: &[String], errs: &mut Vec<StudyError>) -> Vec<(String, String, Value)> {
+    let mut out = Vec::new();
+    for (i, o) in specs.iter().enumerate() {
+        match crate::config::parse_override(o) {
+            Ok((p, v)) => out.push((o.clone(), p, v)),
+            Err(e) => errs.push(StudyError::Invalid { file: file.to_path_buf(), field: format!("{field}[{i}]"), value: format!("\"{o}\""), rule: e.to_string() }),
+        }
+    }
+    out
+}
+
 impl Study {
     /// Reads and checks a study file: every problem is reported at once, and a sample of
     /// cases (the first, the last and the ones at the extremes of each level) is built
     /// through the configuration checks so bad paths or values show before any run.
     pub fn load(path: &Path) -> Result<Self, StudyError> {
-        let text = std::fs::read_to_string(path).map_err(|e| StudyError::Io { file: path.to_path_buf(), message: e.to_string() })?;
-        let file: StudyFile = match toml::from_str::<Value>(&text) {
-            Err(e) => return Err(StudyError::Field { file: path.to_path_buf(), field: "(syntax)".into(), message: e.to_string() }),
-            Ok(v) => serde_path_to_error::deserialize(v).map_err(|e| {
-                let field = e.path().to_string();
-                StudyError::Field { file: path.to_path_buf(), field, message: e.into_inner().message().to_string() }
-            })?,
-        };
+        let (text, file): (String, StudyFile) = read_file(path)?;
         let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         let mut errs = Vec::new();
         let inv = |field: String, value: String, rule: String| StudyError::Invalid { file: path.to_path_buf(), field, value, rule };
         let base = crate::config::resolve(&dir.join(&file.config))?;
-        let mut base_overrides = Vec::new();
-        for (i, o) in file.overrides.iter().enumerate() {
-            match crate::config::parse_override(o) {
-                Ok((p, v)) => base_overrides.push((o.clone(), p, v)),
-                Err(e) => errs.push(inv(format!("overrides[{i}]"), format!("\"{o}\""), e.to_string())),
-            }
-        }
+        let base_overrides = parse_overrides(path, "overrides", &file.overrides, &mut errs);
         if !is_identifier(&file.name) {
             errs.push(inv("name".into(), format!("\"{}\"", file.name), "must be letters, digits and _ (it names the results folder and tables)".into()));
         }
