@@ -246,3 +246,36 @@ fn optimize_command_refuses_a_bad_file_and_writes_nothing() {
     assert!(String::from_utf8_lossy(&st.stderr).contains("variables[0].lower"));
     assert!(!out.exists());
 }
+
+/// A load-case grid expands full-factorially (paths alphabetical, the last fastest), an
+/// objective may name the grid for all its cases, and the example's iterates are the same
+/// bit for bit with 1 or 2 threads.
+#[test]
+fn load_case_grid_and_thread_count_independence() {
+    let (d, p) = write_problem(|t| {
+        let start = t.find("[[load_cases]]").unwrap();
+        let end = t.find("[objective]").unwrap();
+        let grid = "[[load_case_grids]]\nname = \"g\"\nset = { \"aircraft.mass\" = [33370.0, 38470.0], \"scenario.sink_rate\" = [1.83, 3.05] }\n\n";
+        format!("{}{grid}{}", &t[..start], &t[end..])
+            .replace("cases = [\"dlw_305\", \"dtow_183\"]", "cases = [\"g\"]")
+            .replace("cases = [\"reserve_366\"]", "cases = [\"g_1\"]")
+            .replace("cases = [\"dlw_305\"]", "cases = [\"g_3\"]")
+            .replace("max_iterations = 25", "max_iterations = 3")
+    });
+    let problem = gearsim::optimise::DesignProblem::load(&p).unwrap_or_else(|e| panic!("{e}"));
+    let names: Vec<&str> = problem.cases.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["g_0", "g_1", "g_2", "g_3"]);
+    assert_eq!(problem.objective_cases, [0, 1, 2, 3]);
+    // g_1 = (33370 kg, 3.05 m/s): mass is the first path alphabetically, so it varies slowest.
+    let o = &problem.cases[1].overrides;
+    assert_eq!((o[0].1.as_str(), o[0].2.as_float()), ("aircraft.mass", Some(33370.0)));
+    assert_eq!((o[1].1.as_str(), o[1].2.as_float()), ("scenario.sink_rate", Some(3.05)));
+    let run = |threads: usize| {
+        let opts = gearsim::optimise::OptimiseOptions { out: d.path().join(format!("t{threads}")), threads: Some(threads), progress: false };
+        gearsim::optimise::run(&problem, &opts).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(format!("{:?}", a.variables), format!("{:?}", b.variables));
+    assert_eq!(format!("{:?}", a.comparisons), format!("{:?}", b.comparisons));
+    assert_eq!(a.simulations, b.simulations);
+}

@@ -105,6 +105,7 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
         p.objective_scale = if f0.abs() > 0.0 && f0.is_finite() { f0.abs() } else { 1.0 };
     }
     let labels = p.constraint_labels();
+    let bounds: Vec<(bool, f64, f64)> = p.constraints.iter().flat_map(|k| k.cases.iter().map(move |_| (k.upper, k.bound, k.scale))).collect();
     let progress = opts.progress;
     let scale = p.objective_scale;
     let mut on_iter = |it: &sqp::Iteration| {
@@ -113,7 +114,13 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
                 Some((_, b)) if b >= v => w,
                 _ => Some((i, v)),
             });
-            let w = worst.map(|(i, v)| format!("worst constraint {v:+.3e} ({})", labels[i])).unwrap_or_else(|| "no constraints".into());
+            let w = worst
+                .map(|(i, v)| {
+                    let (upper, bound, scale) = bounds[i];
+                    let value = if upper { v * scale + bound } else { bound - v * scale };
+                    format!("worst constraint {} = {value:.5} ({} {bound}{})", labels[i], if upper { "≤" } else { "≥" }, if v > 0.0 { ", violated" } else { "" })
+                })
+                .unwrap_or_else(|| "no constraints".into());
             eprintln!(
                 "iter {:>3}  objective {:.6} {obj_unit}  {w}  radius {:.3e}  {}  {} simulations",
                 it.iteration,

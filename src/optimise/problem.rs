@@ -18,6 +18,11 @@
 //! name = "dlw_305"
 //! set = ["aircraft.mass=33370", "scenario.sink_rate=3.05"]
 //!
+//! [[load_case_grids]]         # or a small grid: cases grid_0, grid_1, … (paths in
+//! name = "grid"               # alphabetical order, the last fastest); `cases` below
+//! set = { "aircraft.mass" = [33370.0, 38470.0], "scenario.sink_rate" = [1.83, 3.05] }
+//!                             # may name the grid for all of its cases
+//!
 //! [objective]
 //! metric = "main_peak_load_factor"
 //! combine = "max"             # max (minimax over the cases) | weighted_sum
@@ -65,6 +70,9 @@ pub struct ProblemFile {
     pub variables: Vec<VariableSpec>,
     #[serde(default)]
     pub load_cases: Vec<LoadCaseSpec>,
+    /// Small grids of load cases, expanded after the listed ones.
+    #[serde(default)]
+    pub load_case_grids: Vec<LoadCaseGridSpec>,
     pub objective: ObjectiveSpec,
     #[serde(default)]
     pub constraints: Vec<ConstraintSpec>,
@@ -122,6 +130,16 @@ pub struct LoadCaseSpec {
     pub name: String,
     #[serde(default)]
     pub set: Vec<String>,
+}
+
+/// A full-factorial grid of load cases: `<name>_0`, `<name>_1`, … over the paths in
+/// alphabetical order, the last varying fastest. Objective and constraint `cases` may
+/// name the grid to mean all of its cases.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadCaseGridSpec {
+    pub name: String,
+    pub set: std::collections::BTreeMap<String, Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -370,9 +388,6 @@ impl DesignProblem {
         }
         // Load cases.
         let mut cases = Vec::new();
-        if file.load_cases.is_empty() {
-            errs.push(inv("load_cases".into(), "[]".into(), "must list at least one load case".into()));
-        }
         for (i, c) in file.load_cases.iter().enumerate() {
             if !is_identifier(&c.name) || file.load_cases[..i].iter().any(|d| d.name == c.name) {
                 errs.push(inv(format!("load_cases[{i}].name"), format!("\"{}\"", c.name), "must be letters, digits and _, and unique".into()));
@@ -380,21 +395,51 @@ impl DesignProblem {
             let o = parse_overrides(path, &format!("load_cases[{i}].set"), &c.set, &mut errs);
             cases.push(LoadCase { name: c.name.clone(), overrides: o });
         }
+        let mut grids: Vec<(String, Vec<usize>)> = Vec::new();
+        for (i, g) in file.load_case_grids.iter().enumerate() {
+            let f = |k: &str| format!("load_case_grids[{i}].{k}");
+            if !is_identifier(&g.name) || file.load_case_grids[..i].iter().any(|h| h.name == g.name) || file.load_cases.iter().any(|c| c.name == g.name) {
+                errs.push(inv(f("name"), format!("\"{}\"", g.name), "must be letters, digits and _, and unique among load cases and grids".into()));
+            }
+            if g.set.is_empty() || g.set.values().any(|v| v.is_empty()) {
+                errs.push(inv(f("set"), format!("{:?}", g.set), "must give at least one path, each with at least one value".into()));
+                continue;
+            }
+            let levels: Vec<(&String, &Vec<f64>)> = g.set.iter().collect();
+            let total: usize = levels.iter().map(|(_, v)| v.len()).product();
+            let mut members = Vec::new();
+            for k in 0..total {
+                let mut rem = k;
+                let mut o = Vec::new();
+                for (path, vals) in levels.iter().rev() {
+                    let v = vals[rem % vals.len()];
+                    rem /= vals.len();
+                    o.push((format!("load case grid {} ({path}={v})", g.name), (*path).clone(), Value::Float(v)));
+                }
+                o.reverse();
+                members.push(cases.len());
+                cases.push(LoadCase { name: format!("{}_{k}", g.name), overrides: o });
+            }
+            grids.push((g.name.clone(), members));
+        }
+        if cases.is_empty() {
+            errs.push(inv("load_cases".into(), "[]".into(), "must list at least one load case (or a load_case_grids entry)".into()));
+        }
         let case_index = |names: &[String], field: &str, errs: &mut Vec<StudyError>| -> Vec<usize> {
             if names.is_empty() {
                 return (0..cases.len()).collect();
             }
-            names
-                .iter()
-                .enumerate()
-                .filter_map(|(k, n)| {
-                    let found = cases.iter().position(|c| &c.name == n);
-                    if found.is_none() {
-                        errs.push(inv(format!("{field}.cases[{k}]"), format!("\"{n}\""), format!("is not a load case (known: {:?})", cases.iter().map(|c| &c.name).collect::<Vec<_>>())));
-                    }
-                    found
-                })
-                .collect()
+            let mut out = Vec::new();
+            for (k, n) in names.iter().enumerate() {
+                if let Some(j) = cases.iter().position(|c| &c.name == n) {
+                    out.push(j);
+                } else if let Some((_, members)) = grids.iter().find(|g| &g.0 == n) {
+                    out.extend(members.iter().copied());
+                } else {
+                    errs.push(inv(format!("{field}.cases[{k}]"), format!("\"{n}\""), format!("is not a load case or grid (known: {:?})", cases.iter().map(|c| &c.name).collect::<Vec<_>>())));
+                }
+            }
+            out
         };
         let objective_cases = case_index(&file.objective.cases, "objective", &mut errs);
         let ccases: Vec<Vec<usize>> = file.constraints.iter().enumerate().map(|(j, c)| case_index(&c.cases, &format!("constraints[{j}]"), &mut errs)).collect();

@@ -146,7 +146,7 @@ impl Termination {
         match self {
             Termination::Optimal => "first-order optimality (predicted decrease below tolerance)",
             Termination::SmallStep => "step below tolerance",
-            Termination::RadiusCollapsed => "trust region collapsed (no further progress possible at this accuracy)",
+            Termination::RadiusCollapsed => "trust region shrank below the step tolerance (no better design within xtol)",
             Termination::IterationLimit => "iteration limit reached",
         }
     }
