@@ -4,6 +4,8 @@
 //!   assembly, trim, integration, metrics) — the reference for the engine's overhead;
 //! - `engine_1_thread`, `engine_2_threads`: `study run` as users run it (rayon, rows,
 //!   Parquet parts, manifest), without the envelope post-processing.
+//! - `case_config_only`: the configuration patch and check alone, the part of a case that
+//!   is not simulation.
 //! Cases per second = 200 / time; parallel efficiency = t1 / (2·t2).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -29,6 +31,14 @@ fn bench(c: &mut Criterion) {
             for case in shard.range(n) {
                 let cfg = s.case_config(case).unwrap();
                 black_box(gearsim::job::simulate_metrics_with(&cfg, &reducers).unwrap().1.peak_vertical_load);
+            }
+        })
+    });
+    // The per-case cost outside the simulation: patch the configuration and check it.
+    g.bench_function("case_config_only", |b| {
+        b.iter(|| {
+            for case in shard.range(n) {
+                black_box(s.case_config(case).unwrap());
             }
         })
     });
