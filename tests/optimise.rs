@@ -279,3 +279,23 @@ fn load_case_grid_and_thread_count_independence() {
     assert_eq!(format!("{:?}", a.comparisons), format!("{:?}", b.comparisons));
     assert_eq!(a.simulations, b.simulations);
 }
+
+/// A weighted-sum objective is one component Σ wₖ·metricₖ / scale, and an `le` constraint
+/// is (metric − bound)/|bound|: checked on the example's simulated metrics.
+#[test]
+fn weighted_sum_objective_and_le_constraints_are_formed_from_the_metrics() {
+    let (_d, p) = write_problem(|t| {
+        t.replace("combine = \"max\"", "combine = \"weighted_sum\"\nweights = [0.25, 0.75]\nscale = 2.0")
+            .replace("metric = \"main_stroke_margin\"\nge = 0.01", "metric = \"main_max_stroke\"\nle = 0.49")
+    });
+    let problem = gearsim::optimise::DesignProblem::load(&p).unwrap_or_else(|e| panic!("{e}"));
+    let m = problem.simulate(std::slice::from_ref(&problem.x0)).pop().unwrap().unwrap();
+    let idx = |name: &str| problem.metrics.iter().position(|c| c.0 == name).unwrap();
+    let (lf, stroke, w) = (idx("main_peak_load_factor"), idx("main_max_stroke"), idx("min_vertical_velocity"));
+    let pt = problem.point(&m);
+    assert_eq!(pt.f.len(), 1);
+    assert!((pt.f[0] - (0.25 * m[0][lf] + 0.75 * m[1][lf]) / 2.0).abs() < 1e-15);
+    assert!((pt.c[0] - (m[2][stroke] - 0.49) / 0.49).abs() < 1e-15);
+    assert!((pt.c[1] - (-1.5 - m[0][w]) / 1.5).abs() < 1e-15);
+    assert!(pt.c.iter().all(|&c| c < 0.0), "the baseline satisfies both: {:?}", pt.c);
+}
