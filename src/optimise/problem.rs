@@ -631,6 +631,18 @@ impl sqp::Problem for DesignProblem {
     }
 
     fn evaluate(&self, xs: &[Vec<f64>]) -> Vec<Result<Point, String>> {
-        self.simulate(xs).into_iter().map(|r| r.map(|m| self.point(&m))).collect()
+        self.simulate(xs)
+            .into_iter()
+            .map(|r| {
+                let m = r?;
+                let used = std::iter::once((self.objective_metric, &self.objective_cases)).chain(self.constraints.iter().map(|k| (k.metric, &k.cases)));
+                for (metric, cases) in used {
+                    if let Some(&j) = cases.iter().find(|&&j| !m[j][metric].is_finite()) {
+                        return Err(format!("metric {} is {} on load case {}", self.metrics[metric].0, m[j][metric], self.cases[j].name));
+                    }
+                }
+                Ok(self.point(&m))
+            })
+            .collect()
     }
 }

@@ -396,6 +396,9 @@ pub fn minimise<P: Problem>(problem: &P, o: &Options, progress: &mut dyn FnMut(&
     let mut d = Driver { problem, o, senses: problem.senses(), evaluations: 0 };
     let mut x: Vec<f64> = (0..n).map(|i| o.x0[i].clamp(o.lower[i], o.upper[i])).collect();
     let mut at = d.eval(std::slice::from_ref(&x)).pop().unwrap().map_err(|e| format!("the initial point cannot be evaluated: {e}"))?;
+    if !merit(&at, &d.senses, 1.0).is_finite() {
+        return Err(format!("the initial point gives a non-finite objective or constraint: {at:?}"));
+    }
     if at.c.len() != d.senses.len() {
         return Err("the problem returned a different number of constraints than it declared".into());
     }
@@ -458,7 +461,8 @@ pub fn minimise<P: Problem>(problem: &P, o: &Options, progress: &mut dyn FnMut(&
         let trial = d.eval(std::slice::from_ref(&xt)).pop().unwrap();
         let senses = d.senses.clone();
         let ratio_of = |p: &Result<Point, String>| match p {
-            Ok(p) => (phi - merit(p, &senses, rho)) / pred.max(1e-300),
+            Ok(p) if merit(p, &senses, rho).is_finite() => (phi - merit(p, &senses, rho)) / pred.max(1e-300),
+            Ok(_) => f64::NEG_INFINITY,
             Err(_) => f64::NEG_INFINITY,
         };
         let mut ratio = ratio_of(&trial);
