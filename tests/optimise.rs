@@ -190,10 +190,14 @@ fn oleo_tuning_example_lowers_the_peak_load_and_holds_its_constraints() {
     let patched = text
         .replace("../components/", &format!("{}/studies/components/", common::root().display()))
         .replace(&format!("{}/studies/components/oleo/single_aisle_main.toml", common::root().display()), &comp.display().to_string());
+    assert!(patched.contains(&comp.display().to_string()), "the configuration must name the optimised oleo");
     std::fs::write(&tuned, patched).unwrap();
-    let cfg = gearsim::config::load(&tuned, &[]).unwrap_or_else(|e| panic!("{e}"));
+    // It reproduces the optimum's design-landing peak exactly (the shipped configuration is
+    // the 3.05 m/s drop; the load case sets the mass).
+    let cfg = gearsim::config::load(&tuned, &["aircraft.mass=33370.0".to_string()]).unwrap_or_else(|e| panic!("{e}"));
     let res = common::run(&cfg);
-    assert!(res.summary[0].peak_load_factor.is_finite());
+    let dlw = r.comparisons.iter().find(|c| c.case == "dlw_305" && c.metric == "main_peak_load_factor").unwrap();
+    assert_eq!(res.summary[0].peak_load_factor, dlw.optimum);
 }
 
 fn write_problem(edit: impl Fn(String) -> String) -> (tempfile::TempDir, std::path::PathBuf) {

@@ -360,21 +360,28 @@ fn set_path(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
     Ok(())
 }
 
-/// Applies one override, expanding the leg-component shorthand.
-fn apply_override(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
+/// The full paths a dotted path names: itself, or — for the leg-component shorthand
+/// (`oleo.…`, `tyre.…`, `wheel_count`, … when no such root key exists) — the same path
+/// under every leg, `gear.<leg>.oleo.…`, in leg order.
+fn expand_path(doc: &Value, path: &str) -> Result<Vec<String>, String> {
     let first = path.split('.').next().unwrap_or("");
     let is_root = doc.as_table().is_some_and(|t| t.contains_key(first));
-    if !is_root && (LEG_COMPONENTS.contains(&first) || first == "wheel_count") {
-        let legs: Vec<String> = doc.get("gear").and_then(|g| g.as_table()).map(|g| g.keys().cloned().collect()).unwrap_or_default();
-        if legs.is_empty() {
-            return Err("the configuration has no [gear] legs".into());
-        }
-        for l in legs {
-            set_path(doc, &format!("gear.{l}.{path}"), value.clone())?;
-        }
-        return Ok(());
+    if is_root || !(LEG_COMPONENTS.contains(&first) || first == "wheel_count") {
+        return Ok(vec![path.to_string()]);
     }
-    set_path(doc, path, value)
+    let legs: Vec<String> = doc.get("gear").and_then(|g| g.as_table()).map(|g| g.keys().map(|l| format!("gear.{l}.{path}")).collect()).unwrap_or_default();
+    if legs.is_empty() {
+        return Err("the configuration has no [gear] legs".into());
+    }
+    Ok(legs)
+}
+
+/// Applies one override, expanding the leg-component shorthand.
+fn apply_override(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
+    for full in expand_path(doc, path)? {
+        set_path(doc, &full, value.clone())?;
+    }
+    Ok(())
 }
 
 /// A non-table value (an array of events, say) is deserialised inside this wrapper, since
@@ -468,14 +475,7 @@ impl Resolved {
         for (_, p, v) in overrides {
             apply_override(&mut doc, p, v.clone())?;
         }
-        let first = path.split('.').next().unwrap_or("");
-        let is_root = doc.as_table().is_some_and(|t| t.contains_key(first));
-        let full = if !is_root && (LEG_COMPONENTS.contains(&first) || first == "wheel_count") {
-            let leg = doc.get("gear").and_then(|g| g.as_table()).and_then(|g| g.keys().next().cloned()).ok_or("the configuration has no [gear] legs")?;
-            format!("gear.{leg}.{path}")
-        } else {
-            path.to_string()
-        };
+        let full = expand_path(&doc, path)?.swap_remove(0);
         let mut cur = &doc;
         for part in full.split('.') {
             cur = match cur {

@@ -199,7 +199,6 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
     base_over.extend(p.design_overrides(&p.x0));
     let mut opt_over = p.base_overrides.clone();
     opt_over.extend(p.design_overrides(&outcome.x));
-    let mut comp_files = Vec::new();
     for c in &components {
         for (tag, over) in [("baseline", &base_over), ("optimised", &opt_over)] {
             let v = p.base.value_at(over, c).map_err(|e| io(&p.path, e))?;
@@ -213,7 +212,6 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
             );
             let f = opts.out.join(format!("{c}_{tag}.toml"));
             write_atomic(&f, format!("{header}{body}").as_bytes()).map_err(|e| io(&f, e))?;
-            comp_files.push((c.clone(), tag, f.clone()));
             files.push(f);
         }
     }
@@ -297,7 +295,6 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
     };
     let mf = opts.out.join("manifest.json");
     write_atomic(&mf, serde_json::to_string_pretty(&man).map_err(|e| io(&mf, e))?.as_bytes()).map_err(|e| io(&mf, e))?;
-    let _ = comp_files;
     Ok(report)
 }
 
@@ -386,17 +383,9 @@ fn recheck(p: &DesignProblem, components: &[String], out: &Path) -> Result<(Path
     }
     let ro = crate::study::RunOptions { out: dir.clone(), threads: None, shard: crate::study::Shard { index: 0, count: 1 }, resume: false, progress: false };
     crate::study::runner::run(&study, &ro)?;
-    let mut m = Vec::new();
-    for j in 0..nc {
-        let case = (nc + j) as u64;
-        let row: Vec<f64> = p
-            .metrics
-            .iter()
-            .map(|(name, _)| crate::study::envelope::metric_by_case(&dir, name).map(|v| v[case as usize]))
-            .collect::<Result<_, _>>()
-            .map_err(|e| io(&dir, e))?;
-        m.push(row);
-    }
+    // Each metric column read once (NaN where a case failed), then the optimum's rows.
+    let columns: Vec<Vec<f64>> = p.metrics.iter().map(|(name, _)| crate::study::envelope::metric_by_case(&dir, name)).collect::<Result<_, _>>().map_err(|e| io(&dir, e))?;
+    let m = (0..nc).map(|j| columns.iter().map(|c| c[nc + j]).collect()).collect();
     Ok((file, m))
 }
 

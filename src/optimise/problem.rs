@@ -365,8 +365,7 @@ impl DesignProblem {
                 }
                 for k in 0..n.saturating_sub(1) {
                     // decreasing: x[k+1] − x[k] ≤ 0; increasing: x[k] − x[k+1] ≤ 0
-                    let mut g = vec![0.0; 0];
-                    g.resize(offset + n, 0.0);
+                    let mut g = vec![0.0; offset + n];
                     let s = if m == Monotonic::Decreasing { 1.0 } else { -1.0 };
                     g[offset + k + 1] = s;
                     g[offset + k] = -s;

@@ -466,7 +466,7 @@ pub fn minimise<P: Problem>(problem: &P, o: &Options, progress: &mut dyn FnMut(&
             Err(_) => f64::NEG_INFINITY,
         };
         let mut ratio = ratio_of(&trial);
-        let mut accepted = (xt.clone(), trial, step.clone());
+        let mut accepted = (xt, trial);
         if ratio < 1e-4 {
             // Second-order correction: constants from the trial point, minus the first
             // step's linear term, so the corrected step re-linearises the curvature.
@@ -482,7 +482,7 @@ pub fn minimise<P: Problem>(problem: &P, o: &Options, progress: &mut dyn FnMut(&
                     let r2 = ratio_of(&p2);
                     if r2 >= 1e-4 {
                         ratio = r2;
-                        accepted = (x2, p2, s2);
+                        accepted = (x2, p2);
                     }
                 }
             }
@@ -495,14 +495,13 @@ pub fn minimise<P: Problem>(problem: &P, o: &Options, progress: &mut dyn FnMut(&
             radius = (2.0 * radius).min(1e6);
         }
         if ok {
-            let (xn, pn, sn) = accepted;
+            let (xn, pn) = accepted;
             let pn = pn.expect("accepted points evaluated");
             let jn = d.jacobian(&xn, &pn)?;
             let g0 = lagrangian_gradient(&jac, &lam, &mu);
             let g1 = lagrangian_gradient(&jn, &lam, &mu);
             let y: Vec<f64> = g1.iter().zip(&g0).map(|(a, b)| a - b).collect();
             let s: Vec<f64> = (0..n).map(|i| (xn[i] - x[i]) / o.scale[i]).collect();
-            let _ = sn;
             bfgs(&mut bmat, &s, &y);
             x = xn;
             at = pn;

@@ -8,7 +8,7 @@ use std::path::Path;
 use polars::prelude::*;
 
 use super::dataset::{write_part, Cell, Column, ColumnKind};
-use super::spec::{ParamKind, ParamValue, Study};
+use super::spec::Study;
 
 /// One envelope entry: the extreme of a metric and the case that reaches it.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,12 +52,13 @@ pub fn extremes(dir: &Path, study: &Study, metrics: &[String]) -> Result<Vec<Ext
     }
     // best[metric][0 = max, 1 = min] = (value, case id)
     let mut best: Vec<[Option<(f64, u64)>; 2]> = vec![[None, None]; metrics.len()];
+    let names: Vec<[(String, String); 2]> = metrics.iter().map(|m| ["max", "min"].map(|stat| (format!("{m}__{stat}"), format!("{m}__{stat}_case")))).collect();
     for part in super::dataset::parts(dir) {
         let df = scan_part(&part)?.filter(col("status").eq(lit("ok"))).select(exprs.clone()).collect().map_err(|e| format!("{}: {e}", part.display()))?;
-        for (k, m) in metrics.iter().enumerate() {
-            for (si, stat) in ["max", "min"].iter().enumerate() {
-                let value = df.column(&format!("{m}__{stat}")).map_err(pl_err)?.f64().map_err(pl_err)?.get(0);
-                let case = df.column(&format!("{m}__{stat}_case")).map_err(pl_err)?.u64().map_err(pl_err)?.get(0);
+        for (k, pair) in names.iter().enumerate() {
+            for (si, (value_col, case_col)) in pair.iter().enumerate() {
+                let value = df.column(value_col).map_err(pl_err)?.f64().map_err(pl_err)?.get(0);
+                let case = df.column(case_col).map_err(pl_err)?.u64().map_err(pl_err)?.get(0);
                 let (Some(v), Some(c)) = (value, case) else { continue };
                 let better = match best[k][si] {
                     None => true,
@@ -73,17 +74,7 @@ pub fn extremes(dir: &Path, study: &Study, metrics: &[String]) -> Result<Vec<Ext
     for (k, m) in metrics.iter().enumerate() {
         for (si, stat) in ["max", "min"].into_iter().enumerate() {
             let Some((value, case_id)) = best[k][si] else { continue };
-            let p = study
-                .params
-                .iter()
-                .zip(study.case_values(case_id))
-                .map(|(p, v)| match (&p.kind, v) {
-                    (_, ParamValue::Number(x)) => Cell::Float(x),
-                    (ParamKind::File { names, .. }, ParamValue::File(i)) => Cell::Text(names[i].clone()),
-                    _ => unreachable!(),
-                })
-                .collect();
-            out.push(Extreme { metric: m.clone(), stat, value, case_id, params: p });
+            out.push(Extreme { metric: m.clone(), stat, value, case_id, params: super::runner::param_cells(study, case_id) });
         }
     }
     Ok(out)

@@ -85,10 +85,7 @@ pub fn post_process(study: &Study, dir: &Path) -> Result<PostProcess, StudyError
                     .map(|j| {
                         let c = offset + j;
                         let mut r = vec![Cell::Id(c)];
-                        r.extend(study.case_values(c).into_iter().map(|v| match v {
-                            spec::ParamValue::Number(x) => Cell::Float(x),
-                            spec::ParamValue::File(i) => Cell::Text(format!("{i}")),
-                        }));
+                        r.extend(runner::param_cells(study, c));
                         r
                     })
                     .collect();
@@ -112,7 +109,20 @@ pub fn post_process(study: &Study, dir: &Path) -> Result<PostProcess, StudyError
         }
         HistoryCases::All => {
             use rayon::prelude::*;
-            let written: Vec<Option<PathBuf>> = (0..study.cases()).into_par_iter().map(|id| write_history(study, id, dir).ok()).collect();
+            // A case that fails (its inputs, its trim) is already a row with its reason and
+            // gets no history; failing to write one stops.
+            let written: Vec<Option<PathBuf>> = (0..study.cases())
+                .into_par_iter()
+                .map(|id| {
+                    let Ok(cfg) = study.case_config(id) else { return Ok(None) };
+                    let out = dir.join("histories").join(format!("case_{id}"));
+                    match crate::job::run_to_folder(&cfg, &out) {
+                        Ok(_) => Ok(Some(out)),
+                        Err(e @ crate::job::JobError::Output(_)) => Err(StudyError::Io { file: out, message: e.to_string() }),
+                        Err(_) => Ok(None),
+                    }
+                })
+                .collect::<Result<_, _>>()?;
             pp.histories.extend(written.into_iter().flatten());
         }
     }

@@ -179,18 +179,27 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_else(|| "panic".into())
 }
 
+/// The parameter values of case `case` as table cells: numbers, or a file parameter's
+/// file name.
+pub fn param_cells(study: &Study, case: u64) -> Vec<Cell> {
+    study
+        .params
+        .iter()
+        .zip(study.case_values(case))
+        .map(|(p, v)| match (&p.kind, v) {
+            (_, ParamValue::Number(x)) => Cell::Float(x),
+            (ParamKind::File { names, .. }, ParamValue::File(i)) => Cell::Text(names[i].clone()),
+            (ParamKind::Number { .. }, ParamValue::File(_)) => unreachable!("numbers have no files"),
+        })
+        .collect()
+}
+
 /// Runs one case into its row.
 pub fn run_case(study: &Study, case: u64, n_metrics: usize) -> Vec<Cell> {
     let start = Instant::now();
     let reducers: Vec<(String, Reduce)> = study.file.metrics.iter().map(|m| (m.channel.clone(), m.reduce)).collect();
     let mut row = vec![Cell::Id(case)];
-    for (p, v) in study.params.iter().zip(study.case_values(case)) {
-        row.push(match (&p.kind, v) {
-            (_, ParamValue::Number(x)) => Cell::Float(x),
-            (ParamKind::File { names, .. }, ParamValue::File(i)) => Cell::Text(names[i].clone()),
-            _ => unreachable!(),
-        });
-    }
+    row.extend(param_cells(study, case));
     let result = match catch_unwind(AssertUnwindSafe(|| study.case_config(case))) {
         Ok(Ok(cfg)) => evaluate(&cfg, &reducers).map_err(|m| ("error".to_string(), m)),
         Ok(Err(e)) => Err(("invalid".to_string(), e.problems().iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; "))),
