@@ -34,7 +34,7 @@ fn bench(c: &mut Criterion) {
     // A state mid-impact, where every force is active.
     let model = Arc::new(Model::build(&cfg.system, &cfg.events).unwrap());
     let mut sim = Sim::new(model);
-    let ScenarioSpec::DropTest(d) = &cfg.scenario;
+    let ScenarioSpec::DropTest(d) = &cfg.scenario else { unreachable!("a drop-test configuration") };
     let (x0, _) = d.initial_state(&mut sim).unwrap();
     let mut x = x0.clone();
     let mut rk = gearsim::integrate::Rk4::new(x.len());

@@ -83,7 +83,7 @@ fn settled_static_stroke_matches_gas_law() {
     let s = mean(stroke);
     let swing = tail.iter().map(|&i| (stroke[i] - s).abs()).fold(0.0, f64::max);
     let OleoParams::Physical(o) = &cfg.system.legs[0].oleo else { panic!("physical oleo") };
-    let expect = static_stroke_closed_form(&o.gas, o.pneumatic_area, cfg.system.aircraft.mass * G);
+    let expect = static_stroke_closed_form(&o.gas, o.pneumatic_area, cfg.system.aircraft.mass() * G);
     assert!(swing < 1e-2, "not settled: swing {swing} m");
     assert!((s - expect).abs() < 5e-4, "settled stroke {s} vs gas law {expect}");
     // And the tyres carry the whole dropped weight, shared equally.
@@ -110,27 +110,34 @@ fn rk4_step(name: &str) -> f64 {
 #[test]
 fn metrics_converge_with_tolerance_and_step() {
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
-    let others = ["main_spin_up_load", "main_spring_back_load", "main_max_stroke", "main_strut_efficiency"];
     for e in std::fs::read_dir(crate::common::root().join("studies/configs")).unwrap() {
         let name = e.unwrap().path().file_stem().unwrap().to_string_lossy().into_owned();
         let cfg = load(&name, &[]);
         assert!(matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5), "{name} ships the default solver");
         let shipped = run(&cfg);
         let tight = run(&load(&name, &["solver.rtol=1e-6"]));
-        let (a, b) = (shipped.metric("main_peak_vertical_load"), tight.metric("main_peak_vertical_load"));
-        assert!(rel(a, b) < 1e-4, "{name}: peak {a} vs {b}");
-        for m in others {
-            let (a, b) = (shipped.metric(m), tight.metric(m));
-            assert!(rel(a, b) < 1e-3 || (a - b).abs() < 1e-9, "{name} {m}: {a} vs {b}");
-        }
         let h = rk4_step(&name);
         let coarse = run(&load(&name, &[&format!("solver={{method=\"rk4\", step={h}}}")]));
         let fine = run(&load(&name, &[&format!("solver={{method=\"rk4\", step={}}}", h / 2.0)]));
-        let (a, b) = (coarse.metric("main_peak_vertical_load"), fine.metric("main_peak_vertical_load"));
-        assert!(rel(a, b) < 1e-3, "{name} RK4: peak {a} vs {b}");
-        for m in others {
-            let (a, b) = (coarse.metric(m), fine.metric(m));
-            assert!((a - b).abs() <= 5e-3 * b.abs() + 1e-9, "{name} RK4 {m}: {a} vs {b}");
+        // A whole-aircraft run lasts seconds, and its nose leg meets the runway after the
+        // derotation: its peaks are held to 0.5 %, the drops' to 0.01–0.1 %.
+        let loose: f64 = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_)) { 5e-3 } else { 0.0 };
+        for leg in cfg.system.legs.iter().map(|l| l.name.as_str()) {
+            let m = |what: &str| format!("{leg}_{what}");
+            let others = [m("spin_up_load"), m("spring_back_load"), m("max_stroke"), m("strut_efficiency")];
+            let peak = m("peak_vertical_load");
+            let (a, b) = (shipped.metric(&peak), tight.metric(&peak));
+            assert!(rel(a, b) < loose.max(1e-4), "{name}: {peak} {a} vs {b}");
+            for m in &others {
+                let (a, b) = (shipped.metric(m), tight.metric(m));
+                assert!(rel(a, b) < loose.max(1e-3) || (a - b).abs() < 1e-9, "{name} {m}: {a} vs {b}");
+            }
+            let (a, b) = (coarse.metric(&peak), fine.metric(&peak));
+            assert!(rel(a, b) < loose.max(1e-3), "{name} RK4: {peak} {a} vs {b}");
+            for m in &others {
+                let (a, b) = (coarse.metric(m), fine.metric(m));
+                assert!((a - b).abs() <= 5e-3 * b.abs() + 1e-9, "{name} RK4 {m}: {a} vs {b}");
+            }
         }
     }
 }
@@ -274,7 +281,7 @@ fn fore_aft_leg_frequency_matches_the_closed_form() {
     let f_measured = (ups.len() - 1) as f64 / (ups[ups.len() - 1] - ups[0]);
     let leg = &cfg.system.legs[0];
     let m_u = leg.structure.unsprung_mass + leg.wheels.iter().map(|w| w.1.mass).sum::<f64>();
-    let big = cfg.system.aircraft.mass;
+    let big = cfg.system.aircraft.mass();
     let mu = m_u * big / (m_u + big);
     let (k, c) = (leg.structure.fore_aft_stiffness, leg.structure.fore_aft_damping);
     let zeta = c / (2.0 * (k * mu).sqrt());
@@ -284,7 +291,7 @@ fn fore_aft_leg_frequency_matches_the_closed_form() {
 
 /// Every shipped configuration run with fixed-step RK4 (0.4 ms; 0.2 ms pre-spun) agrees with the adaptive
 /// Dormand–Prince solution at tight tolerance: peak vertical load, spin-up and spring-back
-/// loads and stroke within 0.2 %.
+/// loads and stroke of every leg within 0.2 % (0.5 % on a whole-aircraft touchdown).
 #[test]
 fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
     for e in std::fs::read_dir(crate::common::root().join("studies/configs")).unwrap() {
@@ -293,9 +300,12 @@ fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
         let mut cfg = load(&name, &[]);
         cfg.solver = gearsim::scenario::Solver::Dopri5 { rtol: 1e-9, atol: 1e-9, max_step: 2e-4, max_steps: 10_000_000 };
         let tight = run(&cfg);
-        for m in ["main_peak_vertical_load", "main_spin_up_load", "main_spring_back_load", "main_max_stroke"] {
-            let (a, b) = (fixed.metric(m), tight.metric(m));
-            assert!((a - b).abs() <= 2e-3 * b.abs().max(1.0), "{name} {m}: RK4 {a} vs Dormand–Prince {b}");
+        let tol = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_)) { 5e-3 } else { 2e-3 };
+        for leg in cfg.system.legs.iter().map(|l| l.name.as_str()) {
+            for m in ["peak_vertical_load", "spin_up_load", "spring_back_load", "max_stroke"].map(|m| format!("{leg}_{m}")) {
+                let (a, b) = (fixed.metric(&m), tight.metric(&m));
+                assert!((a - b).abs() <= tol * b.abs().max(1.0), "{name} {m}: RK4 {a} vs Dormand–Prince {b}");
+            }
         }
     }
 }
@@ -325,7 +335,7 @@ fn sampled_controllers_run_at_their_rate_and_hold() {
         let cfg = if solver.is_empty() { load("main_gear_drop_3p05_vertical", &[]) } else { load("main_gear_drop_3p05_vertical", &[solver]) };
         let model = gearsim::scenario::run::assemble(&cfg).unwrap();
         let mut sim = Sim::new(model.clone());
-        let ScenarioSpec::DropTest(d) = &cfg.scenario;
+        let ScenarioSpec::DropTest(d) = &cfg.scenario else { unreachable!("a drop-test configuration") };
         let (x0, _) = d.initial_state(&mut sim).unwrap();
         let lift = model.lift_input();
         sim.ws.controllers.add(Box::new(Toggle { samples: 0, lift }), 0.0);

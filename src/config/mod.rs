@@ -49,6 +49,8 @@ use serde::{Deserialize, Serialize};
 use toml::Value;
 
 use crate::model::aircraft::SingleLegMass;
+use crate::model::airframe::{AirframeParams, KINDS};
+use crate::model::longitudinal::Longitudinal;
 use crate::model::leg::LegParams;
 use crate::model::oleo::OleoParams;
 use crate::model::runway::RunwayParams;
@@ -418,6 +420,23 @@ struct Wrapped<T> {
     value: T,
 }
 
+/// The aircraft file, read as the airframe its `kind` names (`drop_mass` when absent).
+fn airframe(mut v: Value, file: &Path, errors: &mut Vec<ConfigError>) -> Option<AirframeParams> {
+    let kind = match v.as_table_mut().and_then(|t| t.remove("kind")) {
+        None => "drop_mass".to_string(),
+        Some(Value::String(k)) => k,
+        Some(other) => other.to_string(),
+    };
+    match kind.as_str() {
+        "drop_mass" => typed::<SingleLegMass>(v, file, "", errors).map(AirframeParams::DropMass),
+        "longitudinal" => typed::<Longitudinal>(v, file, "", errors).map(AirframeParams::Longitudinal),
+        _ => {
+            errors.push(ConfigError::Invalid { file: file.to_path_buf(), field: "kind".into(), value: kind, rule: format!("must be one of {}", KINDS.join(", ")) });
+            None
+        }
+    }
+}
+
 fn typed<T: DeserializeOwned>(v: Value, file: &Path, prefix: &str, errors: &mut Vec<ConfigError>) -> Option<T> {
     let wrapped = !v.is_table();
     let result = if wrapped {
@@ -690,7 +709,7 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
     let file = |p: &str| loader.file_of(p, path);
     let get = |k: &str| doc.get(k).cloned().unwrap_or(Value::Table(Default::default()));
 
-    let aircraft: Option<SingleLegMass> = typed(get("aircraft"), &file("aircraft"), "", &mut errors);
+    let aircraft = airframe(get("aircraft"), &file("aircraft"), &mut errors);
     if let Some(a) = &aircraft {
         let mut c = Checks::default();
         a.check(&mut c);
@@ -817,7 +836,8 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         }
     }
     let mut events = Vec::new();
-    let input_names: Vec<&str> = crate::system::input_decls().iter().map(|d| d.name).collect();
+    let decls = aircraft.as_ref().map(crate::system::input_decls).unwrap_or_default();
+    let input_names: Vec<&str> = decls.iter().map(|d| d.name).collect();
     if let Some(v) = doc.get("events") {
         if let Some(list) = typed::<Vec<EventSpec>>(v.clone(), path, "events", &mut errors) {
             for (i, e) in list.iter().enumerate() {
@@ -855,9 +875,17 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
 /// (judged only when every component passed its own checks), a fixed step count within its
 /// bound, and a fixed step that resolves each tyre's small-slip relaxation.
 #[allow(clippy::too_many_arguments)]
-fn cross_checks(legs: &[LegSpec], aircraft: &SingleLegMass, scenario: &Scenario, solver: &Solver, components_ok: bool, path: &Path, file: &dyn Fn(&str) -> PathBuf, errors: &mut Vec<ConfigError>) {
+fn cross_checks(legs: &[LegSpec], aircraft: &AirframeParams, scenario: &Scenario, solver: &Solver, components_ok: bool, path: &Path, file: &dyn Fn(&str) -> PathBuf, errors: &mut Vec<ConfigError>) {
+    if !scenario.airframes().contains(&aircraft.kind()) {
+        errors.push(ConfigError::Invalid {
+            file: file("aircraft"),
+            field: "kind".into(),
+            value: format!("\"{}\"", aircraft.kind()),
+            rule: format!("the scenario runs on an aircraft of kind {}", scenario.airframes().iter().map(|k| format!("\"{k}\"")).collect::<Vec<_>>().join(" or ")),
+        });
+    }
     if let (true, [leg]) = (components_ok, legs) {
-        let w = aircraft.mass * crate::model::G;
+        let w = aircraft.mass() * crate::model::G;
         let full = leg.oleo.full_stroke_spring_force();
         if full < w {
             errors.push(ConfigError::Invalid {
@@ -923,10 +951,7 @@ impl Config {
             let slot: &mut f64 = match root {
                 "aircraft" => c.system.aircraft.number_mut(rest)?,
                 "runway" => c.system.runway.number_mut(rest)?,
-                "scenario" => {
-                    let Scenario::DropTest(d) = &mut c.scenario;
-                    d.number_mut(rest)?
-                }
+                "scenario" => c.scenario.number_mut(rest)?,
                 "gear" => {
                     let (leg, rest) = rest.split_once('.')?;
                     let tyre_at = self.resolved.get("gear").and_then(|g| g.get(leg)).is_some_and(|l| l.get("tyre_at").is_some());

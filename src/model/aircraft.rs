@@ -96,8 +96,31 @@ pub struct AirframeEval {
     pub accel_x: f64,
     /// Vertical acceleration (m/s², down positive).
     pub accel_z: f64,
-    /// Power of the external forces (lift, guide) on the system (W).
+    /// Power of the external forces (lift, guide, aerodynamics, thrust) on the system (W).
     pub external_power: f64,
+    /// Pitch (rad), pitch rate (rad/s) and pitch acceleration (rad/s²) of a rotating airframe.
+    pub pitch: f64,
+    pub pitch_rate: f64,
+    pub pitch_accel: f64,
+    /// Angle of attack (rad) and airspeed (m/s).
+    pub alpha: f64,
+    pub airspeed: f64,
+    /// Aerodynamic drag (N), total thrust (N), aerodynamic pitching moment about the CG (N·m).
+    pub drag: f64,
+    pub thrust: f64,
+    pub aero_moment: f64,
+    /// Height of the aerodynamic reference point (or the CG) above the runway (m).
+    pub height: f64,
+}
+
+/// The airframe's inputs at one evaluation.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct AirframeInputs {
+    pub lift_factor: f64,
+    pub elevator: f64,
+    pub throttle: f64,
+    pub spoiler: f64,
+    pub reverse: f64,
 }
 
 impl AirframeEval {

@@ -11,9 +11,13 @@
 //! Frames: earth axes x forward (direction of travel), y right, z down, origin on the
 //! runway or drop platform surface; each model's module doc states its own frame and signs.
 
+pub mod aero;
 pub mod aircraft;
+pub mod airframe;
 pub mod axle;
+pub mod engine;
 pub mod leg;
+pub mod longitudinal;
 pub mod oleo;
 pub mod runway;
 pub mod tyre;

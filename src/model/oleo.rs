@@ -568,6 +568,12 @@ impl OleoModel {
         sp.integral_at(&self.spring.cum, s) - base
     }
 
+    /// The stroke at which the extension stop holds the strut's pre-load with the leg
+    /// hanging free (m, negative: into the stop).
+    pub fn hanging_stroke(&self) -> f64 {
+        -self.spring_force(0.0).max(0.0) / self.stops.extension_stiffness
+    }
+
     /// Elastic energy in the end stops at stroke s (J).
     pub fn stop_energy(&self, s: f64) -> f64 {
         if s < 0.0 {

@@ -224,7 +224,7 @@ impl Scenario for DropTest {
                 targets.push(Target { name: format!("gear.{}.axle relative {name}̇", leg.name), terms });
             }
         }
-        let problem = TrimProblem { free, targets, tolerance: 1e-8, max_iterations: 50 };
+        let problem = TrimProblem { free, targets, typical: vec![], tolerance: 1e-8, max_iterations: 50 };
         let mut report = trim(sim, 0.0, &mut x, &problem)?;
         // Place the lowest tyre at the clearance above the platform (z = 0, down positive).
         let mut lowest = f64::NEG_INFINITY;

@@ -14,6 +14,7 @@
 pub mod driver;
 pub mod drop_test;
 pub mod run;
+pub mod touchdown;
 pub mod trim;
 
 use serde::{Deserialize, Serialize};
@@ -160,6 +161,7 @@ pub trait Scenario {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ScenarioSpec {
     DropTest(drop_test::DropTest),
+    Touchdown(touchdown::Touchdown),
 }
 
 /// Calls `$body` with `$s` bound to the scenario inside a [`ScenarioSpec`].
@@ -168,6 +170,7 @@ macro_rules! with_scenario {
     ($spec:expr, $s:ident => $body:expr) => {
         match $spec {
             $crate::scenario::ScenarioSpec::DropTest($s) => $body,
+            $crate::scenario::ScenarioSpec::Touchdown($s) => $body,
         }
     };
 }
@@ -182,8 +185,21 @@ impl ScenarioSpec {
     pub fn ground_speed(&self) -> f64 {
         with_scenario!(self, s => s.ground_speed())
     }
+    /// The airframe kinds (`kind` of the aircraft file) the scenario runs on.
+    pub fn airframes(&self) -> &'static [&'static str] {
+        match self {
+            ScenarioSpec::DropTest(_) => &["drop_mass"],
+            ScenarioSpec::Touchdown(_) => &["longitudinal"],
+        }
+    }
     /// The metric names and units a case of this model gives.
     pub fn metric_catalogue(&self, model: &Model) -> Vec<(String, &'static str)> {
         with_scenario!(self, s => s.metrics(model).catalogue())
+    }
+}
+
+impl crate::model::NumberFields for ScenarioSpec {
+    fn number_mut(&mut self, path: &str) -> Option<&mut f64> {
+        with_scenario!(self, s => s.number_mut(path))
     }
 }

@@ -23,6 +23,9 @@ pub struct TrimProblem {
     /// Indices of the states the trim may change, with their names.
     pub free: Vec<(usize, String)>,
     pub targets: Vec<Target>,
+    /// Typical magnitude of each free variable, which scales its Jacobian perturbation
+    /// (1e-7 of the larger of it and the variable); missing entries are 1e-3.
+    pub typical: Vec<f64>,
     /// Convergence: ‖targets‖∞ below this.
     pub tolerance: f64,
     pub max_iterations: usize,
@@ -46,8 +49,8 @@ pub enum TrimError {
     NotSquare { free: usize, targets: usize },
     #[error("trim Jacobian is singular at iteration {iteration}: the targets do not depend on the free states")]
     Singular { iteration: usize },
-    #[error("trim did not converge in {iterations} iterations: residual {residual:e} (tolerance {tolerance:e})")]
-    NotConverged { iterations: usize, residual: f64, tolerance: f64 },
+    #[error("trim did not converge in {iterations} iterations: residual {residual:e} (tolerance {tolerance:e}), largest in target `{worst}`")]
+    NotConverged { iterations: usize, residual: f64, tolerance: f64, worst: String },
 }
 
 fn residuals<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &[f64], p: &TrimProblem, dxdt: &mut [f64], out: &mut DVector<f64>) {
@@ -70,12 +73,12 @@ pub fn trim<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &mut [f64], p: &TrimP
     let mut iterations = 0;
     while r.amax() > p.tolerance {
         if iterations >= p.max_iterations {
-            return Err(TrimError::NotConverged { iterations, residual: r.amax(), tolerance: p.tolerance });
+            return Err(TrimError::NotConverged { iterations, residual: r.amax(), tolerance: p.tolerance, worst: p.targets[r.iamax()].name.clone() });
         }
         iterations += 1;
         let mut jac = DMatrix::zeros(n, n);
         for (c, &(i, _)) in p.free.iter().enumerate() {
-            let h = 1e-7 * x[i].abs().max(1e-3);
+            let h = 1e-7 * x[i].abs().max(p.typical.get(c).copied().unwrap_or(1e-3));
             let keep = x[i];
             x[i] = keep + h;
             residuals(sys, t, x, p, &mut dxdt, &mut r_try);
@@ -106,6 +109,28 @@ pub fn trim<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &mut [f64], p: &TrimP
     })
 }
 
+/// A case whose named inputs ride along as extra states with zero derivative, so a trim
+/// can solve for control settings (elevator, throttle) beside states: the trim's state
+/// vector is the case's followed by one entry per input.
+pub struct WithInputs<'a> {
+    pub sim: &'a mut crate::system::Sim,
+    pub inputs: Vec<usize>,
+}
+
+impl OdeSystem for WithInputs<'_> {
+    fn dim(&self) -> usize {
+        self.sim.model.dim() + self.inputs.len()
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], d: &mut [f64]) {
+        let n = self.sim.model.dim();
+        for (k, &i) in self.inputs.iter().enumerate() {
+            self.sim.ws.inputs.hold(i, x[n + k]);
+        }
+        self.sim.rhs(t, &x[..n], &mut d[..n]);
+        d[n..].fill(0.0);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -129,6 +154,7 @@ mod tests {
         let p = TrimProblem {
             free: vec![(0, "x".into())],
             targets: vec![Target { name: "xddot".into(), terms: vec![(1, 1.0)] }],
+            typical: vec![],
             tolerance: 1e-10,
             max_iterations: 50,
         };
@@ -141,7 +167,7 @@ mod tests {
     #[test]
     fn reports_a_mismatched_problem() {
         let mut x = [0.0, 0.0];
-        let p = TrimProblem { free: vec![], targets: vec![Target { name: "a".into(), terms: vec![(1, 1.0)] }], tolerance: 1e-9, max_iterations: 5 };
+        let p = TrimProblem { free: vec![], typical: vec![], targets: vec![Target { name: "a".into(), terms: vec![(1, 1.0)] }], tolerance: 1e-9, max_iterations: 5 };
         assert_eq!(trim(&mut Cubic, 0.0, &mut x, &p).unwrap_err(), TrimError::NotSquare { free: 0, targets: 1 });
     }
 }

@@ -32,7 +32,9 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 
 use crate::integrate::OdeSystem;
-use crate::model::aircraft::{AirframeEval, BodyMotion, SingleLegMass};
+use crate::model::aircraft::{AirframeEval, AirframeInputs, BodyMotion, SingleLegMass};
+use crate::model::airframe::{Airframe, AirframeParams};
+use crate::model::longitudinal::LongitudinalModel;
 use crate::model::axle::{Axle, AxleEval};
 use crate::model::leg::{leg_coordinates, LegFrame, LegParams, StructureEval};
 use crate::model::oleo::{OleoModel, OleoParams, StrutForces};
@@ -62,7 +64,7 @@ pub struct LegSpec {
 /// Validated data of a whole system.
 #[derive(Debug, Clone)]
 pub struct SystemSpec {
-    pub aircraft: SingleLegMass,
+    pub aircraft: AirframeParams,
     pub runway: RunwayParams,
     pub legs: Vec<LegSpec>,
 }
@@ -70,9 +72,9 @@ pub struct SystemSpec {
 /// The inputs the tree's sub-systems declare, in index order (each kind's inputs once:
 /// every instance reads the same input until a sub-system declares per-instance inputs,
 /// such as a brake-pressure command per wheel).
-pub fn input_decls() -> Vec<InputDecl> {
+pub fn input_decls(airframe: &AirframeParams) -> Vec<InputDecl> {
     let mut v: Vec<InputDecl> = Vec::new();
-    for d in SingleLegMass::INPUTS.iter().chain(RunwayParams::INPUTS) {
+    for d in airframe.inputs().iter().chain(RunwayParams::INPUTS) {
         if !v.iter().any(|x| x.name == d.name) {
             v.push(*d);
         }
@@ -113,7 +115,7 @@ pub struct LegNode {
 pub struct Model {
     pub layout: StateLayout,
     channels: Vec<Channel>,
-    pub airframe: SingleLegMass,
+    pub airframe: Airframe,
     /// State offset of the airframe slice.
     pub airframe_offset: usize,
     airframe_ledger: Slots,
@@ -125,6 +127,8 @@ pub struct Model {
     inputs: Inputs,
     lift_input: usize,
     friction_input: usize,
+    /// The airframe's control inputs (elevator, throttle, spoiler, reverse), where declared.
+    control_inputs: [Option<usize>; 4],
     /// Weight of the whole dropped assembly (N), the reference of the lift factor.
     drop_weight: f64,
     /// The fixed integration step the model will be stepped with (s), 0 for an adaptive
@@ -188,8 +192,13 @@ impl Model {
     ) -> Result<Self, AssemblyError> {
         let mut layout = StateLayout::default();
         let mut ledger = Ledger::default();
-        let airframe_offset = layout.push_decls("aircraft", SingleLegMass::STATES);
-        let airframe_ledger = ledger.register::<SingleLegMass>();
+        let airframe = spec.aircraft.build();
+        let airframe_offset = layout.push_decls("aircraft", airframe.states());
+        let airframe_ledger = match &airframe {
+            Airframe::DropMass(_) => ledger.register::<SingleLegMass>(),
+            Airframe::Longitudinal(_) => ledger.register::<LongitudinalModel>(),
+        };
+        let cg = spec.aircraft.cg();
         let mut legs = Vec::new();
         let mut unsprung = 0.0;
         for l in &spec.legs {
@@ -210,10 +219,11 @@ impl Model {
                 wheels.push(WheelNode { tyre: tyre(t), wheel: w.clone(), omega, slip, ledger: ledger.register::<TyreModel>() });
             }
             let structure_ledger = ledger.register::<LegParams>();
+            // Body axes have their origin at the CG.
             let a = l.attachment;
             legs.push(LegNode {
                 name: l.name.clone(),
-                attachment: Vector3::new(a[0], a[1], a[2]),
+                attachment: Vector3::new(a[0] - cg[0], a[1] - cg[1], a[2] - cg[2]),
                 structure: l.structure.clone(),
                 frame: l.structure.frame(),
                 oleo: oleo(&l.oleo),
@@ -226,18 +236,19 @@ impl Model {
         }
         let names: Vec<crate::model::StateDecl> = ledger.entries().iter().map(|e| crate::model::StateDecl { name: e.name, unit: "J" }).collect();
         let ledger_offset = layout.push_decls("energy", &names);
-        let mut inputs = Inputs::from_decls(&input_decls());
+        let mut inputs = Inputs::from_decls(&input_decls(&spec.aircraft));
         for (k, (name, trigger, action)) in events.iter().enumerate() {
             let input = inputs.index(name).ok_or_else(|| AssemblyError::UnknownInput { index: k, name: name.clone(), known: inputs.names().join(", ") })?;
             inputs.events.push(Event { trigger: *trigger, input, action: action.clone(), fired_at: None });
         }
         let lift_input = inputs.index("lift_factor").expect("declared");
         let friction_input = inputs.index("friction_scale").expect("declared");
+        let control_inputs = ["elevator", "throttle", "spoiler", "reverse"].map(|n| inputs.index(n));
         let mut m = Self {
             layout,
             channels: Vec::new(),
-            drop_weight: (spec.aircraft.mass + unsprung) * crate::model::G,
-            airframe: spec.aircraft.clone(),
+            drop_weight: (spec.aircraft.mass() + unsprung) * crate::model::G,
+            airframe,
             airframe_offset,
             airframe_ledger,
             runway: spec.runway.clone(),
@@ -247,6 +258,7 @@ impl Model {
             inputs,
             lift_input,
             friction_input,
+            control_inputs,
             fixed_step: 0.0,
         };
         m.channels = m.catalogue();
@@ -262,7 +274,10 @@ impl Model {
         for (i, n) in self.inputs.names().iter().enumerate() {
             c.push(Channel { name: format!("input.{n}"), unit: self.inputs.unit(i), source: Source::Input(i) });
         }
-        declare::<SingleLegMass, _>(&mut c, "aircraft.", at(|s: &Scratch| &s.airframe));
+        match self.airframe {
+            Airframe::DropMass(_) => declare::<SingleLegMass, _>(&mut c, "aircraft.", at(|s: &Scratch| &s.airframe)),
+            Airframe::Longitudinal(_) => declare::<LongitudinalModel, _>(&mut c, "aircraft.", at(|s: &Scratch| &s.airframe)),
+        }
         for (l, leg) in self.legs.iter().enumerate() {
             let p = format!("gear.{}.", leg.name);
             declare::<OleoModel, _>(&mut c, &p, at(move |s: &Scratch| &s.legs[l].oleo));
@@ -295,9 +310,15 @@ impl Model {
     pub fn lift_input(&self) -> usize {
         self.lift_input
     }
-    /// Weight of the dropped assembly (N).
+    /// Weight of the dropped assembly, or of the whole aircraft (N): airframe and unsprung
+    /// masses.
     pub fn drop_weight(&self) -> f64 {
         self.drop_weight
+    }
+
+    /// Index of a named input.
+    pub fn input_index(&self, name: &str) -> Option<usize> {
+        self.inputs.index(name)
     }
 
     /// Stored and mechanical energy at state x (J): kinetic, potential (datum z = 0),
@@ -332,7 +353,11 @@ impl Model {
     pub fn kinetic_energy(&self, x: &[f64]) -> f64 {
         let a = &x[self.airframe_offset..];
         use crate::model::aircraft::state as ac;
-        let mut e = 0.5 * self.airframe.mass * (a[ac::U].powi(2) + a[ac::W].powi(2));
+        let mut e = 0.5 * self.airframe.mass() * (a[ac::U].powi(2) + a[ac::W].powi(2));
+        if self.airframe.rotates() {
+            let q = a[crate::model::longitudinal::state::Q];
+            e += 0.5 * self.airframe.pitch_inertia() * q * q;
+        }
         for leg in &self.legs {
             let (_, v) = leg.axle.motion(&x[leg.axle_offset..]);
             e += 0.5 * leg.axle.mass * v.norm_squared();
@@ -448,6 +473,8 @@ impl OdeSystem for Sim {
         let m = &*self.model;
         let ws = &mut self.ws;
         let lift_factor = ws.inputs.value(m.lift_input, t);
+        let control = |k: usize| m.control_inputs[k].map_or(0.0, |i| ws.inputs.value(i, t));
+        let u_air = AirframeInputs { lift_factor, elevator: control(0), throttle: control(1), spoiler: control(2), reverse: control(3) };
         let friction_input = ws.inputs.value(m.friction_input, t);
         let ac = &x[m.airframe_offset..];
         let body = m.airframe.motion(ac);
@@ -455,6 +482,8 @@ impl OdeSystem for Sim {
         let lo = m.ledger_offset;
         d[lo..lo + m.ledger.len()].fill(0.0);
         let mut f_air = Vector3::zeros();
+        let mut m_air = 0.0;
+        let rotates = body.rotates;
         for (leg, ev) in m.legs.iter().zip(ws.scratch.legs.iter_mut()) {
             // Kinematics down: airframe → attachment → leg frame → axle → tyre contact.
             let LegKinematics { axle: r_axle, axle_velocity: v_axle, strut: es, fore: ep, stroke, stroke_rate, deflection: defl, deflection_rate: defl_rate } = m.leg_kinematics(leg, &body, x);
@@ -482,7 +511,14 @@ impl OdeSystem for Sim {
             let ground = Vector3::new(-drag - slope, 0.0, -fz);
             let f_axle = ground + es * strut.total - ep * st.bending;
             leg.axle.derivatives(&v_axle, &f_axle, &mut d[leg.axle_offset..]);
-            f_air += -(es * strut.total) + ep * st.bending;
+            let f_leg = -(es * strut.total) + ep * st.bending;
+            f_air += f_leg;
+            if rotates {
+                // The leg is a massless link to its unsprung mass: its force acts on the
+                // airframe with the moment it has at the axle.
+                let r = r_axle - body.position;
+                m_air += r.z * f_leg.x - r.x * f_leg.z;
+            }
             let rates = &mut d[lo..];
             feed::<OleoModel>(&leg.oleo_ledger, &strut, rates);
             feed::<LegParams>(&leg.structure_ledger, &st, rates);
@@ -490,10 +526,12 @@ impl OdeSystem for Sim {
             ev.structure = st;
             ev.axle = AxleEval { vertical_load: fz, drag_load: drag, slope_load: slope };
         }
-        let lift = lift_factor * m.drop_weight;
-        let mut ae = AirframeEval { lift_factor, ..Default::default() };
-        m.airframe.derivatives(ac, &f_air, lift, &mut d[m.airframe_offset..], &mut ae);
-        feed::<SingleLegMass>(&m.airframe_ledger, &ae, &mut d[lo..]);
+        let mut ae = AirframeEval::default();
+        m.airframe.derivatives(ac, &body, &f_air, m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], &mut ae);
+        match m.airframe {
+            Airframe::DropMass(_) => feed::<SingleLegMass>(&m.airframe_ledger, &ae, &mut d[lo..]),
+            Airframe::Longitudinal(_) => feed::<LongitudinalModel>(&m.airframe_ledger, &ae, &mut d[lo..]),
+        }
         ws.scratch.t = t;
         ws.scratch.airframe = ae;
     }

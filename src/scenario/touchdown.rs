@@ -1,0 +1,485 @@
+//! Whole-aircraft touchdown (CS/FAR 25.473 landing-load conditions, 25.479 level landing,
+//! 25.481 tail-down landing): the aircraft is trimmed in a steady approach at the sink rate,
+//! its gear hanging at full extension and the lowest tyre a given clearance above the
+//! runway, and released through impact, spin-up, derotation and nose-gear slap-down.
+//!
+//! The trim, in the air at the release height (so ground effect counts), takes one of
+//! two forms with aerodynamic lift:
+//! - sink rate and pitch attitude given: it finds the speed, elevator and throttle;
+//! - sink rate and speed given: it finds the pitch, elevator and throttle;
+//!
+//! both to zero forward, vertical and pitch acceleration (throttle only when the aircraft
+//! has engines; elevator only when the data give it a moment). With both speed and pitch
+//! given the heave is not trimmed: lift is what the aerodynamics give at that attitude.
+//! With prescribed lift (`lift = "prescribed"`, λ·W at the CG), speed and pitch are given.
+//! Wheels do not spin at release. Controls then hold their trimmed values unless events
+//! program them (elevator for derotation, spoilers, reverse thrust).
+//!
+//! Metrics, per leg (the drop-test set of [`crate::record::DropMetrics`], columns
+//! `<leg>_<metric>`: the nose leg's peak vertical load is the slap-down load) and for the
+//! aircraft (`aircraft_<metric>`): peak CG load factor, largest nose-down pitch rate,
+//! attitude at first contact and largest pitch.
+
+use serde::{Deserialize, Serialize};
+
+use super::trim::{trim, Target, TrimError, TrimProblem, TrimReport};
+use super::{Figure, MetricSet, PanelSpec, Scenario, SeriesSpec};
+use crate::model::aircraft::state as ac;
+use crate::model::airframe::Airframe;
+use crate::model::longitudinal::{state as lon, LiftModel};
+use crate::model::Checks;
+use crate::record::{DropMetrics, DropSummary, Recorder};
+use crate::system::{Channel, Model, Signal, Sim};
+
+/// Touchdown settings in a configuration file's `[scenario]`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Touchdown {
+    /// Sink rate at release (m/s), positive down: 3.05 m/s at design landing weight, 1.83 m/s
+    /// at design take-off weight (CS/FAR 25.473).
+    pub sink_rate: f64,
+    /// Forward speed (m/s); no wind, so it is also the airspeed.
+    #[serde(default)]
+    pub forward_speed: Option<f64>,
+    /// Pitch attitude at release (deg, nose up).
+    #[serde(default)]
+    pub pitch: Option<f64>,
+    /// Gap between the lowest tyre and the runway at release (m).
+    #[serde(default)]
+    pub initial_clearance: f64,
+    /// Lift factor λ for prescribed lift (lift = λ·W).
+    #[serde(default = "one")]
+    pub lift_factor: f64,
+    /// Spoiler deployment at release (0–1).
+    #[serde(default)]
+    pub spoiler: f64,
+    /// Simulated time (s).
+    #[serde(default = "five")]
+    pub duration: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn five() -> f64 {
+    5.0
+}
+
+/// The speed the trim starts from when it solves for the speed (m/s).
+const SPEED_GUESS: f64 = 70.0;
+
+impl crate::model::NumberFields for Touchdown {
+    fn number_mut(&mut self, path: &str) -> Option<&mut f64> {
+        Some(match path {
+            "sink_rate" => &mut self.sink_rate,
+            "forward_speed" => self.forward_speed.as_mut()?,
+            "pitch" => self.pitch.as_mut()?,
+            "initial_clearance" => &mut self.initial_clearance,
+            "lift_factor" => &mut self.lift_factor,
+            "spoiler" => &mut self.spoiler,
+            "duration" => &mut self.duration,
+            _ => return None,
+        })
+    }
+}
+
+/// The aircraft's own metrics of a touchdown.
+#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+pub struct AirframeSummary {
+    pub peak_load_factor: f64,
+    pub time_of_peak_load_factor: f64,
+    /// Largest nose-down pitch rate (deg/s, positive nose down).
+    pub max_nose_down_pitch_rate: f64,
+    pub time_of_max_nose_down_pitch_rate: f64,
+    /// Pitch at the first tyre contact (deg).
+    pub touchdown_pitch: f64,
+    pub time_of_touchdown: f64,
+    pub max_pitch: f64,
+}
+
+impl AirframeSummary {
+    pub fn fields(&self) -> [(&'static str, &'static str, f64); 7] {
+        [
+            ("peak_load_factor", "g", self.peak_load_factor),
+            ("time_of_peak_load_factor", "s", self.time_of_peak_load_factor),
+            ("max_nose_down_pitch_rate", "deg/s", self.max_nose_down_pitch_rate),
+            ("time_of_max_nose_down_pitch_rate", "s", self.time_of_max_nose_down_pitch_rate),
+            ("touchdown_pitch", "deg", self.touchdown_pitch),
+            ("time_of_touchdown", "s", self.time_of_touchdown),
+            ("max_pitch", "deg", self.max_pitch),
+        ]
+    }
+}
+
+/// The touchdown's metric set: one [`DropMetrics`] per leg and the aircraft's own.
+pub struct TouchdownMetricSet {
+    legs: Vec<DropMetrics>,
+    /// Channel indices: load factor, pitch, pitch rate, then each leg's vertical load.
+    idx: Vec<usize>,
+    air: AirframeSummary,
+    touched: bool,
+}
+
+impl TouchdownMetricSet {
+    pub fn summaries(&self) -> Vec<DropSummary> {
+        self.legs.iter().map(|l| l.summary()).collect()
+    }
+    pub fn airframe(&self) -> &AirframeSummary {
+        &self.air
+    }
+    fn airframe_channels(&self) -> Vec<String> {
+        let mut v: Vec<String> = ["aircraft.load_factor", "aircraft.pitch", "aircraft.pitch_rate"].iter().map(|s| s.to_string()).collect();
+        v.extend(self.legs.iter().map(|l| format!("gear.{}.vertical_load", l.leg())));
+        v
+    }
+}
+
+impl Recorder for TouchdownMetricSet {
+    fn begin(&mut self, c: &[Channel]) {
+        for l in &mut self.legs {
+            l.begin(c);
+        }
+        self.idx = self.airframe_channels().iter().map(|n| c.iter().position(|ch| &ch.name == n).expect("touchdown metrics need their channels in the row")).collect();
+        self.air = AirframeSummary { max_pitch: f64::NEG_INFINITY, ..Default::default() };
+        self.touched = false;
+    }
+    fn record(&mut self, t: f64, row: &[f64]) {
+        for l in &mut self.legs {
+            l.record(t, row);
+        }
+        let (nz, pitch, rate) = (row[self.idx[0]], row[self.idx[1]], row[self.idx[2]]);
+        let a = &mut self.air;
+        if nz > a.peak_load_factor {
+            a.peak_load_factor = nz;
+            a.time_of_peak_load_factor = t;
+        }
+        if -rate > a.max_nose_down_pitch_rate {
+            a.max_nose_down_pitch_rate = -rate;
+            a.time_of_max_nose_down_pitch_rate = t;
+        }
+        a.max_pitch = a.max_pitch.max(pitch);
+        if !self.touched && self.idx[3..].iter().any(|&i| row[i] > 0.0) {
+            self.touched = true;
+            a.touchdown_pitch = pitch;
+            a.time_of_touchdown = t;
+        }
+    }
+}
+
+impl MetricSet for TouchdownMetricSet {
+    fn required_channels(&self) -> Vec<String> {
+        let mut v = Vec::new();
+        for c in self.legs.iter().flat_map(|l| l.required_channels()).chain(self.airframe_channels()) {
+            if !v.contains(&c) {
+                v.push(c);
+            }
+        }
+        v
+    }
+    fn catalogue(&self) -> Vec<(String, &'static str)> {
+        let mut v = Vec::new();
+        for l in &self.legs {
+            for (suffix, unit, _) in DropSummary::default().fields() {
+                v.push((format!("{}_{suffix}", l.leg()), unit));
+            }
+        }
+        for (suffix, unit, _) in AirframeSummary::default().fields() {
+            v.push((format!("aircraft_{suffix}"), unit));
+        }
+        v
+    }
+    fn values(&self) -> Vec<f64> {
+        let mut v: Vec<f64> = self.legs.iter().flat_map(|l| l.summary().fields().map(|f| f.2)).collect();
+        v.extend(self.air.fields().map(|f| f.2));
+        v
+    }
+    fn summary_lines(&self) -> Vec<String> {
+        let a = &self.air;
+        let mut out = vec![
+            format!("aircraft: touchdown at {:.3} s, pitch {:.2}°; max pitch {:.2}°", a.time_of_touchdown, a.touchdown_pitch, a.max_pitch),
+            format!("  peak CG load factor   {:8.3} g at {:.3} s", a.peak_load_factor, a.time_of_peak_load_factor),
+            format!("  max nose-down rate    {:8.2} °/s at {:.3} s", a.max_nose_down_pitch_rate, a.time_of_max_nose_down_pitch_rate),
+        ];
+        for s in self.summaries() {
+            out.push(format!("gear.{}:", s.leg));
+            out.push(format!("  peak vertical load   {:10.1} kN at {:.3} s", s.peak_vertical_load * 1e-3, s.time_of_peak_vertical_load));
+            out.push(format!("  spin-up (aft) load   {:10.1} kN at {:.3} s", s.spin_up_load * 1e-3, s.time_of_spin_up_load));
+            out.push(format!("  spring-back (fwd)    {:10.1} kN at {:.3} s", s.spring_back_load * 1e-3, s.time_of_spring_back_load));
+            out.push(format!("  max stroke           {:10.4} m  (margin to stop {:.4} m)", s.max_stroke, s.stroke_margin));
+            out.push(format!("  max tyre deflection  {:10.4} m  (margin to rim {:.4} m)", s.max_tyre_deflection, s.tyre_bottoming_margin));
+            out.push(format!("  energy absorbed      {:10.1} kJ in first compression (strut efficiency {:.1} %)", s.strut_energy * 1e-3, s.strut_efficiency * 100.0));
+        }
+        out
+    }
+    fn summary_json(&self) -> serde_json::Value {
+        serde_json::json!({ "aircraft": self.air, "legs": self.summaries() })
+    }
+    fn travel(&self) -> f64 {
+        self.summaries().iter().map(|s| s.max_stroke.max(0.0) + s.max_tyre_deflection).fold(0.0, f64::max)
+    }
+}
+
+impl Scenario for Touchdown {
+    type Metrics = TouchdownMetricSet;
+
+    fn check(&self, legs: usize, c: &mut Checks) {
+        c.in_range("sink_rate", self.sink_rate, 0.0, 10.0);
+        if let Some(v) = self.forward_speed {
+            c.in_range("forward_speed", v, 1.0, 150.0);
+        }
+        if let Some(p) = self.pitch {
+            c.in_range("pitch", p, -10.0, 25.0);
+        }
+        c.rule(self.forward_speed.is_some() || self.pitch.is_some(), "forward_speed", "none (nor pitch)", "give the forward speed, the pitch attitude, or both");
+        c.in_range("initial_clearance", self.initial_clearance, 0.0, 5.0);
+        c.in_range("lift_factor", self.lift_factor, 0.0, 2.0);
+        c.in_range("spoiler", self.spoiler, 0.0, 1.0);
+        c.rule(self.duration > 0.0 && self.duration <= 600.0, "duration", self.duration, "must lie in (0, 600] s");
+        c.rule(legs >= 1, "kind", "\"touchdown\" with no legs", "needs at least one leg");
+    }
+
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    fn ground_speed(&self) -> f64 {
+        self.forward_speed.unwrap_or(SPEED_GUESS)
+    }
+
+    fn initial_state(&self, sim: &mut Sim) -> Result<(Vec<f64>, TrimReport), TrimError> {
+        let model = sim.model.clone();
+        let Airframe::Longitudinal(air) = &model.airframe else { unreachable!("the configuration checks the airframe kind") };
+        let input = |n: &str| model.input_index(n).expect("declared by the longitudinal airframe");
+        let (lift_i, elev_i, thr_i, spoil_i) = (input("lift_factor"), input("elevator"), input("throttle"), input("spoiler"));
+        sim.ws.inputs.set_initial(lift_i, Signal::Constant(self.lift_factor));
+        sim.ws.inputs.set_initial(spoil_i, Signal::Constant(self.spoiler));
+        sim.ws.inputs.reset();
+        let a = model.airframe_offset;
+        let mut x = vec![0.0; model.dim()];
+        x[a + ac::Z] = -50.0;
+        x[a + ac::U] = self.forward_speed.unwrap_or(SPEED_GUESS);
+        x[a + ac::W] = self.sink_rate;
+        x[a + lon::THETA] = self.pitch.unwrap_or(0.0).to_radians();
+        // The trim's unknowns: each axle's offset from its hanging point (body axes, x and
+        // z), the speed or the pitch, the throttle and the elevator.
+        let mut names: Vec<String> = Vec::new();
+        for leg in &model.legs {
+            names.push(format!("gear.{}.axle.x (body)", leg.name));
+            names.push(format!("gear.{}.axle.z (body)", leg.name));
+        }
+        let mut trim_targets: Vec<String> = model.legs.iter().flat_map(|l| [format!("gear.{} axle relative u̇", l.name), format!("gear.{} axle relative ẇ", l.name)]).collect();
+        let aerodynamic = air.lift == LiftModel::Aerodynamic;
+        let airframe_var = match (aerodynamic, self.forward_speed, self.pitch) {
+            (true, Some(_), None) => Some((a + lon::THETA, "aircraft.theta")),
+            (true, None, Some(_)) => Some((a + ac::U, "aircraft.u")),
+            _ => None,
+        };
+        if let Some((_, n)) = airframe_var {
+            names.push(n.to_string());
+            trim_targets.push("aircraft ẇ".into());
+        }
+        let mut inputs = Vec::new();
+        if air.engine_count() > 0 {
+            inputs.push(thr_i);
+            names.push("input.throttle".into());
+            trim_targets.push("aircraft u̇".into());
+        }
+        if air.aero_params().is_some_and(|p| p.cm_elevator != 0.0) {
+            inputs.push(elev_i);
+            names.push("input.elevator".into());
+            trim_targets.push("aircraft q̇".into());
+        }
+        let mut v: Vec<f64> = vec![0.0; 2 * model.legs.len()];
+        if let Some((i, _)) = airframe_var {
+            v.push(x[i]);
+        }
+        v.extend(inputs.iter().map(|&i| if i == thr_i { 0.3 } else { 0.0 }));
+        let problem = TrimProblem {
+            free: names.iter().cloned().enumerate().collect(),
+            targets: trim_targets.into_iter().enumerate().map(|(k, name)| Target { name, terms: vec![(k, 1.0)] }).collect(),
+            typical: vec![1.0; names.len()],
+            tolerance: 1e-7,
+            max_iterations: 60,
+        };
+        let mut report = TrimReport { converged: true, iterations: 0, residual: 0.0, free_states: vec![] };
+        // Trim high, lower the aircraft to the release height and trim again there (ground
+        // effect), then lower it once more for what the second trim moved.
+        for pass in 0..3 {
+            let mut t = ApproachTrim { sim: &mut *sim, base: x.clone(), d: vec![0.0; model.dim()], airframe_var: airframe_var.map(|p| p.0), inputs: inputs.clone() };
+            if pass < 2 {
+                report = trim(&mut t, 0.0, &mut v, &problem)?;
+            }
+            x = t.state(&v);
+            let mut lowest = f64::NEG_INFINITY;
+            for leg in &model.legs {
+                let z = x[leg.axle_offset + leg.axle.z_index()];
+                for wh in &leg.wheels {
+                    lowest = lowest.max(z + wh.tyre.radius);
+                }
+            }
+            x[a + ac::Z] += -self.initial_clearance - lowest;
+        }
+        let k0 = 2 * model.legs.len() + airframe_var.is_some() as usize;
+        for (k, &i) in inputs.iter().enumerate() {
+            sim.ws.inputs.set_initial(i, Signal::Constant(v[k0 + k]));
+        }
+        sim.ws.inputs.reset();
+        sim.ws.x_start = x[a + ac::X];
+        Ok((x, report))
+    }
+
+    fn default_channels(&self, model: &Model) -> Vec<String> {
+        let mut v: Vec<String> = [
+            "aircraft.x",
+            "aircraft.z",
+            "aircraft.u",
+            "aircraft.w",
+            "aircraft.pitch",
+            "aircraft.pitch_rate",
+            "aircraft.load_factor",
+            "aircraft.alpha",
+            "aircraft.lift",
+            "aircraft.drag",
+            "aircraft.thrust",
+            "aircraft.height",
+            "input.elevator",
+            "input.throttle",
+            "input.spoiler",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        for leg in &model.legs {
+            let n = &leg.name;
+            for q in ["vertical_load", "drag_load", "oleo.stroke", "oleo.stroke_rate", "oleo.force", "axle.bending_force"] {
+                v.push(format!("gear.{n}.{q}"));
+            }
+            for w in 0..leg.wheels.len() {
+                v.push(format!("gear.{n}.wheel[{w}].omega"));
+                v.push(format!("gear.{n}.wheel[{w}].tyre.deflection"));
+            }
+        }
+        v
+    }
+
+    fn metrics(&self, model: &Model) -> TouchdownMetricSet {
+        let legs = model
+            .legs
+            .iter()
+            .map(|l| {
+                let bottoming = l.wheels.iter().map(|w| w.tyre.bottoming()).fold(f64::INFINITY, f64::min);
+                DropMetrics::new(&l.name, l.oleo.stroke, bottoming, l.wheels.len())
+            })
+            .collect();
+        TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), touched: false }
+    }
+
+    fn figures(&self, model: &Model, _metrics: &TouchdownMetricSet) -> Vec<Figure> {
+        let s = |label: &str, y: &str, scale: f64| SeriesSpec { label: label.to_string(), x: "time".into(), y: y.to_string(), scale };
+        let mut panels = vec![
+            PanelSpec { y_label: "vertical load (kN)".into(), series: vec![] },
+            PanelSpec { y_label: "ground drag (kN)".into(), series: vec![] },
+            PanelSpec { y_label: "stroke (m)".into(), series: vec![] },
+        ];
+        for leg in &model.legs {
+            let n = leg.name.as_str();
+            panels[0].series.push(s(n, &format!("gear.{n}.vertical_load"), 1e-3));
+            panels[1].series.push(s(n, &format!("gear.{n}.drag_load"), 1e-3));
+            panels[2].series.push(s(n, &format!("gear.{n}.oleo.stroke"), 1.0));
+        }
+        let aircraft = vec![
+            PanelSpec { y_label: "pitch (deg)".into(), series: vec![s("pitch", "aircraft.pitch", 1.0)] },
+            PanelSpec { y_label: "pitch rate (deg/s)".into(), series: vec![s("pitch rate", "aircraft.pitch_rate", 1.0)] },
+            PanelSpec { y_label: "CG load factor (g)".into(), series: vec![s("n_z", "aircraft.load_factor", 1.0)] },
+        ];
+        vec![
+            Figure { stem: "time_history".into(), title: "Touchdown — gear loads and strokes".into(), x_label: "time (s)".into(), size: (1000, 900), panels },
+            Figure { stem: "aircraft".into(), title: "Touchdown — aircraft pitch and load factor".into(), x_label: "time (s)".into(), size: (1000, 800), panels: aircraft },
+        ]
+    }
+}
+
+/// The approach trim's system: its variables are each axle's offset from its hanging point
+/// in body axes (so the gear turns with the aircraft while the trim changes the pitch), the
+/// speed or pitch, and the inputs; its "derivatives" are the trim residuals themselves —
+/// each axle's acceleration relative to the body point it hangs from, and the aircraft's
+/// accelerations the trim drives to zero.
+struct ApproachTrim<'a> {
+    sim: &'a mut Sim,
+    base: Vec<f64>,
+    d: Vec<f64>,
+    airframe_var: Option<usize>,
+    inputs: Vec<usize>,
+}
+
+impl ApproachTrim<'_> {
+    /// The case's state for trim variables `v`.
+    fn state(&mut self, v: &[f64]) -> Vec<f64> {
+        let model = self.sim.model.clone();
+        let a = model.airframe_offset;
+        let mut x = self.base.clone();
+        let nl = model.legs.len();
+        if let Some(i) = self.airframe_var {
+            x[i] = v[2 * nl];
+        }
+        let k0 = 2 * nl + self.airframe_var.is_some() as usize;
+        for (k, &i) in self.inputs.iter().enumerate() {
+            self.sim.ws.inputs.hold(i, v[k0 + k]);
+        }
+        let body = model.airframe.motion(&x[a..]);
+        for (l, leg) in model.legs.iter().enumerate() {
+            let hang = leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke());
+            let p = hang + nalgebra::Vector3::new(v[2 * l], 0.0, v[2 * l + 1]);
+            let (r, vel) = body.point(&p);
+            leg.axle.set_motion(&mut x[leg.axle_offset..], &r, &vel);
+        }
+        x
+    }
+}
+
+impl crate::integrate::OdeSystem for ApproachTrim<'_> {
+    fn dim(&self) -> usize {
+        0
+    }
+    fn rhs(&mut self, t: f64, v: &[f64], out: &mut [f64]) {
+        let x = self.state(v);
+        let model = self.sim.model.clone();
+        let a = model.airframe_offset;
+        let mut d = std::mem::take(&mut self.d);
+        self.sim.rhs(t, &x, &mut d);
+        let body = model.airframe.motion(&x[a..]);
+        let qdot = d[a + lon::Q];
+        let mut k = 0;
+        for leg in &model.legs {
+            let off = leg.axle_offset;
+            let (r, _) = leg.axle.motion(&x[off..]);
+            let arm = r - body.position;
+            let states = leg.axle.states();
+            let n = states.len() / 2;
+            for j in 0..n {
+                let acc = d[off + n + j];
+                match states[j].name {
+                    "x" => {
+                        out[k] = acc - d[a + ac::U] - qdot * arm.z;
+                        k += 1;
+                    }
+                    "z" => {
+                        out[k] = acc - d[a + ac::W] + qdot * arm.x;
+                        k += 1;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        if self.airframe_var.is_some() {
+            out[k] = d[a + ac::W];
+            k += 1;
+        }
+        for &i in &self.inputs {
+            let name = model.inputs().names()[i];
+            out[k] = if name == "throttle" { d[a + ac::U] } else { qdot };
+            k += 1;
+        }
+        self.d = d;
+    }
+}
