@@ -134,6 +134,11 @@ pub trait MetricSet: Recorder {
     fn travel(&self) -> f64 {
         0.0
     }
+    /// The energy the balance error is judged against (J), if not the default: kinetic
+    /// energy at release plus the weight's work over [`MetricSet::travel`].
+    fn energy_scale(&self, _model: &Model, _x0: &[f64]) -> Option<f64> {
+        None
+    }
 }
 
 /// A test or flight case.

@@ -212,7 +212,7 @@ fn case_of<S: Scenario, R: Recorder>(s: &S, cfg: &Config, writer: Option<R>, obs
     let residual = model.energy_residual(&x0, &outcome.final_state);
     // The energy scale of the case: kinetic energy at release plus the work of the weight
     // over the gear's travel.
-    let to_absorb = model.kinetic_energy(&x0) + model.drop_weight() * metrics.travel();
+    let to_absorb = metrics.energy_scale(&model, &x0).unwrap_or_else(|| model.kinetic_energy(&x0) + model.drop_weight() * metrics.travel());
     let (catalogue, values) = (metrics.catalogue(), metrics.values());
     let metrics_out = catalogue.into_iter().zip(values).map(|((name, unit), value)| super::Metric { name, unit, value }).collect();
     Ok(CaseResult {

@@ -217,6 +217,14 @@ impl MetricSet for TouchdownMetricSet {
     fn travel(&self) -> f64 {
         self.summaries().iter().map(|s| s.max_stroke.max(0.0) + s.max_tyre_deflection).fold(0.0, f64::max)
     }
+    /// The energy the gear has to absorb: the vertical kinetic energy at release plus the
+    /// weight's work over the gear's travel (the forward kinetic energy, a hundred times
+    /// larger, mostly stays with the aircraft and would hide errors).
+    fn energy_scale(&self, model: &Model, x0: &[f64]) -> Option<f64> {
+        let w = x0[model.airframe_offset + ac::W];
+        let m = model.drop_weight() / crate::model::G;
+        Some(0.5 * m * w * w + model.drop_weight() * self.travel())
+    }
 }
 
 impl Scenario for Touchdown {
@@ -225,7 +233,7 @@ impl Scenario for Touchdown {
     fn check(&self, legs: usize, c: &mut Checks) {
         c.in_range("sink_rate", self.sink_rate, 0.0, 10.0);
         if let Some(v) = self.forward_speed {
-            c.in_range("forward_speed", v, 1.0, 150.0);
+            c.in_range("forward_speed", v, 0.0, 150.0);
         }
         if let Some(p) = self.pitch {
             c.in_range("pitch", p, -10.0, 25.0);

@@ -109,28 +109,6 @@ pub fn trim<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &mut [f64], p: &TrimP
     })
 }
 
-/// A case whose named inputs ride along as extra states with zero derivative, so a trim
-/// can solve for control settings (elevator, throttle) beside states: the trim's state
-/// vector is the case's followed by one entry per input.
-pub struct WithInputs<'a> {
-    pub sim: &'a mut crate::system::Sim,
-    pub inputs: Vec<usize>,
-}
-
-impl OdeSystem for WithInputs<'_> {
-    fn dim(&self) -> usize {
-        self.sim.model.dim() + self.inputs.len()
-    }
-    fn rhs(&mut self, t: f64, x: &[f64], d: &mut [f64]) {
-        let n = self.sim.model.dim();
-        for (k, &i) in self.inputs.iter().enumerate() {
-            self.sim.ws.inputs.hold(i, x[n + k]);
-        }
-        self.sim.rhs(t, &x[..n], &mut d[..n]);
-        d[n..].fill(0.0);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -388,7 +388,13 @@ impl Model {
         let (ra, va) = body.point(&leg.attachment);
         let (axle, axle_velocity) = leg.axle.motion(&x[leg.axle_offset..]);
         let (strut, fore) = self.leg_axes(leg, body);
-        let (stroke, stroke_rate, deflection, deflection_rate) = leg_coordinates(leg.structure.length, &strut, &fore, &(axle - ra), &(axle_velocity - va));
+        let (rel, mut vrel) = (axle - ra, axle_velocity - va);
+        if body.rotates {
+            // The leg axes turn with the body: the rates of the leg coordinates are the
+            // projections of the velocity seen in the body, ṙ − ω × r.
+            vrel -= body.rate.cross(&rel);
+        }
+        let (stroke, stroke_rate, deflection, deflection_rate) = leg_coordinates(leg.structure.length, &strut, &fore, &rel, &vrel);
         LegKinematics { axle, axle_velocity, strut, fore, stroke, stroke_rate, deflection, deflection_rate }
     }
 
