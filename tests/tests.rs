@@ -1,5 +1,6 @@
 //! Integration tests, one binary with modules by concern (ripgrep's layout).
 
+mod aircraft;
 mod common;
 mod config_errors;
 mod end_to_end;

@@ -44,7 +44,8 @@ pub struct Touchdown {
     /// Pitch attitude at release (deg, nose up).
     #[serde(default)]
     pub pitch: Option<f64>,
-    /// Gap between the lowest tyre and the runway at release (m).
+    /// Gap between the lowest tyre and the runway at release (m); 0 releases it 1 mm clear,
+    /// so that no tyre force enters the trim.
     #[serde(default)]
     pub initial_clearance: f64,
     /// Lift factor λ for prescribed lift (lift = λ·W).
@@ -64,6 +65,10 @@ fn one() -> f64 {
 fn five() -> f64 {
     5.0
 }
+
+/// The least clearance the aircraft is trimmed and released at (m): a tyre just touching
+/// would put the kink of its force law inside the trim's Newton steps.
+const TRIM_CLEARANCE: f64 = 1e-3;
 
 /// The speed the trim starts from when it solves for the speed (m/s).
 const SPEED_GUESS: f64 = 70.0;
@@ -310,13 +315,11 @@ impl Scenario for Touchdown {
             max_iterations: 60,
         };
         let mut report = TrimReport { converged: true, iterations: 0, residual: 0.0, free_states: vec![] };
-        // Trim high, lower the aircraft to the release height and trim again there (ground
-        // effect), then lower it once more for what the second trim moved.
-        for pass in 0..3 {
+        // Trim high, lower the aircraft to the release height, and trim again there (ground
+        // effect) until the lowering has nothing left to move.
+        for pass in 0..8 {
             let mut t = ApproachTrim { sim: &mut *sim, base: x.clone(), d: vec![0.0; model.dim()], airframe_var: airframe_var.map(|p| p.0), inputs: inputs.clone() };
-            if pass < 2 {
-                report = trim(&mut t, 0.0, &mut v, &problem)?;
-            }
+            report = trim(&mut t, 0.0, &mut v, &problem)?;
             x = t.state(&v);
             let mut lowest = f64::NEG_INFINITY;
             for leg in &model.legs {
@@ -325,8 +328,13 @@ impl Scenario for Touchdown {
                     lowest = lowest.max(z + wh.tyre.radius);
                 }
             }
-            x[a + ac::Z] += -self.initial_clearance - lowest;
+            let dz = -self.initial_clearance.max(TRIM_CLEARANCE) - lowest;
+            x[a + ac::Z] += dz;
+            if pass > 0 && dz.abs() < 1e-9 {
+                break;
+            }
         }
+        x = ApproachTrim { sim: &mut *sim, base: x, d: Vec::new(), airframe_var: airframe_var.map(|p| p.0), inputs: inputs.clone() }.state(&v);
         let k0 = 2 * model.legs.len() + airframe_var.is_some() as usize;
         for (k, &i) in inputs.iter().enumerate() {
             sim.ws.inputs.set_initial(i, Signal::Constant(v[k0 + k]));

@@ -1,0 +1,224 @@
+//! The whole aircraft (3-DOF longitudinal airframe on several legs): conservation laws, the
+//! static reaction split, symmetry, reduction to the single-leg drop, the energy ledger and
+//! the approach trim.
+
+use gearsim::config::Config;
+use gearsim::integrate::OdeSystem;
+use gearsim::model::aircraft::state as ac;
+use gearsim::model::longitudinal::state as lon;
+use gearsim::model::G;
+use gearsim::scenario::driver::Quiet;
+use gearsim::scenario::{run::assemble, simulate, RunStatus, Scenario, ScenarioSpec, Solver};
+use gearsim::system::{Model, Sim};
+
+use crate::common::{load, root, run};
+
+const EXAMPLE: &str = "single_aisle_touchdown_3p05";
+
+/// The example aircraft's mass, inertia and CG with no aerodynamics and no engines, lift
+/// prescribed: a bare rigid body on the example's three legs.
+const BARE: &str = "kind = \"longitudinal\"\nmass = 62757.0\npitch_inertia = 3.781e6\ncg = [-16.680, 0.0, 0.907]\nlift = \"prescribed\"\n";
+
+/// A shipped configuration with its aircraft file replaced by `aircraft` (TOML text) and its
+/// `[scenario]` and everything after it by `scenario`, written into a temporary folder.
+fn variant(name: &str, aircraft: &str, scenario: &str) -> (tempfile::TempDir, Config) {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("aircraft.toml");
+    std::fs::write(&a, aircraft).unwrap();
+    let src = std::fs::read_to_string(root().join(format!("studies/configs/{name}.toml"))).unwrap();
+    let head = &src[..src.find("[scenario]").unwrap()];
+    let line = head.lines().find(|l| l.starts_with("aircraft = ")).unwrap();
+    let text = head.replace(line, &format!("aircraft = \"{}\"", a.display())).replace("../components", &root().join("studies/components").display().to_string()) + scenario;
+    let p = dir.path().join("case.toml");
+    std::fs::write(&p, text).unwrap();
+    let cfg = gearsim::config::load(&p, &[]).unwrap_or_else(|e| panic!("{e}"));
+    (dir, cfg)
+}
+
+/// The example configuration on the bare aircraft, with the scenario replaced.
+fn bare(scenario: &str) -> (tempfile::TempDir, Config) {
+    variant(EXAMPLE, BARE, scenario)
+}
+
+/// Linear momentum (x, z) and the angular momentum about the system's centre of mass of
+/// the airframe, the unsprung masses and the wheels' spin.
+fn momenta(m: &Model, x: &[f64]) -> (f64, f64, f64) {
+    let a = &x[m.airframe_offset..];
+    let mut bodies = vec![(m.airframe.mass(), a[ac::X], a[ac::Z], a[ac::U], a[ac::W])];
+    for leg in &m.legs {
+        let (r, v) = leg.axle.motion(&x[leg.axle_offset..]);
+        bodies.push((leg.axle.mass, r.x, r.z, v.x, v.z));
+    }
+    let mt: f64 = bodies.iter().map(|b| b.0).sum();
+    let (px, pz) = bodies.iter().fold((0.0, 0.0), |(px, pz), b| (px + b.0 * b.3, pz + b.0 * b.4));
+    let (cx, cz) = bodies.iter().fold((0.0, 0.0), |(cx, cz), b| (cx + b.0 * b.1 / mt, cz + b.0 * b.2 / mt));
+    let (vx, vz) = (px / mt, pz / mt);
+    // (r × m v)_y = m (r_z v_x − r_x v_z), relative to the centre of mass.
+    let mut h = m.airframe.pitch_inertia() * a[lon::Q];
+    for b in &bodies {
+        h += b.0 * ((b.2 - cz) * (b.3 - vx) - (b.1 - cx) * (b.4 - vz));
+    }
+    for leg in &m.legs {
+        for w in &leg.wheels {
+            // ω is positive rolling forward, a rotation about −y.
+            h -= w.wheel.inertia * x[w.omega];
+        }
+    }
+    (px, pz, h)
+}
+
+/// Free flight with no aerodynamics, no thrust and no ground contact, the aircraft pitching
+/// and its gear oscillating on the struts: linear momentum changes only by the weight
+/// (P(t) − M·g·t constant; Runge–Kutta keeps linear invariants to rounding) and the angular
+/// momentum about the system's centre of mass is constant (uniform gravity has no moment
+/// about it), both to 1e-10 relative, at a tight tolerance.
+#[test]
+fn free_flight_conserves_momentum() {
+    let (_d, mut cfg) = bare("[scenario]\nkind = \"touchdown\"\nsink_rate = 0.0\nforward_speed = 70.0\npitch = 3.0\ninitial_clearance = 5.0\nlift_factor = 0.0\nduration = 0.9\n");
+    cfg.solver = Solver::Dopri5 { rtol: 1e-12, atol: 1e-12, max_step: 1e-2, max_steps: 10_000_000 };
+    let model = assemble(&cfg).unwrap();
+    let mut sim = Sim::new(model.clone());
+    let ScenarioSpec::Touchdown(s) = &cfg.scenario else { unreachable!() };
+    let (mut x0, _) = s.initial_state(&mut sim).unwrap();
+    // Pitching, and each axle knocked off its stop so the struts work.
+    x0[model.airframe_offset + lon::Q] = 0.2;
+    for (k, leg) in model.legs.iter().enumerate() {
+        x0[leg.axle_offset + leg.axle.z_index() + 2] -= 0.5 + 0.2 * k as f64;
+    }
+    let (px0, pz0, h0) = momenta(&model, &x0);
+    let mut rec = gearsim::record::Discard;
+    let out = simulate(&mut sim, &x0, 0.0, s.duration(), &cfg.solver, model.channels(), &mut rec, &mut Quiet);
+    assert_eq!(out.status, RunStatus::Completed);
+    let (px, pz, h) = momenta(&model, &out.final_state);
+    let mt = model.drop_weight() / G;
+    let p_scale = (px0 * px0 + pz0 * pz0).sqrt();
+    assert!((px - px0).abs() < 1e-10 * p_scale, "x momentum {px0} → {px}");
+    assert!((pz - mt * G * out.final_time - pz0).abs() < 1e-10 * p_scale, "z momentum {pz0} → {pz} after the weight's impulse");
+    assert!((h - h0).abs() < 1e-10 * h0.abs(), "angular momentum {h0} → {h} ({:.2e} relative)", (h - h0).abs() / h0.abs());
+    // The struts worked: their orifices dissipated energy.
+    let orifice = model.ledger_offset + model.ledger.index("orifice").unwrap();
+    assert!(out.final_state[orifice] > 100.0, "orifice work {} J", out.final_state[orifice]);
+}
+
+/// At rest on the ground with no lift, the nose and main reactions are the statically
+/// determinate split by lever arms about the whole system's centre of mass — measured at
+/// the contact points where the aircraft settled — within 0.1 %, and together carry the
+/// whole weight.
+#[test]
+fn static_reactions_split_by_lever_arms() {
+    let (_d, cfg) = bare("[scenario]\nkind = \"touchdown\"\nsink_rate = 0.0\nforward_speed = 0.0\npitch = 0.0\ninitial_clearance = 0.0\nlift_factor = 0.0\nduration = 15.0\n");
+    let r = run(&cfg);
+    let x = &r.outcome.final_state;
+    let m = &r.model;
+    let h = &r.history;
+    let last = |c: &str| *h.column(c).unwrap_or_else(|| panic!("{c}")).last().unwrap();
+    let (n, l, rr) = (last("gear.nose.vertical_load"), last("gear.left_main.vertical_load"), last("gear.right_main.vertical_load"));
+    let w = m.drop_weight();
+    assert!(((n + l + rr) / w - 1.0).abs() < 1e-3, "reactions {n} + {l} + {rr} against the weight {w}");
+    // The centre of mass of the airframe and the unsprung masses, and the contact points
+    // (under the axles on a flat runway).
+    let mut mx = m.airframe.mass() * x[m.airframe_offset + ac::X];
+    let mut mt = m.airframe.mass();
+    let mut xs = Vec::new();
+    for leg in &m.legs {
+        let (r, _) = leg.axle.motion(&x[leg.axle_offset..]);
+        mx += leg.axle.mass * r.x;
+        mt += leg.axle.mass;
+        xs.push((leg.name.clone(), r.x));
+    }
+    let xc = mx / mt;
+    let x_of = |n: &str| xs.iter().find(|p| p.0 == n).unwrap().1;
+    let (xn, xm) = (x_of("nose"), x_of("left_main"));
+    assert_eq!(xm, x_of("right_main"));
+    let expect_nose = w * (xc - xm) / (xn - xm);
+    assert!((n / expect_nose - 1.0).abs() < 1e-3, "nose reaction {n:.1} N against the lever-arm split {expect_nose:.1} N");
+    assert!((n / w - 0.065).abs() < 0.01, "the example's nose carries about 6.5 % of the weight: {:.4}", n / w);
+}
+
+/// A symmetric landing (mirrored legs, no lateral input) gives bit-identical left and right
+/// main-gear loads, in every metric and every recorded sample.
+#[test]
+fn symmetric_landing_is_bit_identical() {
+    let r = run(&load(EXAMPLE, &[]));
+    for mtr in &r.metrics {
+        if let Some(rest) = mtr.name.strip_prefix("left_main_") {
+            let right = r.metric(&format!("right_main_{rest}"));
+            assert_eq!(mtr.value.to_bits(), right.to_bits(), "{}: {} vs {right}", mtr.name, mtr.value);
+        }
+    }
+    for q in ["vertical_load", "drag_load", "oleo.stroke"] {
+        let (a, b) = (r.history.column(&format!("gear.left_main.{q}")).unwrap(), r.history.column(&format!("gear.right_main.{q}")).unwrap());
+        assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()), "{q} differs between the mains");
+    }
+    assert!(r.metric("left_main_peak_vertical_load") > 0.0 && r.metric("nose_peak_vertical_load") > 0.0);
+}
+
+/// The 3-DOF airframe with only the main leg, under its CG, a pitch inertia so large it
+/// cannot turn and lift prescribed equal to weight, is the single-leg drop: the spin-up drop
+/// at 3.05 m/s and 70 m/s gives its peak vertical load, spin-up and spring-back loads and
+/// maximum stroke within 0.1 % (both at rtol 1e-9, so the step control of two state
+/// vectors of different length does not enter).
+#[test]
+fn reduces_to_the_single_leg_drop() {
+    let drop = run(&load("main_gear_drop_3p05_spinup", &["solver.rtol=1e-9"]));
+    let (_d, cfg) = variant(
+        "main_gear_drop_3p05_spinup",
+        "kind = \"longitudinal\"\nmass = 33370.0\npitch_inertia = 1e15\ncg = [0.0, 0.0, 0.0]\nlift = \"prescribed\"\n",
+        "[scenario]\nkind = \"touchdown\"\nsink_rate = 3.05\nforward_speed = 70.0\npitch = 0.0\ninitial_clearance = 0.0\nlift_factor = 1.0\nduration = 1.0\n[solver]\nmethod = \"dopri5\"\nrtol = 1e-9\n",
+    );
+    let whole = run(&cfg);
+    for m in ["main_peak_vertical_load", "main_spin_up_load", "main_spring_back_load", "main_max_stroke"] {
+        let (a, b) = (whole.metric(m), drop.metric(m));
+        assert!((a / b - 1.0).abs() < 1e-3, "{m}: 3-DOF {a} vs drop test {b}");
+    }
+}
+
+/// The energy ledger closes on the example touchdown, with aerodynamics, thrust, spoilers
+/// and an elevator programme counted as external work: residual below 1e-6 of the energy
+/// the gear absorbs, and smaller at a tighter tolerance (it converges, it is not a modelling
+/// gap).
+#[test]
+fn energy_ledger_closes_on_a_touchdown() {
+    let r = run(&load(EXAMPLE, &[]));
+    assert!(r.energy_balance_error < 1e-6, "{:e}", r.energy_balance_error);
+    let tight = run(&load(EXAMPLE, &["solver.rtol=1e-8"]));
+    assert!(tight.energy_balance_error < r.energy_balance_error, "{:e} at 1e-8 vs {:e}", tight.energy_balance_error, r.energy_balance_error);
+}
+
+/// The approach trim reproduces the given sink rate and speed (and, in the other form, the
+/// pitch), with the aircraft's and every axle's accelerations zero.
+#[test]
+fn approach_trim_is_steady() {
+    for pitch_form in [false, true] {
+        let dir = tempfile::tempdir().unwrap();
+        let mut text = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml"))).unwrap().replace("../components", &root().join("studies/components").display().to_string());
+        text = text.replace("initial_clearance = 0.0", "initial_clearance = 2.0");
+        if pitch_form {
+            text = text.replace("forward_speed = 70.0", "pitch = 6.0");
+        }
+        let p = dir.path().join("case.toml");
+        std::fs::write(&p, text).unwrap();
+        let cfg = gearsim::config::load(&p, &[]).unwrap();
+        let model = assemble(&cfg).unwrap();
+        let mut sim = Sim::new(model.clone());
+        let ScenarioSpec::Touchdown(s) = &cfg.scenario else { unreachable!() };
+        let (x0, report) = s.initial_state(&mut sim).unwrap();
+        assert!(report.converged);
+        let a = model.airframe_offset;
+        assert_eq!(x0[a + ac::W], 3.05);
+        if pitch_form {
+            assert!((x0[a + lon::THETA].to_degrees() - 6.0).abs() < 1e-12);
+        } else {
+            assert_eq!(x0[a + ac::U], 70.0);
+        }
+        let mut d = vec![0.0; model.dim()];
+        sim.rhs(0.0, &x0, &mut d);
+        for (i, what) in [(ac::U, "u̇"), (ac::W, "ẇ"), (lon::Q, "q̇")] {
+            assert!(d[a + i].abs() < 1e-6, "{what} = {}", d[a + i]);
+        }
+        for leg in &model.legs {
+            let o = leg.axle_offset + 2;
+            assert!((d[o] - d[a + ac::U]).abs() < 1e-5 && (d[o + 1] - d[a + ac::W]).abs() < 1e-5, "gear.{} axle accelerates off the airframe: {} {}", leg.name, d[o], d[o + 1]);
+        }
+    }
+}
