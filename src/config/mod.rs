@@ -121,7 +121,8 @@ impl Default for OutputSettings {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EventSpec {
-    /// The input it acts on: `lift_factor` or `friction_scale`.
+    /// The input it acts on: one the aircraft or the runway declares (`lift_factor`,
+    /// `friction_scale`; on a whole aircraft also `elevator`, `throttle`, `spoiler`, `reverse`).
     pub input: String,
     pub when: When,
     /// Set the input to this value at once.
@@ -130,6 +131,9 @@ pub struct EventSpec {
     /// Or ramp it from its present value to this one...
     #[serde(default)]
     pub ramp_to: Option<f64>,
+    /// Or ramp it by this change from its present value (a trimmed elevator, say)...
+    #[serde(default)]
+    pub ramp_by: Option<f64>,
     /// ...over this time (s).
     #[serde(default)]
     pub ramp_time: Option<f64>,
@@ -164,10 +168,11 @@ impl EventSpec {
         let [trigger] = triggers[..] else {
             return Err(("when".into(), format!("{} triggers", triggers.len()), "give exactly one of time, distance, speed_below, speed_above".into()));
         };
-        let action = match (self.set, self.ramp_to, self.ramp_time) {
-            (Some(v), None, None) => Action::Set(v),
-            (None, Some(to), Some(d)) if d > 0.0 => Action::Ramp { to, duration: d },
-            _ => return Err(("set".into(), "-".into(), "give either `set`, or `ramp_to` with a `ramp_time` > 0".into())),
+        let action = match (self.set, self.ramp_to, self.ramp_by, self.ramp_time) {
+            (Some(v), None, None, None) => Action::Set(v),
+            (None, Some(to), None, Some(d)) if d > 0.0 => Action::Ramp { to, duration: d },
+            (None, None, Some(by), Some(d)) if d > 0.0 => Action::RampBy { by, duration: d },
+            _ => return Err(("set".into(), "-".into(), "give either `set`, or `ramp_to` or `ramp_by` with a `ramp_time` > 0".into())),
         };
         Ok((self.input.clone(), trigger, action))
     }
@@ -843,6 +848,8 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
             for (i, e) in list.iter().enumerate() {
                 match e.to_event(&input_names) {
                     Ok(ev) => events.push(ev),
+                    // Inputs are the aircraft's: with no aircraft read there is nothing to say.
+                    Err(_) if aircraft.is_none() => {}
                     Err((field, value, rule)) => errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("events[{i}].{field}"), value, rule }),
                 }
             }

@@ -70,8 +70,9 @@ impl super::NumberFields for Longitudinal {
         match path {
             "mass" => Some(&mut self.mass),
             "pitch_inertia" => Some(&mut self.pitch_inertia),
-            "cg_x" => Some(&mut self.cg[0]),
-            "cg_z" => Some(&mut self.cg[2]),
+            "cg.0" => Some(&mut self.cg[0]),
+            "cg.1" => Some(&mut self.cg[1]),
+            "cg.2" => Some(&mut self.cg[2]),
             _ => self.aero.as_mut()?.number_mut(path.strip_prefix("aero.")?),
         }
     }

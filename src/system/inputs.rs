@@ -59,6 +59,8 @@ pub enum Action {
     Set(f64),
     /// Ramp from the present value to `to` over `duration` seconds.
     Ramp { to: f64, duration: f64 },
+    /// A ramp by a change from the value in force when the event fires.
+    RampBy { by: f64, duration: f64 },
     /// Play a table against time since the event.
     Table(Table1),
 }
@@ -156,6 +158,7 @@ impl Inputs {
             self.signals[i] = match &e.action {
                 Action::Set(v) => Signal::Constant(*v),
                 Action::Ramp { to, duration } => Signal::Ramp { t0: t, v0: now, t1: t + duration.max(1e-12), v1: *to },
+                Action::RampBy { by, duration } => Signal::Ramp { t0: t, v0: now, t1: t + duration.max(1e-12), v1: now + by },
                 Action::Table(table) => Signal::Table { t0: t, table: table.clone() },
             };
             self.events[k].fired_at = Some(t);
