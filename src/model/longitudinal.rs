@@ -167,6 +167,13 @@ impl Subsystem for LongitudinalModel {
     }
 }
 
+/// The body-to-earth rotation for pitch θ (nose up), about the y axis.
+#[inline]
+fn pitch_rotation(theta: f64) -> Rotation3<f64> {
+    let (s, c) = theta.sin_cos();
+    Rotation3::from_matrix_unchecked(nalgebra::Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c))
+}
+
 impl LongitudinalModel {
     /// The aerodynamic data, if any.
     pub fn aero_params(&self) -> Option<&AeroParams> {
@@ -182,7 +189,7 @@ impl LongitudinalModel {
         BodyMotion {
             position: Vector3::new(x[0], 0.0, x[1]),
             velocity: Vector3::new(x[2], 0.0, x[3]),
-            attitude: Rotation3::from_axis_angle(&Vector3::y_axis(), x[state::THETA]),
+            attitude: pitch_rotation(x[state::THETA]),
             rate: Vector3::new(0.0, x[state::Q], 0.0),
             rotates: true,
         }
@@ -282,9 +289,12 @@ mod tests {
         assert!((e.external_power + 60e3 * super::super::G * 3.0).abs() < 1e-6);
     }
 
-    /// Pitch θ nose-up turns the body x axis upward (earth z down).
+    /// Pitch θ nose-up turns the body x axis upward (earth z down); the rotation is
+    /// nalgebra's about y.
     #[test]
     fn nose_up_attitude() {
+        let r = pitch_rotation(0.3);
+        assert!((r.matrix() - Rotation3::from_axis_angle(&Vector3::y_axis(), 0.3).matrix()).amax() < 1e-15);
         let b = body(LiftModel::Prescribed);
         let m = b.motion(&[0.0, 0.0, 0.0, 0.0, 0.1, 0.0]);
         let xb = m.direction(&Vector3::x());
