@@ -222,3 +222,22 @@ fn approach_trim_is_steady() {
         }
     }
 }
+
+/// A weight-on-wheels event fires at the located instant the left main strut closes past
+/// its squat-switch stroke (0.05 m): the spoilers start to deploy there, to 1e-9 s, and a
+/// touchdown event at the first tyre contact of the nose leg.
+#[test]
+fn touchdown_and_weight_on_wheels_triggers_fire_at_their_instants() {
+    let extra = "\n[[events]]\ninput = \"reverse\"\nwhen = { touchdown = \"nose\" }\nset = 1.0\n";
+    let (_d, cfg) = crate::common::load_with(EXAMPLE, extra, &["output.every=1", "output.channels=[\"all\"]"]);
+    let r = run(&cfg);
+    let (t, s, sp) = (r.history.column("time").unwrap(), r.history.column("gear.left_main.oleo.stroke").unwrap(), r.history.column("input.spoiler").unwrap());
+    let k = sp.iter().position(|v| *v > 0.0).expect("the spoilers deploy");
+    let t_on = t[k - 1];
+    let i = s.iter().position(|v| *v >= gearsim::system::inputs::WOW_STROKE).unwrap();
+    assert!((t[i] - t_on).abs() < 1e-9, "spoilers from {t_on} s, squat switch at {} s", t[i]);
+    assert!((s[k - 1] - 0.05).abs() < 1e-6, "stroke {} at the event", s[k - 1]);
+    let (rev, nose) = (r.history.column("input.reverse").unwrap(), r.history.column("gear.nose.wheel[0].tyre.deflection").unwrap());
+    let j = rev.iter().position(|v| *v > 0.0).expect("the nose touches");
+    assert!(nose[j].abs() < 1e-6 && nose[..j].iter().all(|d| *d <= 1e-9), "reverse at nose deflection {}", nose[j]);
+}

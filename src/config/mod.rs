@@ -151,22 +151,32 @@ pub struct When {
     pub speed_below: Option<f64>,
     /// Forward speed at or above (m/s).
     pub speed_above: Option<f64>,
+    /// First tyre contact of the named leg.
+    pub touchdown: Option<String>,
+    /// The named leg's strut closing past its squat-switch stroke (0.05 m).
+    pub weight_on_wheels: Option<String>,
 }
 
 impl EventSpec {
     /// The event as (input name, trigger, action), given the names of the inputs the
     /// system declares, or the field and rule it breaks.
-    pub fn to_event(&self, inputs: &[&str]) -> Result<(String, Trigger, Action), (String, String, String)> {
+    pub fn to_event(&self, inputs: &[&str], legs: &[&str]) -> Result<(String, Trigger, Action), (String, String, String)> {
         if !inputs.contains(&self.input.as_str()) {
             return Err(("input".to_string(), format!("\"{}\"", self.input), format!("must be one of this system's inputs {inputs:?}")));
         }
         let w = &self.when;
-        let triggers: Vec<Trigger> = [w.time.map(Trigger::Time), w.distance.map(Trigger::Distance), w.speed_below.map(Trigger::SpeedBelow), w.speed_above.map(Trigger::SpeedAbove)]
-            .into_iter()
-            .flatten()
-            .collect();
+        let leg = |field: &str, name: &Option<String>| -> Result<Option<usize>, (String, String, String)> {
+            match name {
+                None => Ok(None),
+                Some(n) => legs.iter().position(|l| l == n).map(Some).ok_or_else(|| (format!("when.{field}"), format!("\"{n}\""), format!("must name a leg of this system {legs:?}"))),
+            }
+        };
+        let touchdown = leg("touchdown", &w.touchdown)?.map(Trigger::Touchdown);
+        let wow = leg("weight_on_wheels", &w.weight_on_wheels)?.map(Trigger::WeightOnWheels);
+        let triggers: Vec<Trigger> =
+            [w.time.map(Trigger::Time), w.distance.map(Trigger::Distance), w.speed_below.map(Trigger::SpeedBelow), w.speed_above.map(Trigger::SpeedAbove), touchdown, wow].into_iter().flatten().collect();
         let [trigger] = triggers[..] else {
-            return Err(("when".into(), format!("{} triggers", triggers.len()), "give exactly one of time, distance, speed_below, speed_above".into()));
+            return Err(("when".into(), format!("{} triggers", triggers.len()), "give exactly one of time, distance, speed_below, speed_above, touchdown, weight_on_wheels".into()));
         };
         let action = match (self.set, self.ramp_to, self.ramp_by, self.ramp_time) {
             (Some(v), None, None, None) => Action::Set(v),
@@ -843,10 +853,11 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
     let mut events = Vec::new();
     let decls = aircraft.as_ref().map(crate::system::input_decls).unwrap_or_default();
     let input_names: Vec<&str> = decls.iter().map(|d| d.name).collect();
+    let leg_names: Vec<&str> = legs.iter().map(|l: &LegSpec| l.name.as_str()).collect();
     if let Some(v) = doc.get("events") {
         if let Some(list) = typed::<Vec<EventSpec>>(v.clone(), path, "events", &mut errors) {
             for (i, e) in list.iter().enumerate() {
-                match e.to_event(&input_names) {
+                match e.to_event(&input_names, &leg_names) {
                     Ok(ev) => events.push(ev),
                     // Inputs are the aircraft's: with no aircraft read there is nothing to say.
                     Err(_) if aircraft.is_none() => {}

@@ -15,7 +15,7 @@
 
 use serde::Serialize;
 
-use super::Recorder;
+use super::{Peak, Recorder};
 use crate::system::Channel;
 
 /// The metrics of one leg.
@@ -81,6 +81,9 @@ pub struct DropMetrics {
     idx: [usize; 7],
     tyre_idx: Vec<usize>,
     s: DropSummary,
+    /// Peaks of the vertical load, ground drag, aft and forward leg load, stroke and load
+    /// factor, refined between samples.
+    peaks: [Peak; 6],
     prev: Option<(f64, f64, f64, f64)>,
     compressing: bool,
     strut_work: f64,
@@ -101,6 +104,7 @@ impl DropMetrics {
             idx: [usize::MAX; 7],
             tyre_idx: Vec::new(),
             s: DropSummary { leg: leg.to_string(), spring_back_load: 0.0, ..Default::default() },
+            peaks: [Peak::new(0.0); 6],
             prev: None,
             compressing: true,
             strut_work: 0.0,
@@ -132,6 +136,13 @@ impl DropMetrics {
 
     pub fn summary(&self) -> DropSummary {
         let mut s = self.s.clone();
+        let [v, d, up, back, st, nz] = &self.peaks;
+        (s.peak_vertical_load, s.time_of_peak_vertical_load) = (v.value, v.time);
+        (s.peak_drag_load, s.time_of_peak_drag_load) = (d.value, d.time);
+        (s.spin_up_load, s.time_of_spin_up_load) = (up.value, up.time);
+        (s.spring_back_load, s.time_of_spring_back_load) = (back.value, back.time);
+        (s.max_stroke, s.time_of_max_stroke) = (st.value, st.time);
+        s.peak_load_factor = nz.value;
         s.stroke_margin = self.stroke_limit - s.max_stroke;
         s.tyre_bottoming_margin = self.bottoming - s.max_tyre_deflection;
         s.strut_energy = self.strut_work;
@@ -157,30 +168,13 @@ impl Recorder for DropMetrics {
     fn record(&mut self, t: f64, row: &[f64]) {
         let [iv, id, ib, is, iforce, inz, _] = self.idx;
         let (fv, fd, fb, s, fs, nz) = (row[iv], row[id], row[ib], row[is], row[iforce], row[inz]);
-        let s_ = &mut self.s;
-        if fv > s_.peak_vertical_load {
-            s_.peak_vertical_load = fv;
-            s_.time_of_peak_vertical_load = t;
-        }
-        s_.peak_load_factor = s_.peak_load_factor.max(nz);
-        if fd > s_.peak_drag_load {
-            s_.peak_drag_load = fd;
-            s_.time_of_peak_drag_load = t;
-        }
         // The fore–aft leg load, positive aft, is minus the bending force on the axle.
         let aft = -fb;
-        if aft > s_.spin_up_load {
-            s_.spin_up_load = aft;
-            s_.time_of_spin_up_load = t;
+        for (p, y) in self.peaks.iter_mut().zip([fv, fd, aft, -aft, s, nz]) {
+            p.push(t, y);
         }
-        if -aft > s_.spring_back_load {
-            s_.spring_back_load = -aft;
-            s_.time_of_spring_back_load = t;
-        }
-        if s > s_.max_stroke {
-            s_.max_stroke = s;
-            s_.time_of_max_stroke = t;
-        }
+        let max_stroke = self.peaks[4].value;
+        let s_ = &mut self.s;
         s_.peak_strut_force = s_.peak_strut_force.max(fs);
         let mut tyre = 0.0f64;
         for &i in &self.tyre_idx {
@@ -191,7 +185,7 @@ impl Recorder for DropMetrics {
         let closure = s.max(0.0) + tyre;
         if let Some((s0, f0, c0, v0)) = self.prev {
             if self.compressing {
-                if s < s0 - 1e-9 && s_.max_stroke > 1e-3 {
+                if s < s0 - 1e-9 && max_stroke > 1e-3 {
                     self.compressing = false;
                 } else {
                     let ds = s.max(0.0) - s0.max(0.0);

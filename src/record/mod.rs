@@ -4,9 +4,11 @@
 //! recorders is one (static dispatch, nothing boxed in the step loop).
 
 mod drop_metrics;
+mod peak;
 mod reducers;
 
 pub use drop_metrics::{DropMetrics, DropSummary};
+pub use peak::Peak;
 pub use reducers::{ChannelReducers, Reduce};
 
 use crate::system::Channel;

@@ -18,7 +18,7 @@ use serde::Serialize;
 use super::Solver;
 use crate::integrate::{Direction, Dopri5, Dopri5Options, EventFunctions, FixedStep, NoEvents, Stepper};
 use crate::record::Recorder;
-use crate::system::{Channel, Model, Sim, Source, Trigger};
+use crate::system::{Channel, Model, Sim, Source, Trigger, TriggerState};
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -153,12 +153,16 @@ struct Located {
     triggers: Vec<Trigger>,
     /// Contact functions: per leg, stroke and stroke − S; per wheel, tyre deflection.
     contacts: usize,
+    /// Per leg, what the touchdown and weight-on-wheels triggers read.
+    deflection: Vec<f64>,
+    stroke: Vec<f64>,
 }
 
 impl Located {
     fn new(sim: &Sim) -> Self {
         let contacts = sim.model.legs.iter().map(|l| 2 + l.wheels.len()).sum();
-        Self { model: sim.model.clone(), x_start: 0.0, triggers: Vec::new(), contacts }
+        let n = sim.model.legs.len();
+        Self { model: sim.model.clone(), x_start: 0.0, triggers: Vec::new(), contacts, deflection: vec![0.0; n], stroke: vec![0.0; n] }
     }
 }
 
@@ -183,14 +187,13 @@ impl EventFunctions for Located {
     }
     fn eval(&mut self, t: f64, x: &[f64], g: &mut [f64]) {
         let m = &*self.model;
-        let (dist, speed) = m.distance_and_speed(x, self.x_start);
+        let (distance, speed) = m.distance_and_speed(x, self.x_start);
+        if self.triggers.iter().any(|t| matches!(t, Trigger::Touchdown(_) | Trigger::WeightOnWheels(_))) {
+            m.leg_contacts(x, &mut self.deflection, &mut self.stroke);
+        }
+        let s = TriggerState { time: t, distance, speed, deflection: &self.deflection, stroke: &self.stroke };
         for (gi, tr) in g.iter_mut().zip(&self.triggers) {
-            *gi = match *tr {
-                Trigger::Time(te) => t - te,
-                Trigger::Distance(d) => dist - d,
-                Trigger::SpeedBelow(v) => v - speed,
-                Trigger::SpeedAbove(v) => speed - v,
-            };
+            *gi = tr.value(&s);
         }
         let mut k = self.triggers.len();
         let body = m.airframe.motion(&x[m.airframe_offset..]);

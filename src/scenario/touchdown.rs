@@ -28,7 +28,7 @@ use crate::model::aircraft::state as ac;
 use crate::model::airframe::Airframe;
 use crate::model::longitudinal::{state as lon, LiftModel};
 use crate::model::Checks;
-use crate::record::{DropMetrics, DropSummary, Recorder};
+use crate::record::{DropMetrics, DropSummary, Peak, Recorder};
 use crate::system::{Channel, Model, Signal, Sim};
 
 /// Touchdown settings in a configuration file's `[scenario]`.
@@ -122,6 +122,8 @@ pub struct TouchdownMetricSet {
     /// Channel indices: load factor, pitch, pitch rate, then each leg's vertical load.
     idx: Vec<usize>,
     air: AirframeSummary,
+    /// Peaks of the load factor and of the nose-down pitch rate, refined between samples.
+    peaks: [Peak; 2],
     touched: bool,
 }
 
@@ -146,6 +148,7 @@ impl Recorder for TouchdownMetricSet {
         }
         self.idx = self.airframe_channels().iter().map(|n| c.iter().position(|ch| &ch.name == n).expect("touchdown metrics need their channels in the row")).collect();
         self.air = AirframeSummary { max_pitch: f64::NEG_INFINITY, ..Default::default() };
+        self.peaks = [Peak::new(0.0); 2];
         self.touched = false;
     }
     fn record(&mut self, t: f64, row: &[f64]) {
@@ -153,15 +156,11 @@ impl Recorder for TouchdownMetricSet {
             l.record(t, row);
         }
         let (nz, pitch, rate) = (row[self.idx[0]], row[self.idx[1]], row[self.idx[2]]);
+        self.peaks[0].push(t, nz);
+        self.peaks[1].push(t, -rate);
         let a = &mut self.air;
-        if nz > a.peak_load_factor {
-            a.peak_load_factor = nz;
-            a.time_of_peak_load_factor = t;
-        }
-        if -rate > a.max_nose_down_pitch_rate {
-            a.max_nose_down_pitch_rate = -rate;
-            a.time_of_max_nose_down_pitch_rate = t;
-        }
+        (a.peak_load_factor, a.time_of_peak_load_factor) = (self.peaks[0].value, self.peaks[0].time);
+        (a.max_nose_down_pitch_rate, a.time_of_max_nose_down_pitch_rate) = (self.peaks[1].value, self.peaks[1].time);
         a.max_pitch = a.max_pitch.max(pitch);
         if !self.touched && self.idx[3..].iter().any(|&i| row[i] > 0.0) {
             self.touched = true;
@@ -387,7 +386,7 @@ impl Scenario for Touchdown {
                 DropMetrics::new(&l.name, l.oleo.stroke, bottoming, l.wheels.len())
             })
             .collect();
-        TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), touched: false }
+        TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), peaks: [Peak::new(0.0); 2], touched: false }
     }
 
     fn figures(&self, model: &Model, _metrics: &TouchdownMetricSet) -> Vec<Figure> {

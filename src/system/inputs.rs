@@ -50,6 +50,39 @@ pub enum Trigger {
     SpeedBelow(f64),
     /// Forward ground speed risen to or above (m/s).
     SpeedAbove(f64),
+    /// First tyre contact of the leg with this index.
+    Touchdown(usize),
+    /// The leg's strut closes past the squat-switch stroke [`WOW_STROKE`].
+    WeightOnWheels(usize),
+}
+
+/// Strut closure at which a leg's weight-on-wheels (squat) switch closes (m).
+pub const WOW_STROKE: f64 = 0.05;
+
+/// What the triggers read at one instant: time, distance and speed of the aircraft, and
+/// per leg the largest tyre deflection and the stroke.
+#[derive(Debug, Clone, Copy)]
+pub struct TriggerState<'a> {
+    pub time: f64,
+    pub distance: f64,
+    pub speed: f64,
+    pub deflection: &'a [f64],
+    pub stroke: &'a [f64],
+}
+
+impl Trigger {
+    /// The trigger's function: it fires where this rises through zero.
+    #[inline]
+    pub fn value(&self, s: &TriggerState) -> f64 {
+        match *self {
+            Trigger::Time(te) => s.time - te,
+            Trigger::Distance(d) => s.distance - d,
+            Trigger::SpeedBelow(v) => v - s.speed,
+            Trigger::SpeedAbove(v) => s.speed - v,
+            Trigger::Touchdown(l) => s.deflection[l],
+            Trigger::WeightOnWheels(l) => s.stroke[l] - WOW_STROKE,
+        }
+    }
 }
 
 /// What an event does to its input.
@@ -137,7 +170,8 @@ impl Inputs {
 
     /// Fires every pending event whose trigger is met at time t with the given distance and
     /// forward speed. Returns how many fired.
-    pub fn apply_events(&mut self, t: f64, distance: f64, speed: f64) -> usize {
+    pub fn apply_events(&mut self, s: &TriggerState) -> usize {
+        let t = s.time;
         let mut n = 0;
         for k in 0..self.events.len() {
             let e = &self.events[k];
@@ -146,9 +180,9 @@ impl Inputs {
             }
             let met = match e.trigger {
                 Trigger::Time(te) => t >= te - 1e-12,
-                Trigger::Distance(d) => distance >= d,
-                Trigger::SpeedBelow(v) => speed <= v,
-                Trigger::SpeedAbove(v) => speed >= v,
+                // A located contact sits on its root: touching is deflection ≥ 0 there.
+                Trigger::Touchdown(_) => e.trigger.value(s) >= -1e-12,
+                other => other.value(s) >= 0.0,
             };
             if !met {
                 continue;
@@ -176,17 +210,18 @@ mod tests {
     /// in force when they fire.
     #[test]
     fn events_fire_once_in_order() {
+        let st = |time, distance, speed| TriggerState { time, distance, speed, deflection: &[], stroke: &[] };
         let mut inp = Inputs::new(&[("lift_factor", "-", 1.0), ("brake", "Pa", 0.0)]);
         inp.events.push(Event { trigger: Trigger::Time(0.5), input: 0, action: Action::Ramp { to: 0.0, duration: 1.0 }, fired_at: None });
         inp.events.push(Event { trigger: Trigger::Distance(300.0), input: 1, action: Action::Set(5e6), fired_at: None });
         inp.events.push(Event { trigger: Trigger::SpeedBelow(10.0), input: 1, action: Action::Set(0.0), fired_at: None });
-        assert_eq!(inp.apply_events(0.4, 0.0, 70.0), 0);
-        assert_eq!(inp.apply_events(0.5, 0.0, 70.0), 1);
+        assert_eq!(inp.apply_events(&st(0.4, 0.0, 70.0)), 0);
+        assert_eq!(inp.apply_events(&st(0.5, 0.0, 70.0)), 1);
         assert!((inp.value(0, 1.0) - 0.5).abs() < 1e-12);
-        assert_eq!(inp.apply_events(0.6, 0.0, 70.0), 0);
-        assert_eq!(inp.apply_events(5.0, 301.0, 50.0), 1);
+        assert_eq!(inp.apply_events(&st(0.6, 0.0, 70.0)), 0);
+        assert_eq!(inp.apply_events(&st(5.0, 301.0, 50.0)), 1);
         assert_eq!(inp.value(1, 5.0), 5e6);
-        assert_eq!(inp.apply_events(9.0, 900.0, 9.0), 1);
+        assert_eq!(inp.apply_events(&st(9.0, 900.0, 9.0)), 1);
         assert_eq!(inp.value(1, 9.0), 0.0);
         inp.reset();
         assert_eq!(inp.value(0, 2.0), 1.0);

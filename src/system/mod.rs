@@ -46,7 +46,7 @@ pub use cache::ComponentCache;
 pub use channels::{Channel, Source};
 use channels::{at, declare};
 use energy::{feed, Ledger, Slots};
-pub use inputs::{Action, Event, Inputs, Signal, Trigger};
+pub use inputs::{Action, Event, Inputs, Signal, Trigger, TriggerState};
 pub use layout::StateLayout;
 pub use sampled::{SampledController, Schedule};
 
@@ -398,6 +398,18 @@ impl Model {
         LegKinematics { axle, axle_velocity, strut, fore, stroke, stroke_rate, deflection, deflection_rate }
     }
 
+    /// Per leg, the largest tyre deflection (negative: the gap to the runway) and the
+    /// stroke at state x: what the touchdown and weight-on-wheels triggers read.
+    pub fn leg_contacts(&self, x: &[f64], deflection: &mut [f64], stroke: &mut [f64]) {
+        let body = self.airframe.motion(&x[self.airframe_offset..]);
+        for (k, leg) in self.legs.iter().enumerate() {
+            let kin = self.leg_kinematics(leg, &body, x);
+            let (h, _) = self.runway.profile(kin.axle.x);
+            deflection[k] = leg.wheels.iter().map(|w| w.tyre.radius + kin.axle.z + h).fold(f64::NEG_INFINITY, f64::max);
+            stroke[k] = kin.stroke;
+        }
+    }
+
     /// A reason the case has run away, judged from the last evaluation: non-finite states,
     /// or a stroke far outside its strut.
     pub fn divergence(&self, scratch: &Scratch, x: &[f64]) -> Option<String> {
@@ -425,12 +437,16 @@ pub struct Workspace {
     pub x_start: f64,
     /// Sampled controllers and their next instants.
     pub controllers: Schedule,
+    /// Per leg, the tyre deflection and stroke the event triggers last read.
+    pub trigger_deflection: Vec<f64>,
+    pub trigger_stroke: Vec<f64>,
 }
 
 impl Workspace {
     pub fn new(model: &Model) -> Self {
         let scratch = Scratch { legs: model.legs.iter().map(|l| LegEval { tyres: vec![TyreContact::default(); l.wheels.len()], ..Default::default() }).collect(), ..Default::default() };
-        Self { scratch, inputs: model.inputs.clone(), x_start: 0.0, controllers: Schedule::default() }
+        let n = model.legs.len();
+        Self { scratch, inputs: model.inputs.clone(), x_start: 0.0, controllers: Schedule::default(), trigger_deflection: vec![0.0; n], trigger_stroke: vec![0.0; n] }
     }
 }
 
@@ -465,8 +481,11 @@ impl Sim {
 
     /// Fires the events due at (t, x); how many fired.
     pub fn apply_events(&mut self, t: f64, x: &[f64]) -> usize {
-        let (dist, speed) = self.model.distance_and_speed(x, self.ws.x_start);
-        self.ws.inputs.apply_events(t, dist, speed)
+        let (distance, speed) = self.model.distance_and_speed(x, self.ws.x_start);
+        let ws = &mut self.ws;
+        self.model.leg_contacts(x, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
+        let s = TriggerState { time: t, distance, speed, deflection: &ws.trigger_deflection, stroke: &ws.trigger_stroke };
+        ws.inputs.apply_events(&s)
     }
 }
 
