@@ -119,13 +119,13 @@ impl Airframe {
     /// The airframe's derivatives given the gear's force and pitching moment about the CG.
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    pub fn derivatives(&self, x: &[f64], body: &BodyMotion, force: &Vector3<f64>, moment: f64, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
+    pub fn derivatives(&self, x: &[f64], body: &BodyMotion, force: &Vector3<f64>, moment: &Vector3<f64>, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
         match self {
             Self::DropMass(a) => {
                 e.lift_factor = u.lift_factor;
                 a.derivatives(x, force, u.lift_factor * weight, d, e)
             }
-            Self::Longitudinal(a) => a.derivatives(x, body, force, moment, u, weight, d, e),
+            Self::Longitudinal(a) => a.derivatives(x, body, force, moment.y, u, weight, d, e),
         }
     }
 

@@ -11,9 +11,11 @@
 //! full extension, s the stroke and δ the fore–aft (bending) deflection, positive forward.
 //!
 //! The fore–aft compliance stands for the first fore–aft bending mode: a spring k and
-//! damper c on δ, so the spin-up drag winds the leg back and the spring-back follows. (The
-//! beam-element leg with modal reduction will replace it.) The unsprung mass — axle,
-//! piston, brakes, wheels — moves with the axle.
+//! damper c on δ, so the spin-up drag winds the leg back and the spring-back follows. Under
+//! an airframe with lateral freedom the axle also deflects sideways, δ_l along e_l, on a
+//! side spring and damper (by default the fore–aft ones). (The beam-element leg with modal
+//! reduction will replace both.) The unsprung mass — axle, piston, brakes, wheels — moves
+//! with the axle.
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -39,6 +41,13 @@ pub struct LegParams {
     pub fore_aft_stiffness: f64,
     /// Fore–aft damping c (N·s/m); a few percent of critical is typical of a steel leg.
     pub fore_aft_damping: f64,
+    /// Side stiffness of the axle (N/m), used when the airframe has lateral freedom;
+    /// the fore–aft stiffness when not given.
+    #[serde(default)]
+    pub side_stiffness: Option<f64>,
+    /// Side damping (N·s/m); the fore–aft damping when not given.
+    #[serde(default)]
+    pub side_damping: Option<f64>,
     #[serde(default)]
     pub source: String,
 }
@@ -80,6 +89,12 @@ pub struct StructureEval {
     pub bending: f64,
     /// Damping part c·δ̇ (N), for the energy ledger.
     pub damping: f64,
+    /// Side deflection δ_l along e_l (m) and its rate (m/s).
+    pub side_deflection: f64,
+    pub side_rate: f64,
+    /// Side force k_l·δ_l + c_l·δ̇_l (N) and its damping part.
+    pub side_force: f64,
+    pub side_damping: f64,
 }
 
 impl Subsystem for LegParams {
@@ -87,11 +102,13 @@ impl Subsystem for LegParams {
     const CHANNELS: &'static [ChannelDecl<StructureEval>] = &[
         ChannelDecl { name: "axle.fore_aft_deflection", unit: "m", get: |e| e.deflection },
         ChannelDecl { name: "axle.bending_force", unit: "N", get: |e| e.bending },
+        ChannelDecl { name: "axle.side_deflection", unit: "m", get: |e| e.side_deflection },
+        ChannelDecl { name: "axle.side_force", unit: "N", get: |e| e.side_force },
     ];
-    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl { name: "leg_damping", what: "dissipated by leg fore-aft damping", kind: EnergyKind::Dissipated }];
+    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl { name: "leg_damping", what: "dissipated by leg fore-aft and side damping", kind: EnergyKind::Dissipated }];
     #[inline]
     fn power(e: &StructureEval, out: &mut [f64]) {
-        out[0] = e.damping * e.deflection_rate;
+        out[0] = e.damping * e.deflection_rate + e.side_damping * e.side_rate;
     }
 }
 
@@ -103,6 +120,12 @@ impl LegParams {
         c.positive("unsprung_mass", self.unsprung_mass);
         c.positive("fore_aft_stiffness", self.fore_aft_stiffness);
         c.non_negative("fore_aft_damping", self.fore_aft_damping);
+        if let Some(k) = self.side_stiffness {
+            c.positive("side_stiffness", k);
+        }
+        if let Some(d) = self.side_damping {
+            c.non_negative("side_damping", d);
+        }
     }
 
     pub fn frame(&self) -> LegFrame {
@@ -114,16 +137,27 @@ impl LegParams {
         (self.fore_aft_stiffness / mass).sqrt() / (2.0 * std::f64::consts::PI)
     }
 
-    /// The bending force and its parts at deflection δ and rate δ̇.
+    /// The bending force and its parts at deflection δ and rate δ̇, and the side force at
+    /// side deflection δ_l and rate δ̇_l (zero under a planar airframe).
     #[inline]
-    pub fn bending(&self, deflection: f64, deflection_rate: f64) -> StructureEval {
+    pub fn bending(&self, deflection: f64, deflection_rate: f64, side: f64, side_rate: f64) -> StructureEval {
         let damping = self.fore_aft_damping * deflection_rate;
-        StructureEval { deflection, deflection_rate, bending: self.fore_aft_stiffness * deflection + damping, damping }
+        let side_damping = self.side_damping.unwrap_or(self.fore_aft_damping) * side_rate;
+        StructureEval {
+            deflection,
+            deflection_rate,
+            bending: self.fore_aft_stiffness * deflection + damping,
+            damping,
+            side_deflection: side,
+            side_rate,
+            side_force: self.side_stiffness.unwrap_or(self.fore_aft_stiffness) * side + side_damping,
+            side_damping,
+        }
     }
 
-    /// Elastic energy stored in the bending spring at deflection δ (J).
-    pub fn stored_energy(&self, deflection: f64) -> f64 {
-        0.5 * self.fore_aft_stiffness * deflection * deflection
+    /// Elastic energy stored in the bending springs at deflections δ and δ_l (J).
+    pub fn stored_energy(&self, deflection: f64, side: f64) -> f64 {
+        0.5 * self.fore_aft_stiffness * deflection * deflection + 0.5 * self.side_stiffness.unwrap_or(self.fore_aft_stiffness) * side * side
     }
 }
 
@@ -158,7 +192,7 @@ mod tests {
     /// the cant mirrors the strut axis in y.
     #[test]
     fn coordinates_round_trip() {
-        let p = LegParams { length: 2.0, rake: 0.1, cant: 0.05, unsprung_mass: 300.0, fore_aft_stiffness: 1e7, fore_aft_damping: 1e4, source: String::new() };
+        let p = LegParams { length: 2.0, rake: 0.1, cant: 0.05, unsprung_mass: 300.0, fore_aft_stiffness: 1e7, fore_aft_damping: 1e4, side_stiffness: None, side_damping: None, source: String::new() };
         let f = p.frame();
         let (s, d) = (0.3, 0.01);
         let r = f.strut * (2.0 - s) + f.fore * d;

@@ -149,6 +149,10 @@ pub struct LegKinematics {
     pub stroke_rate: f64,
     pub deflection: f64,
     pub deflection_rate: f64,
+    /// Side axis (earth axes), side deflection and its rate (zero for a planar axle).
+    pub side: Vector3<f64>,
+    pub side_deflection: f64,
+    pub side_rate: f64,
 }
 
 /// Scratch record of the last evaluation: each sub-system's evaluation record.
@@ -332,7 +336,7 @@ impl Model {
             let r_axle = k.axle;
             e += leg.axle.mechanical_energy(&r_axle, &k.axle_velocity);
             e += leg.oleo.stored_energy(k.stroke);
-            e += leg.structure.stored_energy(k.deflection);
+            e += leg.structure.stored_energy(k.deflection, k.side_deflection);
             let (h, _) = self.runway.profile(r_axle.x);
             for w in &leg.wheels {
                 e += w.wheel.kinetic_energy(x[w.omega]);
@@ -388,14 +392,24 @@ impl Model {
         let (ra, va) = body.point(&leg.attachment);
         let (axle, axle_velocity) = leg.axle.motion(&x[leg.axle_offset..]);
         let (strut, fore) = self.leg_axes(leg, body);
-        let (rel, mut vrel) = (axle - ra, axle_velocity - va);
+        let side = body.direction(&leg.frame.side);
+        let (mut rel, mut vrel) = (axle - ra, axle_velocity - va);
         if body.rotates {
             // The leg axes turn with the body: the rates of the leg coordinates are the
             // projections of the velocity seen in the body, ṙ − ω × r.
             vrel -= body.rate.cross(&rel);
         }
+        let (side_deflection, side_rate) = if leg.axle.planar {
+            // The axle's lateral freedom is locked: it sits where the leg has no side
+            // deflection (its y follows the strut's cant).
+            rel.y = -(rel.x * side.x + rel.z * side.z) / side.y;
+            vrel.y = -(vrel.x * side.x + vrel.z * side.z) / side.y;
+            (0.0, 0.0)
+        } else {
+            (rel.dot(&side), vrel.dot(&side))
+        };
         let (stroke, stroke_rate, deflection, deflection_rate) = leg_coordinates(leg.structure.length, &strut, &fore, &rel, &vrel);
-        LegKinematics { axle, axle_velocity, strut, fore, stroke, stroke_rate, deflection, deflection_rate }
+        LegKinematics { axle, axle_velocity, strut, fore, stroke, stroke_rate, deflection, deflection_rate, side, side_deflection, side_rate }
     }
 
     /// Per leg, the largest tyre deflection (negative: the gap to the runway) and the
@@ -507,11 +521,11 @@ impl OdeSystem for Sim {
         let lo = m.ledger_offset;
         d[lo..lo + m.ledger.len()].fill(0.0);
         let mut f_air = Vector3::zeros();
-        let mut m_air = 0.0;
+        let mut m_air = Vector3::zeros();
         let rotates = body.rotates;
         for (leg, ev) in m.legs.iter().zip(ws.scratch.legs.iter_mut()) {
             // Kinematics down: airframe → attachment → leg frame → axle → tyre contact.
-            let LegKinematics { axle: r_axle, axle_velocity: v_axle, strut: es, fore: ep, stroke, stroke_rate, deflection: defl, deflection_rate: defl_rate } = m.leg_kinematics(leg, &body, x);
+            let LegKinematics { axle: r_axle, axle_velocity: v_axle, strut: es, fore: ep, stroke, stroke_rate, deflection: defl, deflection_rate: defl_rate, side: el, side_deflection, side_rate } = m.leg_kinematics(leg, &body, x);
             let (h, dh) = if flat { (0.0, 0.0) } else { m.runway.profile(r_axle.x) };
             let lambda = friction_input * m.runway.friction(r_axle.x);
             let (mut fz, mut drag, mut slope) = (0.0, 0.0, 0.0);
@@ -531,18 +545,17 @@ impl OdeSystem for Sim {
                 *c_out = c;
             }
             // Forces up: bending and strut between axle and airframe.
-            let st = leg.structure.bending(defl, defl_rate);
+            let st = leg.structure.bending(defl, defl_rate, side_deflection, side_rate);
             let strut = leg.oleo.forces(stroke, stroke_rate, st.bending);
             let ground = Vector3::new(-drag - slope, 0.0, -fz);
-            let f_axle = ground + es * strut.total - ep * st.bending;
+            let f_axle = ground + es * strut.total - ep * st.bending - el * st.side_force;
             leg.axle.derivatives(&v_axle, &f_axle, &mut d[leg.axle_offset..]);
-            let f_leg = -(es * strut.total) + ep * st.bending;
+            let f_leg = -(es * strut.total) + ep * st.bending + el * st.side_force;
             f_air += f_leg;
             if rotates {
                 // The leg is a massless link to its unsprung mass: its force acts on the
                 // airframe with the moment it has at the axle.
-                let r = r_axle - body.position;
-                m_air += r.z * f_leg.x - r.x * f_leg.z;
+                m_air += (r_axle - body.position).cross(&f_leg);
             }
             let rates = &mut d[lo..];
             feed::<OleoModel>(&leg.oleo_ledger, &strut, rates);
@@ -552,7 +565,7 @@ impl OdeSystem for Sim {
             ev.axle = AxleEval { vertical_load: fz, drag_load: drag, slope_load: slope };
         }
         let mut ae = AirframeEval::default();
-        m.airframe.derivatives(ac, &body, &f_air, m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], &mut ae);
+        m.airframe.derivatives(ac, &body, &f_air, &m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], &mut ae);
         match m.airframe {
             Airframe::DropMass(_) => feed::<SingleLegMass>(&m.airframe_ledger, &ae, &mut d[lo..]),
             Airframe::Longitudinal(_) => feed::<LongitudinalModel>(&m.airframe_ledger, &ae, &mut d[lo..]),
