@@ -6,6 +6,8 @@
 //! - `touchdown_case`: one whole case as a study runs it — assembly, approach trim,
 //!   integration and online metrics, no time history kept. Its reciprocal is the cases per
 //!   second per core.
+//! - `touchdown_6dof_case`: the same aircraft as a 6-DOF rigid body (quaternion attitude,
+//!   full inertia tensor, lateral freedom of every axle), rolled 3° at touchdown.
 //! - `touchdown_rhs`: one derivative evaluation mid-landing, with every leg on the ground.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -14,9 +16,13 @@ use gearsim::scenario::driver::Quiet;
 use gearsim::scenario::{run_metrics, simulate, Scenario, ScenarioSpec};
 use gearsim::system::Sim;
 
-fn config() -> gearsim::config::Config {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/configs/single_aisle_touchdown_3p05.toml");
+fn config_named(name: &str) -> gearsim::config::Config {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("studies/configs/{name}.toml"));
     gearsim::config::load(&p, &[]).expect("example loads")
+}
+
+fn config() -> gearsim::config::Config {
+    config_named("single_aisle_touchdown_3p05")
 }
 
 fn bench(c: &mut Criterion) {
@@ -25,6 +31,15 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let model = gearsim::scenario::run::assemble(&cfg).unwrap();
             black_box(run_metrics(&cfg, &model, &[]).unwrap().1[0])
+        })
+    });
+
+    // The same aircraft as a 6-DOF rigid body, rolled 3° at touchdown.
+    let six = config_named("single_aisle_rolled_landing_3p05");
+    c.bench_function("touchdown_6dof_case", |b| {
+        b.iter(|| {
+            let model = gearsim::scenario::run::assemble(&six).unwrap();
+            black_box(run_metrics(&six, &model, &[]).unwrap().1[0])
         })
     });
 

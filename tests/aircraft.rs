@@ -241,3 +241,49 @@ fn touchdown_and_weight_on_wheels_triggers_fire_at_their_instants() {
     let j = rev.iter().position(|v| *v > 0.0).expect("the nose touches");
     assert!(nose[j].abs() < 1e-6 && nose[..j].iter().all(|d| *d <= 1e-9), "reverse at nose deflection {}", nose[j]);
 }
+
+/// The 6-DOF airframe with no lateral input, no roll and no sideslip is the 3-DOF one: on
+/// the example touchdown (aerodynamics, engines, spoilers, derotation), stepped alike with
+/// RK4 at 1 ms, every metric agrees to 1e-9 relative.
+#[test]
+fn six_dof_with_no_lateral_input_equals_three_dof() {
+    let rk4 = ["solver={method=\"rk4\", step=1e-3}"];
+    let three = run(&load(EXAMPLE, &rk4));
+    let src = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml"))).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let text = src.replace("aircraft/single_aisle.toml", "aircraft/single_aisle_6dof.toml").replace("../components", &root().join("studies/components").display().to_string());
+    let p = dir.path().join("six.toml");
+    std::fs::write(&p, text).unwrap();
+    let six = run(&gearsim::config::load(&p, &rk4.map(String::from)).unwrap());
+    assert_eq!(three.metrics.len(), six.metrics.len());
+    let mut worst = (0.0f64, String::new());
+    for (a, b) in three.metrics.iter().zip(&six.metrics) {
+        assert_eq!(a.name, b.name);
+        let rel = (a.value - b.value).abs() / a.value.abs().max(1.0);
+        if rel > worst.0 {
+            worst = (rel, a.name.clone());
+        }
+    }
+    assert!(worst.0 < 1e-9, "{} differs by {:.2e} relative", worst.1, worst.0);
+    assert!(six.metric("nose_peak_vertical_load") > 0.0);
+}
+
+/// A rolled landing (CS/FAR 25.483's one-gear condition approached by roll at touchdown):
+/// with 3° of right roll the right main touches first and takes the larger load, the left
+/// follows, and the energy ledger still closes.
+#[test]
+fn rolled_landing_loads_the_low_side_first() {
+    let src = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml"))).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let text = src
+        .replace("aircraft/single_aisle.toml", "aircraft/single_aisle_6dof.toml")
+        .replace("initial_clearance = 0.0", "initial_clearance = 0.0\nroll = 3.0")
+        .replace("../components", &root().join("studies/components").display().to_string());
+    let p = dir.path().join("rolled.toml");
+    std::fs::write(&p, text).unwrap();
+    let r = run(&gearsim::config::load(&p, &[]).unwrap());
+    let (tl, tr) = (r.metric("left_main_time_of_peak_vertical_load"), r.metric("right_main_time_of_peak_vertical_load"));
+    let (fl, fr) = (r.metric("left_main_peak_vertical_load"), r.metric("right_main_peak_vertical_load"));
+    assert!(fr > fl * 1.02 && tr < tl, "right {fr:.0} N at {tr} s, left {fl:.0} N at {tl} s");
+    assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
+}

@@ -51,6 +51,7 @@ use toml::Value;
 use crate::model::aircraft::SingleLegMass;
 use crate::model::airframe::{AirframeParams, KINDS};
 use crate::model::longitudinal::Longitudinal;
+use crate::model::rigid_body::RigidBody;
 use crate::model::leg::LegParams;
 use crate::model::oleo::OleoParams;
 use crate::model::runway::RunwayParams;
@@ -445,6 +446,7 @@ fn airframe(mut v: Value, file: &Path, errors: &mut Vec<ConfigError>) -> Option<
     match kind.as_str() {
         "drop_mass" => typed::<SingleLegMass>(v, file, "", errors).map(AirframeParams::DropMass),
         "longitudinal" => typed::<Longitudinal>(v, file, "", errors).map(AirframeParams::Longitudinal),
+        "rigid_body" => typed::<RigidBody>(v, file, "", errors).map(AirframeParams::RigidBody),
         _ => {
             errors.push(ConfigError::Invalid { file: file.to_path_buf(), field: "kind".into(), value: kind, rule: format!("must be one of {}", KINDS.join(", ")) });
             None

@@ -105,6 +105,32 @@ pub struct AeroParams {
     pub cm_spoiler: f64,
     #[serde(default)]
     pub ground_effect: Option<GroundEffect>,
+    /// Lateral derivatives, for a 6-DOF airframe (per rad; rates per unit p·b/(2V),
+    /// r·b/(2V)): side force C_Y, rolling moment C_l and yawing moment C_n.
+    #[serde(default)]
+    pub side_beta: f64,
+    #[serde(default)]
+    pub side_rudder: f64,
+    #[serde(default)]
+    pub roll_beta: f64,
+    #[serde(default)]
+    pub roll_p: f64,
+    #[serde(default)]
+    pub roll_r: f64,
+    #[serde(default)]
+    pub roll_aileron: f64,
+    #[serde(default)]
+    pub roll_rudder: f64,
+    #[serde(default)]
+    pub yaw_beta: f64,
+    #[serde(default)]
+    pub yaw_p: f64,
+    #[serde(default)]
+    pub yaw_r: f64,
+    #[serde(default)]
+    pub yaw_aileron: f64,
+    #[serde(default)]
+    pub yaw_rudder: f64,
 }
 
 fn isa_density() -> f64 {
@@ -171,6 +197,17 @@ impl AeroParams {
             c.table("aero.ground_effect", "height_over_span", &g.height_over_span, "drag_factor", &g.drag_factor);
         }
     }
+}
+
+/// Lateral force and moments of one evaluation (body axes, about the reference point).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LateralForces {
+    /// Side force (N), positive to the right.
+    pub side_force: f64,
+    /// Rolling moment (N·m), right wing down positive.
+    pub roll_moment: f64,
+    /// Yawing moment (N·m), nose right positive.
+    pub yaw_moment: f64,
 }
 
 /// The built aerodynamic model: tables ready for the step loop.
@@ -267,6 +304,26 @@ impl Aero {
     }
 }
 
+impl Aero {
+    /// Side force, rolling and yawing moment at airspeed V, sideslip β, body roll and yaw
+    /// rates p, r, aileron and rudder (rad): C_Y = C_Yβ·β + C_Yδr·δr,
+    /// C_l = C_lβ·β + C_lp·p̂ + C_lr·r̂ + C_lδa·δa + C_lδr·δr,
+    /// C_n = C_nβ·β + C_np·p̂ + C_nr·r̂ + C_nδa·δa + C_nδr·δr, with p̂ = p·b/(2V).
+    #[inline]
+    pub fn lateral(&self, speed: f64, beta: f64, p: f64, r: f64, aileron: f64, rudder: f64) -> LateralForces {
+        let a = &self.p;
+        let qbar = 0.5 * a.air_density * speed * speed;
+        let (s, b) = (a.reference_area, a.span);
+        // ½ρV²·S·b·C·(ω b/(2V)) = ¼ρV·S·b²·C·ω: no division at low speed.
+        let rate = 0.25 * a.air_density * speed * s * b * b;
+        LateralForces {
+            side_force: qbar * s * (a.side_beta * beta + a.side_rudder * rudder),
+            roll_moment: qbar * s * b * (a.roll_beta * beta + a.roll_aileron * aileron + a.roll_rudder * rudder) + rate * (a.roll_p * p + a.roll_r * r),
+            yaw_moment: qbar * s * b * (a.yaw_beta * beta + a.yaw_aileron * aileron + a.yaw_rudder * rudder) + rate * (a.yaw_p * p + a.yaw_r * r),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -296,6 +353,18 @@ mod tests {
             cm_q: -10.0,
             cm_spoiler: 0.0,
             ground_effect: None,
+            side_beta: 0.0,
+            side_rudder: 0.0,
+            roll_beta: 0.0,
+            roll_p: 0.0,
+            roll_r: 0.0,
+            roll_aileron: 0.0,
+            roll_rudder: 0.0,
+            yaw_beta: 0.0,
+            yaw_p: 0.0,
+            yaw_r: 0.0,
+            yaw_aileron: 0.0,
+            yaw_rudder: 0.0,
         }
     }
 

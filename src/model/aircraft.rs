@@ -111,6 +111,13 @@ pub struct AirframeEval {
     pub aero_moment: f64,
     /// Height of the aerodynamic reference point (or the CG) above the runway (m).
     pub height: f64,
+    /// Roll and heading (rad), roll and yaw rates (rad/s, body axes) and sideslip (rad) of
+    /// a 6-DOF airframe.
+    pub roll: f64,
+    pub heading: f64,
+    pub roll_rate: f64,
+    pub yaw_rate: f64,
+    pub sideslip: f64,
 }
 
 /// The airframe's inputs at one evaluation.
@@ -121,6 +128,8 @@ pub struct AirframeInputs {
     pub throttle: f64,
     pub spoiler: f64,
     pub reverse: f64,
+    pub aileron: f64,
+    pub rudder: f64,
 }
 
 impl AirframeEval {

@@ -1,13 +1,15 @@
 //! The airframe at the root of the tree, chosen in the aircraft file by `kind`:
 //! - `drop_mass` (the default): a single-leg mass ([`super::aircraft`]), for rig tests;
-//! - `longitudinal`: the 3-DOF whole aircraft ([`super::longitudinal`]).
+//! - `longitudinal`: the 3-DOF whole aircraft ([`super::longitudinal`]);
+//! - `rigid_body`: the 6-DOF whole aircraft ([`super::rigid_body`]).
 //!
 //! Adding an airframe is one model file and one variant here.
 
 use nalgebra::Vector3;
 
 use super::aircraft::{AirframeEval, AirframeInputs, BodyMotion, SingleLegMass};
-use super::longitudinal::{Longitudinal, LongitudinalModel};
+use super::longitudinal::{state as lon, Longitudinal, LongitudinalModel};
+use super::rigid_body::{state as rb, RigidBody, RigidBodyModel};
 use super::{Checks, InputDecl, StateDecl, Subsystem};
 
 /// The aircraft file's data.
@@ -15,22 +17,25 @@ use super::{Checks, InputDecl, StateDecl, Subsystem};
 pub enum AirframeParams {
     DropMass(SingleLegMass),
     Longitudinal(Longitudinal),
+    RigidBody(RigidBody),
 }
 
 /// The kinds an aircraft file may name.
-pub const KINDS: &[&str] = &["drop_mass", "longitudinal"];
+pub const KINDS: &[&str] = &["drop_mass", "longitudinal", "rigid_body"];
 
 impl AirframeParams {
     pub fn kind(&self) -> &'static str {
         match self {
             Self::DropMass(_) => "drop_mass",
             Self::Longitudinal(_) => "longitudinal",
+            Self::RigidBody(_) => "rigid_body",
         }
     }
     pub fn check(&self, c: &mut Checks) {
         match self {
             Self::DropMass(a) => a.check(c),
             Self::Longitudinal(a) => a.check(c),
+            Self::RigidBody(a) => a.check(c),
         }
     }
     /// Mass of the airframe above the legs (kg).
@@ -38,6 +43,7 @@ impl AirframeParams {
         match self {
             Self::DropMass(a) => a.mass,
             Self::Longitudinal(a) => a.mass,
+            Self::RigidBody(a) => a.mass,
         }
     }
     /// CG in the aircraft's axes, the origin of the body axes (m).
@@ -45,12 +51,14 @@ impl AirframeParams {
         match self {
             Self::DropMass(_) => [0.0; 3],
             Self::Longitudinal(a) => a.cg,
+            Self::RigidBody(a) => a.cg,
         }
     }
     pub fn build(&self) -> Airframe {
         match self {
             Self::DropMass(a) => Airframe::DropMass(a.clone()),
             Self::Longitudinal(a) => Airframe::Longitudinal(a.build()),
+            Self::RigidBody(a) => Airframe::RigidBody(a.build()),
         }
     }
     /// The inputs this kind declares.
@@ -58,6 +66,7 @@ impl AirframeParams {
         match self {
             Self::DropMass(_) => SingleLegMass::INPUTS,
             Self::Longitudinal(_) => LongitudinalModel::INPUTS,
+            Self::RigidBody(_) => RigidBodyModel::INPUTS,
         }
     }
 }
@@ -67,6 +76,7 @@ impl super::NumberFields for AirframeParams {
         match self {
             Self::DropMass(a) => a.number_mut(path),
             Self::Longitudinal(a) => a.number_mut(path),
+            Self::RigidBody(a) => a.number_mut(path),
         }
     }
 }
@@ -76,6 +86,7 @@ impl super::NumberFields for AirframeParams {
 pub enum Airframe {
     DropMass(SingleLegMass),
     Longitudinal(LongitudinalModel),
+    RigidBody(RigidBodyModel),
 }
 
 impl Airframe {
@@ -83,28 +94,93 @@ impl Airframe {
         match self {
             Self::DropMass(_) => SingleLegMass::STATES,
             Self::Longitudinal(_) => LongitudinalModel::STATES,
+            Self::RigidBody(_) => RigidBodyModel::STATES,
         }
     }
     pub fn inputs(&self) -> &'static [InputDecl] {
         match self {
             Self::DropMass(_) => SingleLegMass::INPUTS,
             Self::Longitudinal(_) => LongitudinalModel::INPUTS,
+            Self::RigidBody(_) => RigidBodyModel::INPUTS,
         }
     }
     pub fn mass(&self) -> f64 {
         match self {
             Self::DropMass(a) => a.mass,
             Self::Longitudinal(a) => a.mass,
+            Self::RigidBody(a) => a.mass,
         }
     }
-    /// Whether the airframe pitches.
+    /// Whether the airframe pitches (or turns at all).
     pub fn rotates(&self) -> bool {
-        matches!(self, Self::Longitudinal(_))
+        !matches!(self, Self::DropMass(_))
     }
+    /// Whether the tree under the airframe has lateral freedom.
+    pub fn lateral(&self) -> bool {
+        matches!(self, Self::RigidBody(_))
+    }
+    /// Pitch moment of inertia about the CG (kg·m²).
     pub fn pitch_inertia(&self) -> f64 {
         match self {
             Self::DropMass(_) => 0.0,
             Self::Longitudinal(a) => a.pitch_inertia,
+            Self::RigidBody(a) => a.inertia[(1, 1)],
+        }
+    }
+    /// Pitch attitude (rad) of the airframe's state slice.
+    pub fn pitch(&self, x: &[f64]) -> f64 {
+        match self {
+            Self::DropMass(_) => 0.0,
+            Self::Longitudinal(_) => x[lon::THETA],
+            Self::RigidBody(_) => RigidBodyModel::euler_angles(x).1,
+        }
+    }
+    /// Sets the pitch attitude (rad), keeping roll and heading.
+    pub fn set_pitch(&self, x: &mut [f64], pitch: f64) {
+        match self {
+            Self::DropMass(_) => {}
+            Self::Longitudinal(_) => x[lon::THETA] = pitch,
+            Self::RigidBody(_) => {
+                let (r, _, h) = RigidBodyModel::euler_angles(x);
+                RigidBodyModel::set_attitude(x, r, pitch, h);
+            }
+        }
+    }
+    /// Index of the body pitch rate in the slice (its derivative is the pitch acceleration).
+    pub fn pitch_rate_index(&self) -> Option<usize> {
+        match self {
+            Self::DropMass(_) => None,
+            Self::Longitudinal(_) => Some(lon::Q),
+            Self::RigidBody(_) => Some(rb::Q),
+        }
+    }
+    /// Index of the lateral velocity in the slice, where there is one.
+    pub fn lateral_velocity_index(&self) -> Option<usize> {
+        match self {
+            Self::RigidBody(_) => Some(rb::V),
+            _ => None,
+        }
+    }
+    /// The aerodynamic data and the engine count of a whole aircraft.
+    pub fn aero_params(&self) -> Option<&super::aero::AeroParams> {
+        match self {
+            Self::DropMass(_) => None,
+            Self::Longitudinal(a) => a.aero_params(),
+            Self::RigidBody(a) => a.aero_params(),
+        }
+    }
+    pub fn engine_count(&self) -> usize {
+        match self {
+            Self::DropMass(_) => 0,
+            Self::Longitudinal(a) => a.engine_count(),
+            Self::RigidBody(a) => a.engine_count(),
+        }
+    }
+    pub fn lift_model(&self) -> Option<super::longitudinal::LiftModel> {
+        match self {
+            Self::DropMass(_) => None,
+            Self::Longitudinal(a) => Some(a.lift),
+            Self::RigidBody(a) => Some(a.lift),
         }
     }
 
@@ -113,10 +189,12 @@ impl Airframe {
         match self {
             Self::DropMass(a) => a.motion(x),
             Self::Longitudinal(a) => a.motion(x),
+            Self::RigidBody(a) => a.motion(x),
         }
     }
 
-    /// The airframe's derivatives given the gear's force and pitching moment about the CG.
+    /// The airframe's derivatives given the gear's force and moment about the CG (earth
+    /// axes).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     pub fn derivatives(&self, x: &[f64], body: &BodyMotion, force: &Vector3<f64>, moment: &Vector3<f64>, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
@@ -126,6 +204,7 @@ impl Airframe {
                 a.derivatives(x, force, u.lift_factor * weight, d, e)
             }
             Self::Longitudinal(a) => a.derivatives(x, body, force, moment.y, u, weight, d, e),
+            Self::RigidBody(a) => a.derivatives(x, body, force, moment, u, weight, d, e),
         }
     }
 
@@ -133,6 +212,12 @@ impl Airframe {
         match self {
             Self::DropMass(a) => a.mechanical_energy(x),
             Self::Longitudinal(a) => a.mechanical_energy(x),
+            Self::RigidBody(a) => a.mechanical_energy(x),
         }
+    }
+
+    /// Kinetic energy of the airframe (J).
+    pub fn kinetic_energy(&self, x: &[f64]) -> f64 {
+        self.mechanical_energy(x) + self.mass() * super::G * x[1]
     }
 }

@@ -19,6 +19,7 @@ pub mod engine;
 pub mod leg;
 pub mod longitudinal;
 pub mod oleo;
+pub mod rigid_body;
 pub mod runway;
 pub mod tyre;
 pub mod wheel;

@@ -194,7 +194,7 @@ impl ScenarioSpec {
     pub fn airframes(&self) -> &'static [&'static str] {
         match self {
             ScenarioSpec::DropTest(_) => &["drop_mass"],
-            ScenarioSpec::Touchdown(_) => &["longitudinal"],
+            ScenarioSpec::Touchdown(_) => &["longitudinal", "rigid_body"],
         }
     }
     /// The metric names and units a case of this model gives.

@@ -26,7 +26,8 @@ use super::trim::{trim, Target, TrimError, TrimProblem, TrimReport};
 use super::{Figure, MetricSet, PanelSpec, Scenario, SeriesSpec};
 use crate::model::aircraft::state as ac;
 use crate::model::airframe::Airframe;
-use crate::model::longitudinal::{state as lon, LiftModel};
+use crate::model::longitudinal::LiftModel;
+use crate::model::rigid_body::{state as rb, RigidBodyModel};
 use crate::model::Checks;
 use crate::record::{DropMetrics, DropSummary, Peak, Recorder};
 use crate::system::{Channel, Model, Signal, Sim};
@@ -54,6 +55,14 @@ pub struct Touchdown {
     /// Spoiler deployment at release (0–1).
     #[serde(default)]
     pub spoiler: f64,
+    /// Roll attitude at release (deg, right wing down), for a rolled (one-gear) landing;
+    /// a 6-DOF airframe only.
+    #[serde(default)]
+    pub roll: f64,
+    /// Lateral velocity over the runway at release (m/s, to the right), for a drift
+    /// landing; a 6-DOF airframe only.
+    #[serde(default)]
+    pub side_velocity: f64,
     /// Simulated time (s).
     #[serde(default = "five")]
     pub duration: f64,
@@ -82,6 +91,8 @@ impl crate::model::NumberFields for Touchdown {
             "initial_clearance" => &mut self.initial_clearance,
             "lift_factor" => &mut self.lift_factor,
             "spoiler" => &mut self.spoiler,
+            "roll" => &mut self.roll,
+            "side_velocity" => &mut self.side_velocity,
             "duration" => &mut self.duration,
             _ => return None,
         })
@@ -246,6 +257,8 @@ impl Scenario for Touchdown {
         c.in_range("initial_clearance", self.initial_clearance, 0.0, 5.0);
         c.in_range("lift_factor", self.lift_factor, 0.0, 2.0);
         c.in_range("spoiler", self.spoiler, 0.0, 1.0);
+        c.in_range("roll", self.roll, -15.0, 15.0);
+        c.in_range("side_velocity", self.side_velocity, -10.0, 10.0);
         c.rule(self.duration > 0.0 && self.duration <= 600.0, "duration", self.duration, "must lie in (0, 600] s");
         c.rule(legs >= 1, "kind", "\"touchdown\" with no legs", "needs at least one leg");
     }
@@ -260,8 +273,8 @@ impl Scenario for Touchdown {
 
     fn initial_state(&self, sim: &mut Sim) -> Result<(Vec<f64>, TrimReport), TrimError> {
         let model = sim.model.clone();
-        let Airframe::Longitudinal(air) = &model.airframe else { unreachable!("the configuration checks the airframe kind") };
-        let input = |n: &str| model.input_index(n).expect("declared by the longitudinal airframe");
+        let air = &model.airframe;
+        let input = |n: &str| model.input_index(n).expect("declared by the whole-aircraft airframes");
         let (lift_i, elev_i, thr_i, spoil_i) = (input("lift_factor"), input("elevator"), input("throttle"), input("spoiler"));
         sim.ws.inputs.set_initial(lift_i, Signal::Constant(self.lift_factor));
         sim.ws.inputs.set_initial(spoil_i, Signal::Constant(self.spoiler));
@@ -271,23 +284,32 @@ impl Scenario for Touchdown {
         x[a + ac::Z] = -50.0;
         x[a + ac::U] = self.forward_speed.unwrap_or(SPEED_GUESS);
         x[a + ac::W] = self.sink_rate;
-        x[a + lon::THETA] = self.pitch.unwrap_or(0.0).to_radians();
-        // The trim's unknowns: each axle's offset from its hanging point (body axes, x and
-        // z), the speed or the pitch, the throttle and the elevator.
-        let mut names: Vec<String> = Vec::new();
-        for leg in &model.legs {
-            names.push(format!("gear.{}.axle.x (body)", leg.name));
-            names.push(format!("gear.{}.axle.z (body)", leg.name));
+        let pitch = self.pitch.unwrap_or(0.0).to_radians();
+        if let Airframe::RigidBody(_) = air {
+            RigidBodyModel::set_attitude(&mut x[a..], self.roll.to_radians(), pitch, 0.0);
+            x[a + rb::V] = self.side_velocity;
+        } else {
+            air.set_pitch(&mut x[a..], pitch);
         }
-        let mut trim_targets: Vec<String> = model.legs.iter().flat_map(|l| [format!("gear.{} axle relative u̇", l.name), format!("gear.{} axle relative ẇ", l.name)]).collect();
-        let aerodynamic = air.lift == LiftModel::Aerodynamic;
+        // The trim's unknowns: each axle's offset from its hanging point (body axes; x and z,
+        // and y with lateral freedom), the speed or the pitch, the throttle and the elevator.
+        let mut names: Vec<String> = Vec::new();
+        let mut trim_targets: Vec<String> = Vec::new();
+        let dims: &[&str] = if air.lateral() { &["x", "y", "z"] } else { &["x", "z"] };
+        for leg in &model.legs {
+            for d in dims {
+                names.push(format!("gear.{}.axle.{d} (body)", leg.name));
+                trim_targets.push(format!("gear.{} axle relative acceleration {d}", leg.name));
+            }
+        }
+        let aerodynamic = air.lift_model() == Some(LiftModel::Aerodynamic);
         let airframe_var = match (aerodynamic, self.forward_speed, self.pitch) {
-            (true, Some(_), None) => Some((a + lon::THETA, "aircraft.theta")),
-            (true, None, Some(_)) => Some((a + ac::U, "aircraft.u")),
+            (true, Some(_), None) => Some(Var::Pitch),
+            (true, None, Some(_)) => Some(Var::Speed),
             _ => None,
         };
-        if let Some((_, n)) = airframe_var {
-            names.push(n.to_string());
+        if let Some(var) = airframe_var {
+            names.push(if var == Var::Pitch { "aircraft.pitch (rad)" } else { "aircraft.u" }.to_string());
             trim_targets.push("aircraft ẇ".into());
         }
         let mut inputs = Vec::new();
@@ -301,9 +323,12 @@ impl Scenario for Touchdown {
             names.push("input.elevator".into());
             trim_targets.push("aircraft q̇".into());
         }
-        let mut v: Vec<f64> = vec![0.0; 2 * model.legs.len()];
-        if let Some((i, _)) = airframe_var {
-            v.push(x[i]);
+        let nv = dims.len() * model.legs.len();
+        let mut v: Vec<f64> = vec![0.0; nv];
+        match airframe_var {
+            Some(Var::Pitch) => v.push(pitch),
+            Some(Var::Speed) => v.push(x[a + ac::U]),
+            None => {}
         }
         v.extend(inputs.iter().map(|&i| if i == thr_i { 0.3 } else { 0.0 }));
         let problem = TrimProblem {
@@ -314,10 +339,14 @@ impl Scenario for Touchdown {
             max_iterations: 60,
         };
         let mut report = TrimReport { converged: true, iterations: 0, residual: 0.0, free_states: vec![] };
+        fn trim_system<'s>(sim: &'s mut Sim, base: Vec<f64>, dims: usize, airframe_var: Option<Var>, inputs: &[usize]) -> ApproachTrim<'s> {
+            let n = base.len();
+            ApproachTrim { sim, base, d: vec![0.0; n], dims, airframe_var, inputs: inputs.to_vec() }
+        }
         // Trim high, lower the aircraft to the release height, and trim again there (ground
         // effect) until the lowering has nothing left to move.
         for pass in 0..8 {
-            let mut t = ApproachTrim { sim: &mut *sim, base: x.clone(), d: vec![0.0; model.dim()], airframe_var: airframe_var.map(|p| p.0), inputs: inputs.clone() };
+            let mut t = trim_system(&mut *sim, x.clone(), dims.len(), airframe_var, &inputs);
             report = trim(&mut t, 0.0, &mut v, &problem)?;
             x = t.state(&v);
             let mut lowest = f64::NEG_INFINITY;
@@ -333,8 +362,8 @@ impl Scenario for Touchdown {
                 break;
             }
         }
-        x = ApproachTrim { sim: &mut *sim, base: x, d: Vec::new(), airframe_var: airframe_var.map(|p| p.0), inputs: inputs.clone() }.state(&v);
-        let k0 = 2 * model.legs.len() + airframe_var.is_some() as usize;
+        x = trim_system(&mut *sim, x, dims.len(), airframe_var, &inputs).state(&v);
+        let k0 = nv + airframe_var.is_some() as usize;
         for (k, &i) in inputs.iter().enumerate() {
             sim.ws.inputs.set_initial(i, Signal::Constant(v[k0 + k]));
         }
@@ -414,6 +443,13 @@ impl Scenario for Touchdown {
     }
 }
 
+/// What the approach trim solves for besides the gear and the controls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Var {
+    Pitch,
+    Speed,
+}
+
 /// The approach trim's system: its variables are each axle's offset from its hanging point
 /// in body axes (so the gear turns with the aircraft while the trim changes the pitch), the
 /// speed or pitch, and the inputs; its "derivatives" are the trim residuals themselves —
@@ -423,7 +459,9 @@ struct ApproachTrim<'a> {
     sim: &'a mut Sim,
     base: Vec<f64>,
     d: Vec<f64>,
-    airframe_var: Option<usize>,
+    /// Offsets per axle: 2 (x, z) or 3 (x, y, z).
+    dims: usize,
+    airframe_var: Option<Var>,
     inputs: Vec<usize>,
 }
 
@@ -433,19 +471,22 @@ impl ApproachTrim<'_> {
         let model = self.sim.model.clone();
         let a = model.airframe_offset;
         let mut x = self.base.clone();
-        let nl = model.legs.len();
-        if let Some(i) = self.airframe_var {
-            x[i] = v[2 * nl];
+        let nv = self.dims * model.legs.len();
+        match self.airframe_var {
+            Some(Var::Pitch) => model.airframe.set_pitch(&mut x[a..], v[nv]),
+            Some(Var::Speed) => x[a + ac::U] = v[nv],
+            None => {}
         }
-        let k0 = 2 * nl + self.airframe_var.is_some() as usize;
+        let k0 = nv + self.airframe_var.is_some() as usize;
         for (k, &i) in self.inputs.iter().enumerate() {
             self.sim.ws.inputs.hold(i, v[k0 + k]);
         }
         let body = model.airframe.motion(&x[a..]);
         for (l, leg) in model.legs.iter().enumerate() {
             let hang = leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke());
-            let p = hang + nalgebra::Vector3::new(v[2 * l], 0.0, v[2 * l + 1]);
-            let (r, vel) = body.point(&p);
+            let o = &v[self.dims * l..self.dims * (l + 1)];
+            let off = if self.dims == 3 { nalgebra::Vector3::new(o[0], o[1], o[2]) } else { nalgebra::Vector3::new(o[0], 0.0, o[1]) };
+            let (r, vel) = body.point(&(hang + off));
             leg.axle.set_motion(&mut x[leg.axle_offset..], &r, &vel);
         }
         x
@@ -463,7 +504,8 @@ impl crate::integrate::OdeSystem for ApproachTrim<'_> {
         let mut d = std::mem::take(&mut self.d);
         self.sim.rhs(t, &x, &mut d);
         let body = model.airframe.motion(&x[a..]);
-        let qdot = d[a + lon::Q];
+        let qdot = model.airframe.pitch_rate_index().map_or(0.0, |i| d[a + i]);
+        let vdot = model.airframe.lateral_velocity_index().map_or(0.0, |i| d[a + i]);
         let mut k = 0;
         for leg in &model.legs {
             let off = leg.axle_offset;
@@ -473,17 +515,12 @@ impl crate::integrate::OdeSystem for ApproachTrim<'_> {
             let n = states.len() / 2;
             for j in 0..n {
                 let acc = d[off + n + j];
-                match states[j].name {
-                    "x" => {
-                        out[k] = acc - d[a + ac::U] - qdot * arm.z;
-                        k += 1;
-                    }
-                    "z" => {
-                        out[k] = acc - d[a + ac::W] + qdot * arm.x;
-                        k += 1;
-                    }
-                    _ => {}
-                }
+                out[k] = match states[j].name {
+                    "x" => acc - d[a + ac::U] - qdot * arm.z,
+                    "y" => acc - vdot,
+                    _ => acc - d[a + ac::W] + qdot * arm.x,
+                };
+                k += 1;
             }
         }
         if self.airframe_var.is_some() {

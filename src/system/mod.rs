@@ -35,6 +35,7 @@ use crate::integrate::OdeSystem;
 use crate::model::aircraft::{AirframeEval, AirframeInputs, BodyMotion, SingleLegMass};
 use crate::model::airframe::{Airframe, AirframeParams};
 use crate::model::longitudinal::LongitudinalModel;
+use crate::model::rigid_body::RigidBodyModel;
 use crate::model::axle::{Axle, AxleEval};
 use crate::model::leg::{leg_coordinates, LegFrame, LegParams, StructureEval};
 use crate::model::oleo::{OleoModel, OleoParams, StrutForces};
@@ -128,7 +129,7 @@ pub struct Model {
     lift_input: usize,
     friction_input: usize,
     /// The airframe's control inputs (elevator, throttle, spoiler, reverse), where declared.
-    control_inputs: [Option<usize>; 4],
+    control_inputs: [Option<usize>; 6],
     /// Weight of the whole dropped assembly (N), the reference of the lift factor.
     drop_weight: f64,
     /// The fixed integration step the model will be stepped with (s), 0 for an adaptive
@@ -201,6 +202,7 @@ impl Model {
         let airframe_ledger = match &airframe {
             Airframe::DropMass(_) => ledger.register::<SingleLegMass>(),
             Airframe::Longitudinal(_) => ledger.register::<LongitudinalModel>(),
+            Airframe::RigidBody(_) => ledger.register::<RigidBodyModel>(),
         };
         let cg = spec.aircraft.cg();
         let mut legs = Vec::new();
@@ -212,7 +214,7 @@ impl Model {
                 mass += w.mass;
             }
             unsprung += mass;
-            let axle = Axle { mass, planar: true };
+            let axle = Axle { mass, planar: !airframe.lateral() };
             let axle_offset = layout.push_decls(&format!("{base}.axle"), axle.states());
             let oleo_ledger = ledger.register::<OleoModel>();
             let mut wheels = Vec::new();
@@ -247,7 +249,7 @@ impl Model {
         }
         let lift_input = inputs.index("lift_factor").expect("declared");
         let friction_input = inputs.index("friction_scale").expect("declared");
-        let control_inputs = ["elevator", "throttle", "spoiler", "reverse"].map(|n| inputs.index(n));
+        let control_inputs = ["elevator", "throttle", "spoiler", "reverse", "aileron", "rudder"].map(|n| inputs.index(n));
         let mut m = Self {
             layout,
             channels: Vec::new(),
@@ -281,6 +283,7 @@ impl Model {
         match self.airframe {
             Airframe::DropMass(_) => declare::<SingleLegMass, _>(&mut c, "aircraft.", at(|s: &Scratch| &s.airframe)),
             Airframe::Longitudinal(_) => declare::<LongitudinalModel, _>(&mut c, "aircraft.", at(|s: &Scratch| &s.airframe)),
+            Airframe::RigidBody(_) => declare::<RigidBodyModel, _>(&mut c, "aircraft.", at(|s: &Scratch| &s.airframe)),
         }
         for (l, leg) in self.legs.iter().enumerate() {
             let p = format!("gear.{}.", leg.name);
@@ -355,13 +358,7 @@ impl Model {
 
     /// Kinetic energy of the airframe, the unsprung masses and the wheels (J).
     pub fn kinetic_energy(&self, x: &[f64]) -> f64 {
-        let a = &x[self.airframe_offset..];
-        use crate::model::aircraft::state as ac;
-        let mut e = 0.5 * self.airframe.mass() * (a[ac::U].powi(2) + a[ac::W].powi(2));
-        if self.airframe.rotates() {
-            let q = a[crate::model::longitudinal::state::Q];
-            e += 0.5 * self.airframe.pitch_inertia() * q * q;
-        }
+        let mut e = self.airframe.kinetic_energy(&x[self.airframe_offset..]);
         for leg in &self.legs {
             let (_, v) = leg.axle.motion(&x[leg.axle_offset..]);
             e += 0.5 * leg.axle.mass * v.norm_squared();
@@ -513,7 +510,7 @@ impl OdeSystem for Sim {
         let ws = &mut self.ws;
         let lift_factor = ws.inputs.value(m.lift_input, t);
         let control = |k: usize| m.control_inputs[k].map_or(0.0, |i| ws.inputs.value(i, t));
-        let u_air = AirframeInputs { lift_factor, elevator: control(0), throttle: control(1), spoiler: control(2), reverse: control(3) };
+        let u_air = AirframeInputs { lift_factor, elevator: control(0), throttle: control(1), spoiler: control(2), reverse: control(3), aileron: control(4), rudder: control(5) };
         let friction_input = ws.inputs.value(m.friction_input, t);
         let ac = &x[m.airframe_offset..];
         let body = m.airframe.motion(ac);
@@ -569,6 +566,7 @@ impl OdeSystem for Sim {
         match m.airframe {
             Airframe::DropMass(_) => feed::<SingleLegMass>(&m.airframe_ledger, &ae, &mut d[lo..]),
             Airframe::Longitudinal(_) => feed::<LongitudinalModel>(&m.airframe_ledger, &ae, &mut d[lo..]),
+            Airframe::RigidBody(_) => feed::<RigidBodyModel>(&m.airframe_ledger, &ae, &mut d[lo..]),
         }
         ws.scratch.t = t;
         ws.scratch.airframe = ae;
