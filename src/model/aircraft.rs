@@ -111,10 +111,10 @@ pub struct AirframeEval {
     pub aero_moment: f64,
     /// Height of the aerodynamic reference point (or the CG) above the runway (m).
     pub height: f64,
-    /// Roll and heading (rad), roll and yaw rates (rad/s, body axes) and sideslip (rad) of
-    /// a 6-DOF airframe.
-    pub roll: f64,
-    pub heading: f64,
+    /// The attitude quaternion (scalar first) of a 6-DOF airframe; its Euler angles are
+    /// computed only when a channel asks for them.
+    pub quaternion: [f64; 4],
+    /// Roll and yaw rates (rad/s, body axes) and sideslip (rad) of a 6-DOF airframe.
     pub roll_rate: f64,
     pub yaw_rate: f64,
     pub sideslip: f64,
@@ -133,6 +133,13 @@ pub struct AirframeInputs {
 }
 
 impl AirframeEval {
+    /// The quaternion laid out as a 6-DOF state slice reads it.
+    pub fn quaternion_slice(&self) -> [f64; super::rigid_body::state::LEN] {
+        let mut s = [0.0; super::rigid_body::state::LEN];
+        s[super::rigid_body::state::Q0..super::rigid_body::state::Q0 + 4].copy_from_slice(&self.quaternion);
+        s
+    }
+
     /// Load factor at the mass (g): (lift + upward gear force)/weight of the mass, i.e.
     /// 1 − ẇ/g; 1 in level flight, peaks at landing impact.
     pub fn load_factor(&self) -> f64 {

@@ -137,22 +137,24 @@ impl LegParams {
         (self.fore_aft_stiffness / mass).sqrt() / (2.0 * std::f64::consts::PI)
     }
 
-    /// The bending force and its parts at deflection δ and rate δ̇, and the side force at
-    /// side deflection δ_l and rate δ̇_l (zero under a planar airframe).
+    /// The bending force and its parts at deflection δ and rate δ̇ (no side deflection:
+    /// the leg under a planar airframe).
     #[inline]
-    pub fn bending(&self, deflection: f64, deflection_rate: f64, side: f64, side_rate: f64) -> StructureEval {
+    pub fn bending(&self, deflection: f64, deflection_rate: f64) -> StructureEval {
         let damping = self.fore_aft_damping * deflection_rate;
+        StructureEval { deflection, deflection_rate, bending: self.fore_aft_stiffness * deflection + damping, damping, ..Default::default() }
+    }
+
+    /// As [`Self::bending`], with the side force at side deflection δ_l and rate δ̇_l.
+    #[inline]
+    pub fn bending_3d(&self, deflection: f64, deflection_rate: f64, side: f64, side_rate: f64) -> StructureEval {
+        let mut e = self.bending(deflection, deflection_rate);
         let side_damping = self.side_damping.unwrap_or(self.fore_aft_damping) * side_rate;
-        StructureEval {
-            deflection,
-            deflection_rate,
-            bending: self.fore_aft_stiffness * deflection + damping,
-            damping,
-            side_deflection: side,
-            side_rate,
-            side_force: self.side_stiffness.unwrap_or(self.fore_aft_stiffness) * side + side_damping,
-            side_damping,
-        }
+        e.side_deflection = side;
+        e.side_rate = side_rate;
+        e.side_force = self.side_stiffness.unwrap_or(self.fore_aft_stiffness) * side + side_damping;
+        e.side_damping = side_damping;
+        e
     }
 
     /// Elastic energy stored in the bending springs at deflections δ and δ_l (J).

@@ -180,9 +180,9 @@ impl Subsystem for RigidBodyModel {
     const CHANNELS: &'static [ChannelDecl<AirframeEval>] = &[
         ChannelDecl { name: "lift", unit: "N", get: |e| e.lift },
         ChannelDecl { name: "load_factor", unit: "g", get: |e| e.load_factor() },
-        ChannelDecl { name: "roll", unit: "deg", get: |e| e.roll.to_degrees() },
-        ChannelDecl { name: "pitch", unit: "deg", get: |e| e.pitch.to_degrees() },
-        ChannelDecl { name: "heading", unit: "deg", get: |e| e.heading.to_degrees() },
+        ChannelDecl { name: "roll", unit: "deg", get: |e| RigidBodyModel::euler_angles(&e.quaternion_slice()).0.to_degrees() },
+        ChannelDecl { name: "pitch", unit: "deg", get: |e| RigidBodyModel::euler_angles(&e.quaternion_slice()).1.to_degrees() },
+        ChannelDecl { name: "heading", unit: "deg", get: |e| RigidBodyModel::euler_angles(&e.quaternion_slice()).2.to_degrees() },
         ChannelDecl { name: "roll_rate", unit: "deg/s", get: |e| e.roll_rate.to_degrees() },
         ChannelDecl { name: "pitch_rate", unit: "deg/s", get: |e| e.pitch_rate.to_degrees() },
         ChannelDecl { name: "yaw_rate", unit: "deg/s", get: |e| e.yaw_rate.to_degrees() },
@@ -252,8 +252,8 @@ impl RigidBodyModel {
         let w_b = Vector3::new(x[state::P], x[state::Q], x[state::R]);
         let v_b = r.transpose() * v_e;
         let speed = v_b.norm();
-        let (roll, pitch, heading) = Self::euler_angles(x);
-        (e.roll, e.pitch, e.heading) = (roll, pitch, heading);
+        let q = state::Q0;
+        e.quaternion = [x[q], x[q + 1], x[q + 2], x[q + 3]];
         (e.roll_rate, e.pitch_rate, e.yaw_rate) = (w_b.x, w_b.y, w_b.z);
         e.airspeed = speed;
         e.lift_factor = u.lift_factor;

@@ -107,6 +107,8 @@ pub struct LegNode {
     /// State offset of the axle slice.
     pub axle_offset: usize,
     pub wheels: Vec<WheelNode>,
+    /// Whether the strut has cant (its side axis leaves the body's x–z plane normal).
+    pub canted: bool,
     oleo_ledger: Slots,
     structure_ledger: Slots,
 }
@@ -232,6 +234,7 @@ impl Model {
                 attachment: Vector3::new(a[0] - cg[0], a[1] - cg[1], a[2] - cg[2]),
                 structure: l.structure.clone(),
                 frame: l.structure.frame(),
+                canted: l.structure.cant != 0.0,
                 oleo: oleo(&l.oleo),
                 axle,
                 axle_offset,
@@ -396,14 +399,16 @@ impl Model {
             // projections of the velocity seen in the body, ṙ − ω × r.
             vrel -= body.rate.cross(&rel);
         }
-        let (side_deflection, side_rate) = if leg.axle.planar {
-            // The axle's lateral freedom is locked: it sits where the leg has no side
-            // deflection (its y follows the strut's cant).
-            rel.y = -(rel.x * side.x + rel.z * side.z) / side.y;
-            vrel.y = -(vrel.x * side.x + vrel.z * side.z) / side.y;
-            (0.0, 0.0)
-        } else {
+        let (side_deflection, side_rate) = if !leg.axle.planar {
             (rel.dot(&side), vrel.dot(&side))
+        } else {
+            if leg.canted {
+                // The axle's lateral freedom is locked: it sits where the leg has no side
+                // deflection (its y follows the strut's cant).
+                rel.y = -(rel.x * side.x + rel.z * side.z) / side.y;
+                vrel.y = -(vrel.x * side.x + vrel.z * side.z) / side.y;
+            }
+            (0.0, 0.0)
         };
         let (stroke, stroke_rate, deflection, deflection_rate) = leg_coordinates(leg.structure.length, &strut, &fore, &rel, &vrel);
         LegKinematics { axle, axle_velocity, strut, fore, stroke, stroke_rate, deflection, deflection_rate, side, side_deflection, side_rate }
@@ -494,7 +499,9 @@ impl Sim {
     pub fn apply_events(&mut self, t: f64, x: &[f64]) -> usize {
         let (distance, speed) = self.model.distance_and_speed(x, self.ws.x_start);
         let ws = &mut self.ws;
-        self.model.leg_contacts(x, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
+        if ws.inputs.events.iter().any(|e| e.fired_at.is_none() && matches!(e.trigger, Trigger::Touchdown(_) | Trigger::WeightOnWheels(_))) {
+            self.model.leg_contacts(x, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
+        }
         let s = TriggerState { time: t, distance, speed, deflection: &ws.trigger_deflection, stroke: &ws.trigger_stroke };
         ws.inputs.apply_events(&s)
     }
@@ -509,8 +516,12 @@ impl OdeSystem for Sim {
         let m = &*self.model;
         let ws = &mut self.ws;
         let lift_factor = ws.inputs.value(m.lift_input, t);
-        let control = |k: usize| m.control_inputs[k].map_or(0.0, |i| ws.inputs.value(i, t));
-        let u_air = AirframeInputs { lift_factor, elevator: control(0), throttle: control(1), spoiler: control(2), reverse: control(3), aileron: control(4), rudder: control(5) };
+        let mut u_air = AirframeInputs { lift_factor, ..Default::default() };
+        if m.airframe.rotates() {
+            // A whole aircraft's controls (the drop mass has none).
+            let control = |k: usize| m.control_inputs[k].map_or(0.0, |i| ws.inputs.value(i, t));
+            (u_air.elevator, u_air.throttle, u_air.spoiler, u_air.reverse, u_air.aileron, u_air.rudder) = (control(0), control(1), control(2), control(3), control(4), control(5));
+        }
         let friction_input = ws.inputs.value(m.friction_input, t);
         let ac = &x[m.airframe_offset..];
         let body = m.airframe.motion(ac);
@@ -542,12 +553,19 @@ impl OdeSystem for Sim {
                 *c_out = c;
             }
             // Forces up: bending and strut between axle and airframe.
-            let st = leg.structure.bending(defl, defl_rate, side_deflection, side_rate);
+            let planar = leg.axle.planar;
+            let st = if planar { leg.structure.bending(defl, defl_rate) } else { leg.structure.bending_3d(defl, defl_rate, side_deflection, side_rate) };
             let strut = leg.oleo.forces(stroke, stroke_rate, st.bending);
             let ground = Vector3::new(-drag - slope, 0.0, -fz);
-            let f_axle = ground + es * strut.total - ep * st.bending - el * st.side_force;
+            let mut f_axle = ground + es * strut.total - ep * st.bending;
+            if !planar {
+                f_axle -= el * st.side_force;
+            }
             leg.axle.derivatives(&v_axle, &f_axle, &mut d[leg.axle_offset..]);
-            let f_leg = -(es * strut.total) + ep * st.bending + el * st.side_force;
+            let mut f_leg = -(es * strut.total) + ep * st.bending;
+            if !planar {
+                f_leg += el * st.side_force;
+            }
             f_air += f_leg;
             if rotates {
                 // The leg is a massless link to its unsprung mass: its force acts on the
