@@ -112,3 +112,28 @@ fn unknown_output_channel_is_an_error() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("gear.main.oleo.strok") && e.contains("gearsim channels"), "{e}");
 }
+
+/// A whole-aircraft run writes, besides the Parquet history and the summary, the legs' loads
+/// and strokes, the aircraft's pitch and load factor, and a side-view sketch of the
+/// aircraft at release (real PNGs, SVGs with their titles), and prints every leg's summary.
+#[test]
+fn touchdown_run_writes_its_figures_and_side_view() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("td");
+    let o = gearsim().arg("run").arg(example("single_aisle_touchdown_3p05")).arg("--out").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    for leg in ["gear.nose:", "gear.left_main:", "gear.right_main:", "peak CG load factor"] {
+        assert!(stdout.contains(leg), "{stdout}");
+    }
+    for f in ["time_history.parquet", "summary.json", "time_history.png", "aircraft.png", "aircraft.svg", "side_view.png", "side_view.svg"] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    let png = std::fs::read(out.join("side_view.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let svg = std::fs::read_to_string(out.join("side_view.svg")).unwrap();
+    assert!(svg.contains("Side view at release") && svg.contains("nose") && svg.contains("CG"), "side view lacks its labels");
+    let s: serde_json::Value = serde_json::from_reader(File::open(out.join("summary.json")).unwrap()).unwrap();
+    assert!(s["aircraft"]["peak_load_factor"].as_f64().unwrap() > 1.5);
+    assert_eq!(s["legs"].as_array().unwrap().len(), 3);
+}

@@ -7,6 +7,10 @@
 
 use nalgebra::Vector3;
 
+use super::aero::{Aero, AeroParams};
+use super::engine::{Engine, EngineParams};
+use super::longitudinal::LiftModel;
+
 use super::aircraft::{AirframeEval, AirframeInputs, BodyMotion, SingleLegMass};
 use super::longitudinal::{state as lon, Longitudinal, LongitudinalModel};
 use super::rigid_body::{state as rb, RigidBody, RigidBodyModel};
@@ -220,4 +224,44 @@ impl Airframe {
     pub fn kinetic_energy(&self, x: &[f64]) -> f64 {
         self.mechanical_energy(x) + self.mass() * super::G * x[1]
     }
+}
+
+/// Checks what every whole-aircraft airframe has besides its freedoms: the CG, the lift
+/// model, the aerodynamics and the engines.
+pub fn check_whole_aircraft(cg: &[f64; 3], lift: LiftModel, aero: Option<&AeroParams>, engines: &[EngineParams], c: &mut Checks) {
+    for (k, v) in cg.iter().enumerate() {
+        c.finite(&format!("cg[{k}]"), *v);
+    }
+    if let Some(a) = aero {
+        a.check(c);
+    }
+    c.rule(lift == LiftModel::Prescribed || aero.is_some(), "lift", "\"aerodynamic\"", "needs an [aero] table; or set lift = \"prescribed\"");
+    for (i, e) in engines.iter().enumerate() {
+        e.check(c, &format!("engines[{i}]"));
+    }
+}
+
+/// The built aerodynamics and engines of a whole aircraft, placed relative to its CG.
+pub struct WholeAircraftLoads {
+    pub cg: Vector3<f64>,
+    pub aero: Option<Aero>,
+    /// Aerodynamic reference point relative to the CG, body axes.
+    pub aero_arm: Vector3<f64>,
+    /// Each engine with its thrust point relative to the CG and its thrust axis, body axes.
+    pub engines: Vec<(Engine, Vector3<f64>, Vector3<f64>)>,
+}
+
+pub fn build_whole_aircraft(cg: &[f64; 3], aero: Option<&AeroParams>, engines: &[EngineParams]) -> WholeAircraftLoads {
+    let cg = Vector3::from(*cg);
+    let aero = aero.map(Aero::build);
+    let aero_arm = aero.as_ref().map_or(Vector3::zeros(), |a| Vector3::from(a.reference_point()) - cg);
+    let engines = engines
+        .iter()
+        .map(|p| {
+            let e = Engine::build(p);
+            let (arm, axis) = (Vector3::from(e.position) - cg, Vector3::from(e.axis));
+            (e, arm, axis)
+        })
+        .collect();
+    WholeAircraftLoads { cg, aero, aero_arm, engines }
 }

@@ -102,31 +102,11 @@ impl Longitudinal {
     pub fn check(&self, c: &mut Checks) {
         c.positive("mass", self.mass);
         c.positive("pitch_inertia", self.pitch_inertia);
-        for (k, v) in self.cg.iter().enumerate() {
-            c.finite(&format!("cg[{k}]"), *v);
-        }
-        if let Some(a) = &self.aero {
-            a.check(c);
-        }
-        c.rule(self.lift == LiftModel::Prescribed || self.aero.is_some(), "lift", "\"aerodynamic\"", "needs an [aero] table; or set lift = \"prescribed\"");
-        for (i, e) in self.engines.iter().enumerate() {
-            e.check(c, &format!("engines[{i}]"));
-        }
+        super::airframe::check_whole_aircraft(&self.cg, self.lift, self.aero.as_ref(), &self.engines, c);
     }
 
     pub fn build(&self) -> LongitudinalModel {
-        let cg = Vector3::from(self.cg);
-        let aero = self.aero.as_ref().map(Aero::build);
-        let aero_arm = aero.as_ref().map_or(Vector3::zeros(), |a| Vector3::from(a.reference_point()) - cg);
-        let engines = self
-            .engines
-            .iter()
-            .map(|p| {
-                let e = Engine::build(p);
-                let (arm, axis) = (Vector3::from(e.position) - cg, Vector3::from(e.axis));
-                (e, arm, axis)
-            })
-            .collect();
+        let super::airframe::WholeAircraftLoads { cg, aero, aero_arm, engines } = super::airframe::build_whole_aircraft(&self.cg, self.aero.as_ref(), &self.engines);
         LongitudinalModel { mass: self.mass, pitch_inertia: self.pitch_inertia, cg, lift: self.lift, aero, aero_arm, engines }
     }
 }

@@ -98,3 +98,87 @@ pub fn panels(stem: &Path, title: &str, x_label: &str, panels: &[Panel], size: (
     draw_panels(SVGBackend::new(&svg, size).into_drawing_area(), title, x_label, panels).map_err(|e| OutputError::write(&svg, e))?;
     Ok(())
 }
+
+/// An element of a side-view sketch, in metres: x forward, height up.
+pub enum Shape {
+    Line { label: String, points: Vec<(f64, f64)>, colour: usize, dashed: bool },
+    Circle { centre: (f64, f64), radius: f64, colour: usize },
+    Marker { label: String, at: (f64, f64), colour: usize },
+}
+
+fn draw_side_view<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, title: &str, shapes: &[Shape], size: (u32, u32)) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(|e| e.to_string())?;
+    let pts: Vec<(f64, f64)> = shapes
+        .iter()
+        .flat_map(|s| match s {
+            Shape::Line { points, .. } => points.clone(),
+            Shape::Circle { centre: (x, y), radius: r, .. } => vec![(x - r, y - r), (x + r, y + r)],
+            Shape::Marker { at, .. } => vec![*at],
+        })
+        .collect();
+    let (mut x0, mut x1) = bounds(pts.iter().map(|p| &p.0));
+    let (mut y0, mut y1) = bounds(pts.iter().map(|p| &p.1));
+    // Equal scales: widen the short range to the plotting area's aspect.
+    let (w, h) = ((size.0 as f64 - 90.0).max(1.0), (size.1 as f64 - 90.0).max(1.0));
+    let (sx, sy) = (x1 - x0, y1 - y0);
+    if sx / w > sy / h {
+        let extra = (sx * h / w - sy) / 2.0;
+        (y0, y1) = (y0 - extra, y1 + extra);
+    } else {
+        let extra = (sy * w / h - sx) / 2.0;
+        (x0, x1) = (x0 - extra, x1 + extra);
+    }
+    let mut chart = ChartBuilder::on(&root).margin(10).x_label_area_size(36).y_label_area_size(50).build_cartesian_2d(x0..x1, y0..y1).map_err(|e| e.to_string())?;
+    chart.configure_mesh().x_desc("x forward (m)").y_desc("height (m)").label_style(("sans-serif", 12)).light_line_style(RGBColor(240, 240, 240)).draw().map_err(|e| e.to_string())?;
+    for s in shapes {
+        match s {
+            Shape::Line { label, points, colour, dashed } => {
+                let c = if *colour == usize::MAX { RGBColor(90, 90, 90) } else { COLOURS[colour % COLOURS.len()] };
+                let style = c.stroke_width(if *dashed { 1 } else { 3 });
+                if *dashed {
+                    // A dashed line as short segments.
+                    for w in points.windows(2) {
+                        let ((ax, ay), (bx, by)) = (w[0], w[1]);
+                        let n = 40;
+                        for k in (0..n).step_by(2) {
+                            let (t0, t1) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+                            chart.draw_series(LineSeries::new([(ax + (bx - ax) * t0, ay + (by - ay) * t0), (ax + (bx - ax) * t1, ay + (by - ay) * t1)], style)).map_err(|e| e.to_string())?;
+                        }
+                    }
+                } else {
+                    chart.draw_series(LineSeries::new(points.iter().copied(), style)).map_err(|e| e.to_string())?;
+                }
+                if !label.is_empty() {
+                    if let Some(&(x, y)) = points.last() {
+                        chart.draw_series(std::iter::once(Text::new(label.clone(), (x, y), ("sans-serif", 12).into_font().color(&c)))).map_err(|e| e.to_string())?;
+                    }
+                }
+            }
+            Shape::Circle { centre, radius, colour } => {
+                let c = COLOURS[colour % COLOURS.len()];
+                let ring: Vec<(f64, f64)> = (0..=48).map(|k| k as f64 * std::f64::consts::TAU / 48.0).map(|a| (centre.0 + radius * a.cos(), centre.1 + radius * a.sin())).collect();
+                chart.draw_series(LineSeries::new(ring, c.stroke_width(2))).map_err(|e| e.to_string())?;
+            }
+            Shape::Marker { label, at, colour } => {
+                let c = if *colour == usize::MAX { BLACK } else { COLOURS[colour % COLOURS.len()] };
+                chart.draw_series(std::iter::once(Cross::new(*at, 6, c.stroke_width(2)))).map_err(|e| e.to_string())?;
+                chart.draw_series(std::iter::once(Text::new(label.clone(), (at.0, at.1), ("sans-serif", 13).into_font().color(&c)))).map_err(|e| e.to_string())?;
+            }
+        }
+    }
+    root.present().map_err(|e| e.to_string())
+}
+
+/// Draws a side-view sketch to `stem.png` and `stem.svg`, with equal scales on both axes.
+pub fn side_view(stem: &Path, title: &str, shapes: &[Shape], size: (u32, u32)) -> Result<(), OutputError> {
+    register_font();
+    let png = stem.with_extension("png");
+    let svg = stem.with_extension("svg");
+    draw_side_view(BitMapBackend::new(&png, size).into_drawing_area(), title, shapes, size).map_err(|e| OutputError::write(&png, e))?;
+    draw_side_view(SVGBackend::new(&svg, size).into_drawing_area(), title, shapes, size).map_err(|e| OutputError::write(&svg, e))?;
+    Ok(())
+}

@@ -101,5 +101,51 @@ pub fn write_figures(r: &CaseResult, dir: &Path) -> Result<Vec<PathBuf>, OutputE
         written.push(stem.with_extension("png"));
         written.push(stem.with_extension("svg"));
     }
+    if r.model.airframe.rotates() {
+        let stem = dir.join("side_view");
+        let (title, shapes) = side_view(r);
+        plot::side_view(&stem, &title, &shapes, (1200, 520))?;
+        written.push(stem.with_extension("png"));
+        written.push(stem.with_extension("svg"));
+    }
     Ok(written)
+}
+
+/// The whole aircraft at release, seen from the side: its body axis through the CG at the
+/// trimmed pitch, each leg's strut from its attachment to its axle and its tyre, the
+/// aerodynamic reference point and the runway.
+fn side_view(r: &CaseResult) -> (String, Vec<plot::Shape>) {
+    use plot::Shape;
+    let m = &r.model;
+    let x = &r.initial_state;
+    let a = &x[m.airframe_offset..];
+    let body = m.airframe.motion(a);
+    let up = |v: &nalgebra::Vector3<f64>| (v.x, -v.z);
+    let mut shapes = Vec::new();
+    let mut reach = 5.0f64;
+    let mut lowest = f64::INFINITY;
+    for (k, leg) in m.legs.iter().enumerate() {
+        let (ra, _) = body.point(&leg.attachment);
+        let (axle, _) = leg.axle.motion(&x[leg.axle_offset..]);
+        shapes.push(Shape::Line { label: format!(" {}", leg.name), points: vec![up(&axle), up(&ra)], colour: k, dashed: false });
+        let radius = leg.wheels.iter().map(|w| w.tyre.radius).fold(0.0, f64::max);
+        shapes.push(Shape::Circle { centre: up(&axle), radius, colour: k });
+        reach = reach.max((ra.x - body.position.x).abs() + 5.0);
+        lowest = lowest.min(-axle.z - radius);
+    }
+    let axis = body.direction(&nalgebra::Vector3::x());
+    let (p0, p1) = (body.position - axis * reach, body.position + axis * reach);
+    shapes.push(Shape::Line { label: " body x axis".into(), points: vec![up(&p0), up(&p1)], colour: usize::MAX, dashed: true });
+    shapes.push(Shape::Marker { label: " CG".into(), at: up(&body.position), colour: usize::MAX });
+    if let Some(p) = m.airframe.aero_params() {
+        let cg = m.airframe_cg();
+        let arm = nalgebra::Vector3::new(p.reference_point[0] - cg[0], p.reference_point[1] - cg[1], p.reference_point[2] - cg[2]);
+        let (rp, _) = body.point(&arm);
+        shapes.push(Shape::Marker { label: " aero ref".into(), at: up(&rp), colour: 3 });
+    }
+    let (gx0, gx1) = (body.position.x - reach, body.position.x + reach);
+    shapes.push(Shape::Line { label: String::new(), points: vec![(gx0, 0.0), (gx1, 0.0)], colour: usize::MAX, dashed: false });
+    let pitch = m.airframe.pitch(a).to_degrees();
+    let title = format!("Side view at release — pitch {pitch:.2}°, sink {:.2} m/s, lowest tyre {:.0} mm above the runway", a[crate::model::aircraft::state::W], lowest * 1e3);
+    (title, shapes)
 }

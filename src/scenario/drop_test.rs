@@ -89,6 +89,19 @@ impl crate::model::NumberFields for DropTest {
     }
 }
 
+/// A fresh [`DropMetrics`] for every leg of the model (the drop test's and the touchdown's
+/// per-leg metrics).
+pub fn leg_metrics(model: &Model) -> Vec<DropMetrics> {
+    model
+        .legs
+        .iter()
+        .map(|l| {
+            let bottoming = l.wheels.iter().map(|w| w.tyre.bottoming()).fold(f64::INFINITY, f64::min);
+            DropMetrics::new(&l.name, l.oleo.stroke, bottoming, l.wheels.len())
+        })
+        .collect()
+}
+
 /// The drop test's metric set: one [`DropMetrics`] per leg.
 pub struct DropMetricSet {
     legs: Vec<DropMetrics>,
@@ -278,15 +291,7 @@ impl Scenario for DropTest {
     }
 
     fn metrics(&self, model: &Model) -> DropMetricSet {
-        let legs = model
-            .legs
-            .iter()
-            .map(|l| {
-                let bottoming = l.wheels.iter().map(|w| w.tyre.bottoming()).fold(f64::INFINITY, f64::min);
-                DropMetrics::new(&l.name, l.oleo.stroke, bottoming, l.wheels.len())
-            })
-            .collect();
-        DropMetricSet { legs }
+        DropMetricSet { legs: leg_metrics(model) }
     }
 
     fn figures(&self, model: &Model, metrics: &DropMetricSet) -> Vec<Figure> {

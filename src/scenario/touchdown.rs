@@ -407,14 +407,7 @@ impl Scenario for Touchdown {
     }
 
     fn metrics(&self, model: &Model) -> TouchdownMetricSet {
-        let legs = model
-            .legs
-            .iter()
-            .map(|l| {
-                let bottoming = l.wheels.iter().map(|w| w.tyre.bottoming()).fold(f64::INFINITY, f64::min);
-                DropMetrics::new(&l.name, l.oleo.stroke, bottoming, l.wheels.len())
-            })
-            .collect();
+        let legs = super::drop_test::leg_metrics(model);
         TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), peaks: [Peak::new(0.0); 2], touched: false }
     }
 

@@ -130,6 +130,8 @@ pub struct Model {
     inputs: Inputs,
     lift_input: usize,
     friction_input: usize,
+    /// The airframe's CG in the aircraft's axes (the origin of the body axes).
+    cg: [f64; 3],
     /// The airframe's control inputs (elevator, throttle, spoiler, reverse), where declared.
     control_inputs: [Option<usize>; 6],
     /// Weight of the whole dropped assembly (N), the reference of the lift factor.
@@ -268,6 +270,7 @@ impl Model {
             lift_input,
             friction_input,
             control_inputs,
+            cg,
             fixed_step: 0.0,
         };
         m.channels = m.catalogue();
@@ -324,6 +327,12 @@ impl Model {
     /// masses.
     pub fn drop_weight(&self) -> f64 {
         self.drop_weight
+    }
+
+    /// The CG in the aircraft's axes (m): attachment points in those axes less this are
+    /// body-axes positions.
+    pub fn airframe_cg(&self) -> [f64; 3] {
+        self.cg
     }
 
     /// Index of a named input.
