@@ -287,3 +287,43 @@ fn rolled_landing_loads_the_low_side_first() {
     assert!(fr > fl * 1.02 && tr < tl, "right {fr:.0} N at {tr} s, left {fl:.0} N at {tl} s");
     assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
 }
+
+/// The flexible aircraft (wing and fuselage bending modes): the energy ledger closes with
+/// the modes' stored energy and structural damping (below 1e-6 of the energy absorbed),
+/// the modes ring after the impact, and the CG load factor, which adds the modes' part of
+/// the CG's acceleration, peaks above the rigid aircraft's.
+#[test]
+fn flexible_touchdown_closes_its_energy_and_rings_the_modes() {
+    let flex = run(&load("single_aisle_flexible_touchdown_3p05", &[]));
+    let rigid = run(&load(EXAMPLE, &[]));
+    assert!(flex.energy_balance_error < 1e-6, "{:e}", flex.energy_balance_error);
+    let eta = flex.history.column("aircraft.mode.wing_bending.eta").unwrap();
+    let swing = eta.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - eta.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(swing > 1e-3, "wing mode swing {swing}");
+    assert!(flex.metric("aircraft_peak_load_factor") > rigid.metric("aircraft_peak_load_factor"));
+}
+
+/// At rest on the ground, each airframe mode sits at its static deflection under the gear
+/// loads, η = Σ φ_leg·F_leg / (M·ω²) with F_leg the leg's force on the airframe along the
+/// body z axis (its ground reaction less its unsprung weight, upward), within 0.1 %.
+#[test]
+fn flexible_aircraft_at_rest_deflects_its_modes_statically() {
+    let modes = "\n[[modes]]\nname = \"wing\"\nfrequency = 2.8\ndamping = 0.05\ngeneralised_mass = 3000.0\nshape = { left_main = 0.15, right_main = 0.15, nose = -0.05 }\n\n[[modes]]\nname = \"fuselage\"\nfrequency = 3.9\ndamping = 0.05\ngeneralised_mass = 4000.0\nshape = { nose = 1.0, left_main = -0.2, right_main = -0.2 }\n";
+    let aircraft = format!("{BARE}{modes}");
+    let (_d, cfg) = variant(EXAMPLE, &aircraft, "[scenario]\nkind = \"touchdown\"\nsink_rate = 0.0\nforward_speed = 0.0\npitch = 0.0\ninitial_clearance = 0.0\nlift_factor = 0.0\nduration = 15.0\n");
+    let r = run(&cfg);
+    let last = |c: &str| *r.history.column(c).unwrap_or_else(|| panic!("{c}")).last().unwrap();
+    let (n, l, rr) = (last("gear.nose.vertical_load"), last("gear.left_main.vertical_load"), last("gear.right_main.vertical_load"));
+    let pitch = last("aircraft.pitch").to_radians();
+    // The leg's force on the airframe along body z: its reaction less its unsprung weight,
+    // up, projected on the body z axis (drag is zero at rest).
+    let unsprung = |leg: &str| r.model.legs.iter().find(|l| l.name == leg).unwrap().axle.mass * G;
+    let fz = |reaction: f64, leg: &str| -(reaction - unsprung(leg)) * pitch.cos();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    for (name, f, m, phi) in [("wing", 2.8, 3000.0, [-0.05, 0.15, 0.15]), ("fuselage", 3.9, 4000.0, [1.0, -0.2, -0.2])] {
+        let q = phi[0] * fz(n, "nose") + phi[1] * fz(l, "left_main") + phi[2] * fz(rr, "right_main");
+        let expect = q / (m * (two_pi * f).powi(2));
+        let eta = last(&format!("aircraft.mode.{name}.eta"));
+        assert!((eta / expect - 1.0).abs() < 1e-3, "{name}: η {eta:e} against {expect:e}");
+    }
+}

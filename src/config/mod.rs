@@ -896,6 +896,21 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
 /// bound, and a fixed step that resolves each tyre's small-slip relaxation.
 #[allow(clippy::too_many_arguments)]
 fn cross_checks(legs: &[LegSpec], aircraft: &AirframeParams, scenario: &Scenario, solver: &Solver, components_ok: bool, path: &Path, file: &dyn Fn(&str) -> PathBuf, errors: &mut Vec<ConfigError>) {
+    let modes = aircraft.modes();
+    if modes.len() > crate::system::MAX_MODES {
+        errors.push(ConfigError::Invalid { file: file("aircraft"), field: "modes".into(), value: format!("{} modes", modes.len()), rule: format!("at most {} airframe modes", crate::system::MAX_MODES) });
+    }
+    for (i, m) in modes.iter().enumerate() {
+        if m.name.is_empty() || !m.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') || modes[..i].iter().any(|o| o.name == m.name) {
+            errors.push(ConfigError::Invalid { file: file("aircraft"), field: format!("modes[{i}].name"), value: format!("\"{}\"", m.name), rule: "must be unique and hold only letters, digits and _ (it names channels)".into() });
+        }
+        for leg in m.shape.keys() {
+            if !legs.iter().any(|l| &l.name == leg) {
+                let known: Vec<&str> = legs.iter().map(|l| l.name.as_str()).collect();
+                errors.push(ConfigError::Invalid { file: file("aircraft"), field: format!("modes[{i}].shape.{leg}"), value: format!("\"{leg}\""), rule: format!("must name a leg of the configuration {known:?}") });
+            }
+        }
+    }
     if !scenario.airframes().contains(&aircraft.kind()) {
         errors.push(ConfigError::Invalid {
             file: file("aircraft"),

@@ -114,6 +114,8 @@ pub struct AirframeEval {
     /// The attitude quaternion (scalar first) of a 6-DOF airframe; its Euler angles are
     /// computed only when a channel asks for them.
     pub quaternion: [f64; 4],
+    /// The airframe modes' part of the CG's vertical acceleration, Σ φ_cg·η̈ (m/s², down).
+    pub flex_accel_z: f64,
     /// Roll and yaw rates (rad/s, body axes) and sideslip (rad) of a 6-DOF airframe.
     pub roll_rate: f64,
     pub yaw_rate: f64,
@@ -143,7 +145,7 @@ impl AirframeEval {
     /// Load factor at the mass (g): (lift + upward gear force)/weight of the mass, i.e.
     /// 1 − ẇ/g; 1 in level flight, peaks at landing impact.
     pub fn load_factor(&self) -> f64 {
-        1.0 - self.accel_z / super::G
+        1.0 - (self.accel_z + self.flex_accel_z) / super::G
     }
 }
 

@@ -73,6 +73,14 @@ impl AirframeParams {
             Self::RigidBody(_) => RigidBodyModel::INPUTS,
         }
     }
+    /// The airframe's modes (a flexible whole aircraft).
+    pub fn modes(&self) -> &[super::flexible::ModeParams] {
+        match self {
+            Self::DropMass(_) => &[],
+            Self::Longitudinal(a) => &a.modes,
+            Self::RigidBody(a) => &a.modes,
+        }
+    }
 }
 
 impl super::NumberFields for AirframeParams {

@@ -60,6 +60,9 @@ pub struct Longitudinal {
     pub aero: Option<AeroParams>,
     #[serde(default)]
     pub engines: Vec<EngineParams>,
+    /// Airframe modes ([`super::flexible`]); none for a rigid airframe.
+    #[serde(default)]
+    pub modes: Vec<super::flexible::ModeParams>,
     /// Free text: where the figures come from.
     #[serde(default)]
     pub source: String,
@@ -103,6 +106,9 @@ impl Longitudinal {
         c.positive("mass", self.mass);
         c.positive("pitch_inertia", self.pitch_inertia);
         super::airframe::check_whole_aircraft(&self.cg, self.lift, self.aero.as_ref(), &self.engines, c);
+        for (i, m) in self.modes.iter().enumerate() {
+            m.check(c, &format!("modes[{i}]"));
+        }
     }
 
     pub fn build(&self) -> LongitudinalModel {
@@ -248,7 +254,7 @@ mod tests {
     use super::*;
 
     fn body(lift: LiftModel) -> LongitudinalModel {
-        Longitudinal { mass: 60e3, pitch_inertia: 3e6, cg: [10.0, 0.0, 1.0], lift, aero: None, engines: vec![], source: String::new() }.build()
+        Longitudinal { mass: 60e3, pitch_inertia: 3e6, cg: [10.0, 0.0, 1.0], lift, aero: None, engines: vec![], modes: vec![], source: String::new() }.build()
     }
 
     /// With no aerodynamics and no gear the body falls at g and keeps its pitch rate; with

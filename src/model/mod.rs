@@ -16,6 +16,7 @@ pub mod aircraft;
 pub mod airframe;
 pub mod axle;
 pub mod engine;
+pub mod flexible;
 pub mod leg;
 pub mod longitudinal;
 pub mod oleo;

@@ -64,6 +64,9 @@ pub struct RigidBody {
     pub aero: Option<AeroParams>,
     #[serde(default)]
     pub engines: Vec<EngineParams>,
+    /// Airframe modes ([`super::flexible`]); none for a rigid airframe.
+    #[serde(default)]
+    pub modes: Vec<super::flexible::ModeParams>,
     #[serde(default)]
     pub source: String,
 }
@@ -122,6 +125,9 @@ impl RigidBody {
         let ok = t.symmetric_eigenvalues().iter().all(|e| *e > 0.0);
         c.rule(ok && i.xx + i.yy >= i.zz && i.yy + i.zz >= i.xx && i.zz + i.xx >= i.yy, "inertia", format!("{:?}", [i.xx, i.yy, i.zz, i.xy, i.xz, i.yz]), "must be a physical inertia tensor: positive definite, each moment at most the sum of the other two");
         super::airframe::check_whole_aircraft(&self.cg, self.lift, self.aero.as_ref(), &self.engines, c);
+        for (i, m) in self.modes.iter().enumerate() {
+            m.check(c, &format!("modes[{i}]"));
+        }
     }
 
     pub fn build(&self) -> RigidBodyModel {
@@ -328,7 +334,7 @@ mod tests {
         let (r, p, h) = RigidBodyModel::euler_angles(&x);
         assert!((r - 0.1).abs() < 1e-14 && (p - 0.2).abs() < 1e-14 && (h + 0.3).abs() < 1e-14);
         RigidBodyModel::set_attitude(&mut x, 0.0, 0.1, 0.0);
-        let b = RigidBody { mass: 1.0, inertia: Inertia { xx: 1.0, yy: 1.0, zz: 1.0, xy: 0.0, xz: 0.0, yz: 0.0 }, cg: [0.0; 3], lift: LiftModel::Prescribed, aero: None, engines: vec![], source: String::new() }.build();
+        let b = RigidBody { mass: 1.0, inertia: Inertia { xx: 1.0, yy: 1.0, zz: 1.0, xy: 0.0, xz: 0.0, yz: 0.0 }, cg: [0.0; 3], lift: LiftModel::Prescribed, aero: None, engines: vec![], modes: vec![], source: String::new() }.build();
         let m = b.motion(&x);
         let xb = m.direction(&Vector3::x());
         assert!((xb.z + 0.1f64.sin()).abs() < 1e-15);
@@ -349,6 +355,7 @@ mod tests {
             lift: LiftModel::Prescribed,
             aero: None,
             engines: vec![],
+            modes: vec![],
             source: String::new(),
         }
         .build();

@@ -323,6 +323,11 @@ impl Scenario for Touchdown {
             names.push("input.elevator".into());
             trim_targets.push("aircraft q̇".into());
         }
+        // A flexible airframe is trimmed with its modes at rest under the hanging gear.
+        for n in &model.modes {
+            names.push(format!("aircraft.mode.{}.eta", n.mode.name));
+            trim_targets.push(format!("aircraft.mode.{} η̈", n.mode.name));
+        }
         let nv = dims.len() * model.legs.len();
         let mut v: Vec<f64> = vec![0.0; nv];
         match airframe_var {
@@ -331,6 +336,7 @@ impl Scenario for Touchdown {
             None => {}
         }
         v.extend(inputs.iter().map(|&i| if i == thr_i { 0.3 } else { 0.0 }));
+        v.extend(model.modes.iter().map(|_| 0.0));
         let problem = TrimProblem {
             free: names.iter().cloned().enumerate().collect(),
             targets: trim_targets.into_iter().enumerate().map(|(k, name)| Target { name, terms: vec![(k, 1.0)] }).collect(),
@@ -393,6 +399,9 @@ impl Scenario for Touchdown {
         .iter()
         .map(|s| s.to_string())
         .collect();
+        for m in &model.modes {
+            v.push(format!("aircraft.mode.{}.eta", m.mode.name));
+        }
         for leg in &model.legs {
             let n = &leg.name;
             for q in ["vertical_load", "drag_load", "oleo.stroke", "oleo.stroke_rate", "oleo.force", "axle.bending_force"] {
@@ -474,6 +483,11 @@ impl ApproachTrim<'_> {
         for (k, &i) in self.inputs.iter().enumerate() {
             self.sim.ws.inputs.hold(i, v[k0 + k]);
         }
+        let k1 = k0 + self.inputs.len();
+        for (k, n) in model.modes.iter().enumerate() {
+            x[n.offset] = v[k1 + k];
+            x[n.offset + 1] = 0.0;
+        }
         let body = model.airframe.motion(&x[a..]);
         for (l, leg) in model.legs.iter().enumerate() {
             let hang = leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke());
@@ -523,6 +537,10 @@ impl crate::integrate::OdeSystem for ApproachTrim<'_> {
         for &i in &self.inputs {
             let name = model.inputs().names()[i];
             out[k] = if name == "throttle" { d[a + ac::U] } else { qdot };
+            k += 1;
+        }
+        for n in &model.modes {
+            out[k] = d[n.offset + 1];
             k += 1;
         }
         self.d = d;

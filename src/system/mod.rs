@@ -35,6 +35,7 @@ use crate::integrate::OdeSystem;
 use crate::model::aircraft::{AirframeEval, AirframeInputs, BodyMotion, SingleLegMass};
 use crate::model::airframe::{Airframe, AirframeParams};
 use crate::model::longitudinal::LongitudinalModel;
+use crate::model::flexible::{Mode, ModeEval};
 use crate::model::rigid_body::RigidBodyModel;
 use crate::model::axle::{Axle, AxleEval};
 use crate::model::leg::{leg_coordinates, LegFrame, LegParams, StructureEval};
@@ -50,6 +51,9 @@ use energy::{feed, Ledger, Slots};
 pub use inputs::{Action, Event, Inputs, Signal, Trigger, TriggerState};
 pub use layout::StateLayout;
 pub use sampled::{SampledController, Schedule};
+
+/// Most airframe modes a flexible aircraft may have.
+pub const MAX_MODES: usize = 12;
 
 /// Validated sub-system data for one leg.
 #[derive(Debug, Clone)]
@@ -95,6 +99,15 @@ pub struct WheelNode {
     ledger: Slots,
 }
 
+/// One airframe mode of a flexible aircraft.
+#[derive(Debug, Clone)]
+pub struct ModeNode {
+    pub mode: Mode,
+    /// State offset of (η, η̇).
+    pub offset: usize,
+    ledger: Slots,
+}
+
 /// One leg of the tree.
 #[derive(Debug, Clone)]
 pub struct LegNode {
@@ -109,6 +122,9 @@ pub struct LegNode {
     pub wheels: Vec<WheelNode>,
     /// Whether the strut has cant (its side axis leaves the body's x–z plane normal).
     pub canted: bool,
+    /// The airframe modes that move this leg's attachment: (mode index, state offset of
+    /// η, shape).
+    pub mode_shape: Vec<(usize, usize, f64)>,
     oleo_ledger: Slots,
     structure_ledger: Slots,
 }
@@ -124,6 +140,8 @@ pub struct Model {
     airframe_ledger: Slots,
     pub runway: RunwayParams,
     pub legs: Vec<LegNode>,
+    /// Airframe modes (empty for a rigid airframe).
+    pub modes: Vec<ModeNode>,
     pub ledger: Ledger,
     /// State offset of the energy ledger.
     pub ledger_offset: usize,
@@ -166,6 +184,7 @@ pub struct Scratch {
     pub t: f64,
     pub airframe: AirframeEval,
     pub legs: Vec<LegEval>,
+    pub modes: Vec<ModeEval>,
 }
 
 /// What one evaluation found for a leg.
@@ -237,6 +256,7 @@ impl Model {
                 structure: l.structure.clone(),
                 frame: l.structure.frame(),
                 canted: l.structure.cant != 0.0,
+                mode_shape: Vec::new(),
                 oleo: oleo(&l.oleo),
                 axle,
                 axle_offset,
@@ -244,6 +264,14 @@ impl Model {
                 oleo_ledger,
                 structure_ledger,
             });
+        }
+        let mut modes = Vec::new();
+        for m in spec.aircraft.modes() {
+            let offset = layout.push_decls(&format!("aircraft.mode.{}", m.name), Mode::STATES);
+            modes.push(ModeNode { mode: Mode::build(m), offset, ledger: ledger.register::<Mode>() });
+        }
+        for leg in &mut legs {
+            leg.mode_shape = spec.aircraft.modes().iter().zip(&modes).enumerate().filter_map(|(k, (p, n))| p.shape.get(&leg.name).map(|&phi| (k, n.offset, phi))).collect();
         }
         let names: Vec<crate::model::StateDecl> = ledger.entries().iter().map(|e| crate::model::StateDecl { name: e.name, unit: "J" }).collect();
         let ledger_offset = layout.push_decls("energy", &names);
@@ -264,6 +292,7 @@ impl Model {
             airframe_ledger,
             runway: spec.runway.clone(),
             legs,
+            modes,
             ledger,
             ledger_offset,
             inputs,
@@ -299,6 +328,9 @@ impl Model {
             for w in 0..leg.wheels.len() {
                 declare::<TyreModel, _>(&mut c, &format!("{p}wheel[{w}]."), at(move |s: &Scratch| &s.legs[l].tyres[w]));
             }
+        }
+        for (k, m) in self.modes.iter().enumerate() {
+            declare::<Mode, _>(&mut c, &format!("aircraft.mode.{}.", m.mode.name), at(move |s: &Scratch| &s.modes[k]));
         }
         for i in self.ledger_offset..self.layout.len() {
             let (name, unit) = self.layout.state_name(i);
@@ -358,6 +390,9 @@ impl Model {
                 e += w.tyre.elastic_energy(w.tyre.radius + r_axle.z + h);
             }
         }
+        for m in &self.modes {
+            e += m.mode.energy(&x[m.offset..]);
+        }
         e
     }
 
@@ -398,7 +433,18 @@ impl Model {
     /// the derivatives, the stored energy and the contact functions all read it.
     #[inline]
     pub fn leg_kinematics(&self, leg: &LegNode, body: &BodyMotion, x: &[f64]) -> LegKinematics {
-        let (ra, va) = body.point(&leg.attachment);
+        let (ra, va) = if leg.mode_shape.is_empty() {
+            body.point(&leg.attachment)
+        } else {
+            // The airframe modes move the attachment along the body z axis.
+            let (mut dz, mut dv) = (0.0, 0.0);
+            for &(_, o, phi) in &leg.mode_shape {
+                dz += phi * x[o];
+                dv += phi * x[o + 1];
+            }
+            let (ra, va) = body.point(&(leg.attachment + Vector3::new(0.0, 0.0, dz)));
+            (ra, va + body.direction(&Vector3::new(0.0, 0.0, dv)))
+        };
         let (axle, axle_velocity) = leg.axle.motion(&x[leg.axle_offset..]);
         let (strut, fore) = self.leg_axes(leg, body);
         let side = body.direction(&leg.frame.side);
@@ -469,7 +515,11 @@ pub struct Workspace {
 
 impl Workspace {
     pub fn new(model: &Model) -> Self {
-        let scratch = Scratch { legs: model.legs.iter().map(|l| LegEval { tyres: vec![TyreContact::default(); l.wheels.len()], ..Default::default() }).collect(), ..Default::default() };
+        let scratch = Scratch {
+            legs: model.legs.iter().map(|l| LegEval { tyres: vec![TyreContact::default(); l.wheels.len()], ..Default::default() }).collect(),
+            modes: vec![ModeEval::default(); model.modes.len()],
+            ..Default::default()
+        };
         let n = model.legs.len();
         Self { scratch, inputs: model.inputs.clone(), x_start: 0.0, controllers: Schedule::default(), trigger_deflection: vec![0.0; n], trigger_stroke: vec![0.0; n] }
     }
@@ -540,6 +590,8 @@ impl OdeSystem for Sim {
         let mut f_air = Vector3::zeros();
         let mut m_air = Vector3::zeros();
         let rotates = body.rotates;
+        let body_z = body.direction(&Vector3::z());
+        let mut modal_force = [0.0; MAX_MODES];
         for (leg, ev) in m.legs.iter().zip(ws.scratch.legs.iter_mut()) {
             // Kinematics down: airframe → attachment → leg frame → axle → tyre contact.
             let LegKinematics { axle: r_axle, axle_velocity: v_axle, strut: es, fore: ep, stroke, stroke_rate, deflection: defl, deflection_rate: defl_rate, side: el, side_deflection, side_rate } = m.leg_kinematics(leg, &body, x);
@@ -576,6 +628,12 @@ impl OdeSystem for Sim {
                 f_leg += el * st.side_force;
             }
             f_air += f_leg;
+            if !leg.mode_shape.is_empty() {
+                let fz = f_leg.dot(&body_z);
+                for &(k, _, phi) in &leg.mode_shape {
+                    modal_force[k] += phi * fz;
+                }
+            }
             if rotates {
                 // The leg is a massless link to its unsprung mass: its force acts on the
                 // airframe with the moment it has at the axle.
@@ -596,6 +654,12 @@ impl OdeSystem for Sim {
             Airframe::RigidBody(_) => feed::<RigidBodyModel>(&m.airframe_ledger, &ae, &mut d[lo..]),
         }
         ws.scratch.t = t;
+        for (k, n) in m.modes.iter().enumerate() {
+            let e = &mut ws.scratch.modes[k];
+            n.mode.derivatives(&x[n.offset..], modal_force[k], &mut d[n.offset..], e);
+            feed::<Mode>(&n.ledger, e, &mut d[lo..]);
+            ae.flex_accel_z += n.mode.cg_shape * e.accel;
+        }
         ws.scratch.airframe = ae;
     }
 }
