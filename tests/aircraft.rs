@@ -327,3 +327,21 @@ fn flexible_aircraft_at_rest_deflects_its_modes_statically() {
         assert!((eta / expect - 1.0).abs() < 1e-3, "{name}: η {eta:e} against {expect:e}");
     }
 }
+
+/// A roll-out ends at its stop condition, located in time: the example (spoilers, reverse
+/// thrust once the nose is down, no brakes) stops at 30 m/s to 1e-6, well before its 60 s,
+/// having run the distance the speed history integrates to (within 0.1 %).
+#[test]
+fn rollout_stops_at_its_speed() {
+    let r = run(&load("single_aisle_rollout_3p05", &["output.every=1"]));
+    let (v, t_end) = (r.metric("aircraft_final_speed"), r.metric("aircraft_final_time"));
+    assert!((v - 30.0).abs() < 1e-6, "final speed {v}");
+    assert!(t_end < 60.0 && (r.outcome.final_time - t_end).abs() < 1e-12, "ended at {t_end} s");
+    let (t, u) = (r.history.column("time").unwrap(), r.history.column("aircraft.u").unwrap());
+    let integral: f64 = t.windows(2).zip(u.windows(2)).map(|(t, u)| 0.5 * (u[0] + u[1]) * (t[1] - t[0])).sum();
+    let d = r.metric("aircraft_distance");
+    assert!((d / integral - 1.0).abs() < 1e-3, "distance {d} against ∫u dt {integral}");
+    // A roll-out without a stop condition is refused.
+    let bad = gearsim::config::load(&crate::common::example("single_aisle_rollout_3p05"), &["scenario.stop={}".to_string()]);
+    assert!(bad.is_err());
+}

@@ -121,7 +121,7 @@ fn metrics_converge_with_tolerance_and_step() {
         let fine = run(&load(&name, &[&format!("solver={{method=\"rk4\", step={}}}", h / 2.0)]));
         // A whole-aircraft run lasts seconds, and its nose leg meets the runway after the
         // derotation: its peaks are held to 0.5 %, the drops' to 0.01–0.1 %.
-        let loose: f64 = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_)) { 5e-3 } else { 0.0 };
+        let loose: f64 = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_)) { 5e-3 } else { 0.0 };
         for leg in cfg.system.legs.iter().map(|l| l.name.as_str()) {
             let m = |what: &str| format!("{leg}_{what}");
             let others = [m("spin_up_load"), m("spring_back_load"), m("max_stroke"), m("strut_efficiency")];
@@ -304,7 +304,7 @@ fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
         // A touchdown's events (weight on wheels) fire at RK4's first step past them and at
         // the located instant with Dormand–Prince: over 5 s, through derotation, the nose
         // leg's fore-aft loads move by up to 0.5 % with that alone.
-        let tol = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_)) { 1e-2 } else { 2e-3 };
+        let tol = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_)) { 1e-2 } else { 2e-3 };
         for leg in cfg.system.legs.iter().map(|l| l.name.as_str()) {
             for m in ["peak_vertical_load", "spin_up_load", "spring_back_load", "max_stroke"].map(|m| format!("{leg}_{m}")) {
                 let (a, b) = (fixed.metric(&m), tight.metric(&m));

@@ -127,7 +127,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
             *v = sim.channel_value(s, x);
         }
         rec.record(t, &row);
-        if stepper.at_end() {
+        if stepper.at_end() || sim.stop_reached(t, x) {
             break;
         }
         passes += 1;
@@ -171,6 +171,8 @@ impl Refresh for Located {
         self.x_start = sim.ws.x_start;
         self.triggers = sim.ws.inputs.events.iter().filter(|e| e.fired_at.is_none()).map(|e| e.trigger).collect();
         self.triggers.extend(sim.ws.controllers.next_instants().iter().map(|&t| Trigger::Time(t)));
+        // The stop condition too, so the run ends at its instant.
+        self.triggers.extend(sim.ws.stop);
     }
 }
 
@@ -191,7 +193,8 @@ impl EventFunctions for Located {
         if self.triggers.iter().any(|t| matches!(t, Trigger::Touchdown(_) | Trigger::WeightOnWheels(_))) {
             m.leg_contacts(x, &mut self.deflection, &mut self.stroke);
         }
-        let s = TriggerState { time: t, distance, speed, deflection: &self.deflection, stroke: &self.stroke };
+        let pitch = m.airframe.pitch(&x[m.airframe_offset..]);
+        let s = TriggerState { time: t, distance, speed, pitch, deflection: &self.deflection, stroke: &self.stroke };
         for (gi, tr) in g.iter_mut().zip(&self.triggers) {
             *gi = tr.value(&s);
         }

@@ -167,6 +167,8 @@ pub trait Scenario {
 pub enum ScenarioSpec {
     DropTest(drop_test::DropTest),
     Touchdown(touchdown::Touchdown),
+    /// A touchdown continued along the runway to its stop condition (the same settings).
+    Rollout(touchdown::Touchdown),
 }
 
 /// Calls `$body` with `$s` bound to the scenario inside a [`ScenarioSpec`].
@@ -175,7 +177,7 @@ macro_rules! with_scenario {
     ($spec:expr, $s:ident => $body:expr) => {
         match $spec {
             $crate::scenario::ScenarioSpec::DropTest($s) => $body,
-            $crate::scenario::ScenarioSpec::Touchdown($s) => $body,
+            $crate::scenario::ScenarioSpec::Touchdown($s) | $crate::scenario::ScenarioSpec::Rollout($s) => $body,
         }
     };
 }
@@ -185,7 +187,10 @@ impl ScenarioSpec {
         with_scenario!(self, s => s.duration())
     }
     pub fn check(&self, legs: usize, c: &mut Checks) {
-        with_scenario!(self, s => s.check(legs, c))
+        with_scenario!(self, s => s.check(legs, c));
+        if let ScenarioSpec::Rollout(r) = self {
+            c.rule(r.stop.is_some(), "stop", "none", "a roll-out runs to its stop condition: give stop = { speed_below = … } (m/s) or { pitch_below = … } (deg)");
+        }
     }
     pub fn ground_speed(&self) -> f64 {
         with_scenario!(self, s => s.ground_speed())
@@ -194,7 +199,7 @@ impl ScenarioSpec {
     pub fn airframes(&self) -> &'static [&'static str] {
         match self {
             ScenarioSpec::DropTest(_) => &["drop_mass"],
-            ScenarioSpec::Touchdown(_) => &["longitudinal", "rigid_body"],
+            ScenarioSpec::Touchdown(_) | ScenarioSpec::Rollout(_) => &["longitudinal", "rigid_body"],
         }
     }
     /// The metric names and units a case of this model gives.

@@ -30,7 +30,7 @@ use crate::model::longitudinal::LiftModel;
 use crate::model::rigid_body::{state as rb, RigidBodyModel};
 use crate::model::Checks;
 use crate::record::{DropMetrics, DropSummary, Peak, Recorder};
-use crate::system::{Channel, Model, Signal, Sim};
+use crate::system::{Channel, Model, Signal, Sim, Trigger};
 
 /// Touchdown settings in a configuration file's `[scenario]`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -63,9 +63,33 @@ pub struct Touchdown {
     /// landing; a 6-DOF airframe only.
     #[serde(default)]
     pub side_velocity: f64,
-    /// Simulated time (s).
+    /// Simulated time (s): the run ends there, or earlier at the stop condition.
     #[serde(default = "five")]
     pub duration: f64,
+    /// A condition that ends the run before its duration: `{ speed_below = 5.0 }` (m/s) or
+    /// `{ pitch_below = 0.5 }` (deg), located in time.
+    #[serde(default)]
+    pub stop: Option<Stop>,
+}
+
+/// The stop condition of a touchdown or roll-out: exactly one field.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stop {
+    #[serde(default)]
+    pub speed_below: Option<f64>,
+    #[serde(default)]
+    pub pitch_below: Option<f64>,
+}
+
+impl Stop {
+    pub fn trigger(&self) -> Option<Trigger> {
+        match (self.speed_below, self.pitch_below) {
+            (Some(v), None) => Some(Trigger::SpeedBelow(v)),
+            (None, Some(p)) => Some(Trigger::PitchBelow(p.to_radians())),
+            _ => None,
+        }
+    }
 }
 
 fn one() -> f64 {
@@ -111,10 +135,14 @@ pub struct AirframeSummary {
     pub touchdown_pitch: f64,
     pub time_of_touchdown: f64,
     pub max_pitch: f64,
+    /// Distance run along the runway from release (m), speed and time at the end of the run.
+    pub distance: f64,
+    pub final_speed: f64,
+    pub final_time: f64,
 }
 
 impl AirframeSummary {
-    pub fn fields(&self) -> [(&'static str, &'static str, f64); 7] {
+    pub fn fields(&self) -> [(&'static str, &'static str, f64); 10] {
         [
             ("peak_load_factor", "g", self.peak_load_factor),
             ("time_of_peak_load_factor", "s", self.time_of_peak_load_factor),
@@ -123,6 +151,9 @@ impl AirframeSummary {
             ("touchdown_pitch", "deg", self.touchdown_pitch),
             ("time_of_touchdown", "s", self.time_of_touchdown),
             ("max_pitch", "deg", self.max_pitch),
+            ("distance", "m", self.distance),
+            ("final_speed", "m/s", self.final_speed),
+            ("final_time", "s", self.final_time),
         ]
     }
 }
@@ -130,12 +161,14 @@ impl AirframeSummary {
 /// The touchdown's metric set: one [`DropMetrics`] per leg and the aircraft's own.
 pub struct TouchdownMetricSet {
     legs: Vec<DropMetrics>,
-    /// Channel indices: load factor, pitch, pitch rate, then each leg's vertical load.
+    /// Channel indices: load factor, pitch, pitch rate, x, u, then each leg's vertical load.
     idx: Vec<usize>,
     air: AirframeSummary,
     /// Peaks of the load factor and of the nose-down pitch rate, refined between samples.
     peaks: [Peak; 2],
     touched: bool,
+    started: bool,
+    x0: f64,
 }
 
 impl TouchdownMetricSet {
@@ -146,7 +179,7 @@ impl TouchdownMetricSet {
         &self.air
     }
     fn airframe_channels(&self) -> Vec<String> {
-        let mut v: Vec<String> = ["aircraft.load_factor", "aircraft.pitch", "aircraft.pitch_rate"].iter().map(|s| s.to_string()).collect();
+        let mut v: Vec<String> = ["aircraft.load_factor", "aircraft.pitch", "aircraft.pitch_rate", "aircraft.x", "aircraft.u"].iter().map(|s| s.to_string()).collect();
         v.extend(self.legs.iter().map(|l| format!("gear.{}.vertical_load", l.leg())));
         v
     }
@@ -160,20 +193,26 @@ impl Recorder for TouchdownMetricSet {
         self.idx = self.airframe_channels().iter().map(|n| c.iter().position(|ch| &ch.name == n).expect("touchdown metrics need their channels in the row")).collect();
         self.air = AirframeSummary { max_pitch: f64::NEG_INFINITY, ..Default::default() };
         self.peaks = [Peak::new(0.0); 2];
+        self.started = false;
         self.touched = false;
     }
     fn record(&mut self, t: f64, row: &[f64]) {
         for l in &mut self.legs {
             l.record(t, row);
         }
-        let (nz, pitch, rate) = (row[self.idx[0]], row[self.idx[1]], row[self.idx[2]]);
+        let (nz, pitch, rate, x, u) = (row[self.idx[0]], row[self.idx[1]], row[self.idx[2]], row[self.idx[3]], row[self.idx[4]]);
+        if !self.started {
+            self.x0 = x;
+            self.started = true;
+        }
+        (self.air.distance, self.air.final_speed, self.air.final_time) = (x - self.x0, u, t);
         self.peaks[0].push(t, nz);
         self.peaks[1].push(t, -rate);
         let a = &mut self.air;
         (a.peak_load_factor, a.time_of_peak_load_factor) = (self.peaks[0].value, self.peaks[0].time);
         (a.max_nose_down_pitch_rate, a.time_of_max_nose_down_pitch_rate) = (self.peaks[1].value, self.peaks[1].time);
         a.max_pitch = a.max_pitch.max(pitch);
-        if !self.touched && self.idx[3..].iter().any(|&i| row[i] > 0.0) {
+        if !self.touched && self.idx[5..].iter().any(|&i| row[i] > 0.0) {
             self.touched = true;
             a.touchdown_pitch = pitch;
             a.time_of_touchdown = t;
@@ -214,6 +253,7 @@ impl MetricSet for TouchdownMetricSet {
             format!("aircraft: touchdown at {:.3} s, pitch {:.2}°; max pitch {:.2}°", a.time_of_touchdown, a.touchdown_pitch, a.max_pitch),
             format!("  peak CG load factor   {:8.3} g at {:.3} s", a.peak_load_factor, a.time_of_peak_load_factor),
             format!("  max nose-down rate    {:8.2} °/s at {:.3} s", a.max_nose_down_pitch_rate, a.time_of_max_nose_down_pitch_rate),
+            format!("  ran {:.1} m in {:.2} s, to {:.2} m/s", a.distance, a.final_time, a.final_speed),
         ];
         for s in self.summaries() {
             out.push(format!("gear.{}:", s.leg));
@@ -261,6 +301,9 @@ impl Scenario for Touchdown {
         c.in_range("side_velocity", self.side_velocity, -10.0, 10.0);
         c.rule(self.duration > 0.0 && self.duration <= 600.0, "duration", self.duration, "must lie in (0, 600] s");
         c.rule(legs >= 1, "kind", "\"touchdown\" with no legs", "needs at least one leg");
+        if let Some(s) = &self.stop {
+            c.rule(s.trigger().is_some(), "stop", format!("{s:?}"), "give exactly one of speed_below (m/s), pitch_below (deg)");
+        }
     }
 
     fn duration(&self) -> f64 {
@@ -279,6 +322,7 @@ impl Scenario for Touchdown {
         sim.ws.inputs.set_initial(lift_i, Signal::Constant(self.lift_factor));
         sim.ws.inputs.set_initial(spoil_i, Signal::Constant(self.spoiler));
         sim.ws.inputs.reset();
+        sim.ws.stop = self.stop.as_ref().and_then(Stop::trigger);
         let a = model.airframe_offset;
         let mut x = vec![0.0; model.dim()];
         x[a + ac::Z] = -50.0;
@@ -417,7 +461,7 @@ impl Scenario for Touchdown {
 
     fn metrics(&self, model: &Model) -> TouchdownMetricSet {
         let legs = super::drop_test::leg_metrics(model);
-        TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), peaks: [Peak::new(0.0); 2], touched: false }
+        TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), peaks: [Peak::new(0.0); 2], touched: false, started: false, x0: 0.0 }
     }
 
     fn figures(&self, model: &Model, _metrics: &TouchdownMetricSet) -> Vec<Figure> {

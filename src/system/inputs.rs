@@ -54,6 +54,8 @@ pub enum Trigger {
     Touchdown(usize),
     /// The leg's strut closes past the squat-switch stroke [`WOW_STROKE`].
     WeightOnWheels(usize),
+    /// The airframe's pitch falls to this (rad).
+    PitchBelow(f64),
 }
 
 /// Strut closure at which a leg's weight-on-wheels (squat) switch closes (m).
@@ -66,6 +68,8 @@ pub struct TriggerState<'a> {
     pub time: f64,
     pub distance: f64,
     pub speed: f64,
+    /// Pitch of the airframe (rad).
+    pub pitch: f64,
     pub deflection: &'a [f64],
     pub stroke: &'a [f64],
 }
@@ -81,6 +85,7 @@ impl Trigger {
             Trigger::SpeedAbove(v) => s.speed - v,
             Trigger::Touchdown(l) => s.deflection[l],
             Trigger::WeightOnWheels(l) => s.stroke[l] - WOW_STROKE,
+            Trigger::PitchBelow(p) => p - s.pitch,
         }
     }
 }
@@ -210,7 +215,7 @@ mod tests {
     /// in force when they fire.
     #[test]
     fn events_fire_once_in_order() {
-        let st = |time, distance, speed| TriggerState { time, distance, speed, deflection: &[], stroke: &[] };
+        let st = |time, distance, speed| TriggerState { time, distance, speed, pitch: 0.0, deflection: &[], stroke: &[] };
         let mut inp = Inputs::new(&[("lift_factor", "-", 1.0), ("brake", "Pa", 0.0)]);
         inp.events.push(Event { trigger: Trigger::Time(0.5), input: 0, action: Action::Ramp { to: 0.0, duration: 1.0 }, fired_at: None });
         inp.events.push(Event { trigger: Trigger::Distance(300.0), input: 1, action: Action::Set(5e6), fired_at: None });

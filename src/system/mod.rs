@@ -508,6 +508,8 @@ pub struct Workspace {
     pub x_start: f64,
     /// Sampled controllers and their next instants.
     pub controllers: Schedule,
+    /// The condition that ends the run before its duration (a roll-out's speed), if any.
+    pub stop: Option<Trigger>,
     /// Per leg, the tyre deflection and stroke the event triggers last read.
     pub trigger_deflection: Vec<f64>,
     pub trigger_stroke: Vec<f64>,
@@ -521,7 +523,7 @@ impl Workspace {
             ..Default::default()
         };
         let n = model.legs.len();
-        Self { scratch, inputs: model.inputs.clone(), x_start: 0.0, controllers: Schedule::default(), trigger_deflection: vec![0.0; n], trigger_stroke: vec![0.0; n] }
+        Self { scratch, inputs: model.inputs.clone(), x_start: 0.0, controllers: Schedule::default(), stop: None, trigger_deflection: vec![0.0; n], trigger_stroke: vec![0.0; n] }
     }
 }
 
@@ -561,8 +563,21 @@ impl Sim {
         if ws.inputs.events.iter().any(|e| e.fired_at.is_none() && matches!(e.trigger, Trigger::Touchdown(_) | Trigger::WeightOnWheels(_))) {
             self.model.leg_contacts(x, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
         }
-        let s = TriggerState { time: t, distance, speed, deflection: &ws.trigger_deflection, stroke: &ws.trigger_stroke };
+        let pitch = self.model.airframe.pitch(&x[self.model.airframe_offset..]);
+        let s = TriggerState { time: t, distance, speed, pitch, deflection: &ws.trigger_deflection, stroke: &ws.trigger_stroke };
         ws.inputs.apply_events(&s)
+    }
+
+    /// Whether the case's stop condition holds at (t, x).
+    pub fn stop_reached(&mut self, t: f64, x: &[f64]) -> bool {
+        let Some(stop) = self.ws.stop else { return false };
+        let (distance, speed) = self.model.distance_and_speed(x, self.ws.x_start);
+        let ws = &mut self.ws;
+        if matches!(stop, Trigger::Touchdown(_) | Trigger::WeightOnWheels(_)) {
+            self.model.leg_contacts(x, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
+        }
+        let pitch = self.model.airframe.pitch(&x[self.model.airframe_offset..]);
+        stop.value(&TriggerState { time: t, distance, speed, pitch, deflection: &ws.trigger_deflection, stroke: &ws.trigger_stroke }) >= 0.0
     }
 }
 
