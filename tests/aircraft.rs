@@ -345,3 +345,39 @@ fn rollout_stops_at_its_speed() {
     let bad = gearsim::config::load(&crate::common::example("single_aisle_rollout_3p05"), &["scenario.stop={}".to_string()]);
     assert!(bad.is_err());
 }
+
+/// The ground start (`start = "ground"`) trims the aircraft statically on its gear: at
+/// t = 0 the nose and main reactions are already the lever-arm split (0.1 %) and carry the
+/// whole weight, and left alone for 2 s nothing moves (strokes within 1 µm).
+#[test]
+fn ground_start_is_static() {
+    let (_d, cfg) = bare("[scenario]\nkind = \"touchdown\"\nstart = \"ground\"\nsink_rate = 0.0\nforward_speed = 0.0\nlift_factor = 0.0\nduration = 2.0\n[output]\nevery = 1\n");
+    let r = run(&cfg);
+    assert!(r.trim.converged);
+    let h = &r.history;
+    let col = |c: &str| h.column(c).unwrap_or_else(|| panic!("{c}"));
+    let first = |c: &str| col(c)[0];
+    let (n, l, rr) = (first("gear.nose.vertical_load"), first("gear.left_main.vertical_load"), first("gear.right_main.vertical_load"));
+    let w = r.model.drop_weight();
+    assert!(((n + l + rr) / w - 1.0).abs() < 1e-3, "{n} + {l} + {rr} against {w}");
+    let x = &r.initial_state;
+    let m = &r.model;
+    let mut mx = m.airframe.mass() * x[m.airframe_offset + ac::X];
+    let mut mt = m.airframe.mass();
+    let mut xs = Vec::new();
+    for leg in &m.legs {
+        let (p, _) = leg.axle.motion(&x[leg.axle_offset..]);
+        mx += leg.axle.mass * p.x;
+        mt += leg.axle.mass;
+        xs.push((leg.name.clone(), p.x));
+    }
+    let x_of = |n: &str| xs.iter().find(|p| p.0 == n).unwrap().1;
+    let expect = w * (mx / mt - x_of("left_main")) / (x_of("nose") - x_of("left_main"));
+    assert!((n / expect - 1.0).abs() < 1e-3, "nose {n:.1} N against {expect:.1} N");
+    for leg in ["nose", "left_main", "right_main"] {
+        let s = col(&format!("gear.{leg}.oleo.stroke"));
+        let (lo, hi) = s.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        assert!(hi - lo < 1e-6, "gear.{leg} stroke moved {:e} m", hi - lo);
+        assert!(s[0] > 0.05, "gear.{leg} carries load on its strut");
+    }
+}

@@ -70,6 +70,24 @@ pub struct Touchdown {
     /// `{ pitch_below = 0.5 }` (deg), located in time.
     #[serde(default)]
     pub stop: Option<Stop>,
+    /// Where the run starts: `"approach"` (the default; trimmed in the air at the sink rate)
+    /// or `"ground"` (at rest on the runway, or rolling at `forward_speed`, with the gear
+    /// loaded statically: the trim finds the height, the pitch and every strut's closure,
+    /// with thrust at the given `throttle`).
+    #[serde(default)]
+    pub start: Start,
+    /// Throttle (0–1) held at a ground start.
+    #[serde(default)]
+    pub throttle: f64,
+}
+
+/// Where a touchdown or roll-out starts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Start {
+    #[default]
+    Approach,
+    Ground,
 }
 
 /// The stop condition of a touchdown or roll-out: exactly one field.
@@ -115,6 +133,7 @@ impl crate::model::NumberFields for Touchdown {
             "initial_clearance" => &mut self.initial_clearance,
             "lift_factor" => &mut self.lift_factor,
             "spoiler" => &mut self.spoiler,
+            "throttle" => &mut self.throttle,
             "roll" => &mut self.roll,
             "side_velocity" => &mut self.side_velocity,
             "duration" => &mut self.duration,
@@ -282,6 +301,93 @@ impl MetricSet for TouchdownMetricSet {
     }
 }
 
+impl Touchdown {
+    /// The ground start: at rest (or rolling at the forward speed) on the runway, trimmed for
+    /// zero vertical and pitch acceleration of the aircraft and zero acceleration of every
+    /// axle relative to its leg, with the wheels rolling.
+    fn ground_state(&self, sim: &mut Sim) -> Result<(Vec<f64>, TrimReport), TrimError> {
+        let model = sim.model.clone();
+        let air = &model.airframe;
+        let a = model.airframe_offset;
+        let mut x = vec![0.0; model.dim()];
+        let speed = self.forward_speed.unwrap_or(0.0);
+        x[a + ac::U] = speed;
+        let pitch = self.pitch.unwrap_or(0.0).to_radians();
+        if let Airframe::RigidBody(_) = air {
+            RigidBodyModel::set_attitude(&mut x[a..], self.roll.to_radians(), pitch, 0.0);
+        } else {
+            air.set_pitch(&mut x[a..], pitch);
+        }
+        let dims: &[&str] = if air.lateral() { &["x", "y", "z"] } else { &["x", "z"] };
+        let mut names: Vec<String> = Vec::new();
+        let mut targets: Vec<String> = Vec::new();
+        for leg in &model.legs {
+            for d in dims {
+                names.push(format!("gear.{}.axle.{d} (body)", leg.name));
+                targets.push(format!("gear.{} axle relative acceleration {d}", leg.name));
+            }
+        }
+        names.extend(["aircraft.z".to_string(), "aircraft.pitch (rad)".to_string()]);
+        targets.extend(["aircraft ẇ".to_string(), "aircraft q̇".to_string()]);
+        for n in &model.modes {
+            names.push(format!("aircraft.mode.{}.eta", n.mode.name));
+            targets.push(format!("aircraft.mode.{} η̈", n.mode.name));
+        }
+        // Start with every tyre at one height — the pitch that levels the foremost and the
+        // aftmost tyre bottoms, unless the pitch is given — the lowest just touching, then
+        // lowered by a typical static closure, each axle pushed up its strut by as much.
+        let bottom = |leg: &crate::system::LegNode| {
+            let r = leg.wheels.iter().map(|w| w.tyre.radius).fold(0.0, f64::max);
+            leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke()) + nalgebra::Vector3::new(0.0, 0.0, r)
+        };
+        let fore = model.legs.iter().map(bottom).fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x > m.x { p } else { m })));
+        let aft = model.legs.iter().map(bottom).fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x < m.x { p } else { m })));
+        let pitch = match (self.pitch, fore, aft) {
+            (None, Some(f), Some(b)) if f.x - b.x > 1e-3 => ((f.z - b.z) / (f.x - b.x)).atan(),
+            _ => pitch,
+        };
+        if let Airframe::RigidBody(_) = air {
+            RigidBodyModel::set_attitude(&mut x[a..], self.roll.to_radians(), pitch, 0.0);
+        } else {
+            air.set_pitch(&mut x[a..], pitch);
+        }
+        let body = air.motion(&x[a..]);
+        let mut lowest = f64::NEG_INFINITY;
+        for leg in &model.legs {
+            let hang = leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke());
+            let (r, _) = body.point(&hang);
+            for wh in &leg.wheels {
+                lowest = lowest.max(r.z + wh.tyre.radius);
+            }
+        }
+        let closure = 0.25;
+        let mut v = Vec::new();
+        for leg in &model.legs {
+            let up = -leg.frame.strut * (closure - 0.05);
+            v.extend(if dims.len() == 3 { vec![up.x, up.y, up.z] } else { vec![up.x, up.z] });
+        }
+        v.extend([-lowest + closure, pitch]);
+        v.extend(model.modes.iter().map(|_| 0.0));
+        let problem = TrimProblem {
+            free: names.iter().cloned().enumerate().collect(),
+            targets: targets.into_iter().enumerate().map(|(k, name)| Target { name, terms: vec![(k, 1.0)] }).collect(),
+            typical: vec![1.0; names.len()],
+            tolerance: 1e-6,
+            max_iterations: 100,
+        };
+        let mut t = ApproachTrim { sim: &mut *sim, base: x, d: vec![0.0; model.dim()], dims: dims.len(), airframe_var: Some(Var::Ground), inputs: vec![] };
+        let report = trim(&mut t, 0.0, &mut v, &problem)?;
+        let mut x = t.state(&v);
+        for leg in &model.legs {
+            for w in &leg.wheels {
+                x[w.omega] = speed / w.tyre.radius;
+            }
+        }
+        sim.ws.x_start = x[a + ac::X];
+        Ok((x, report))
+    }
+}
+
 impl Scenario for Touchdown {
     type Metrics = TouchdownMetricSet;
 
@@ -293,7 +399,9 @@ impl Scenario for Touchdown {
         if let Some(p) = self.pitch {
             c.in_range("pitch", p, -10.0, 25.0);
         }
-        c.rule(self.forward_speed.is_some() || self.pitch.is_some(), "forward_speed", "none (nor pitch)", "give the forward speed, the pitch attitude, or both");
+        c.rule(self.start == Start::Ground || self.forward_speed.is_some() || self.pitch.is_some(), "forward_speed", "none (nor pitch)", "give the forward speed, the pitch attitude, or both");
+        c.in_range("throttle", self.throttle, 0.0, 1.0);
+        c.rule(self.start == Start::Approach || self.sink_rate == 0.0, "sink_rate", self.sink_rate, "must be 0 for a start on the ground");
         c.in_range("initial_clearance", self.initial_clearance, 0.0, 5.0);
         c.in_range("lift_factor", self.lift_factor, 0.0, 2.0);
         c.in_range("spoiler", self.spoiler, 0.0, 1.0);
@@ -323,6 +431,11 @@ impl Scenario for Touchdown {
         sim.ws.inputs.set_initial(spoil_i, Signal::Constant(self.spoiler));
         sim.ws.inputs.reset();
         sim.ws.stop = self.stop.as_ref().and_then(Stop::trigger);
+        if self.start == Start::Ground {
+            sim.ws.inputs.set_initial(thr_i, Signal::Constant(self.throttle));
+            sim.ws.inputs.reset();
+            return self.ground_state(sim);
+        }
         let a = model.airframe_offset;
         let mut x = vec![0.0; model.dim()];
         x[a + ac::Z] = -50.0;
@@ -377,7 +490,7 @@ impl Scenario for Touchdown {
         match airframe_var {
             Some(Var::Pitch) => v.push(pitch),
             Some(Var::Speed) => v.push(x[a + ac::U]),
-            None => {}
+            Some(Var::Ground) | None => {}
         }
         v.extend(inputs.iter().map(|&i| if i == thr_i { 0.3 } else { 0.0 }));
         v.extend(model.modes.iter().map(|_| 0.0));
@@ -413,7 +526,7 @@ impl Scenario for Touchdown {
             }
         }
         x = trim_system(&mut *sim, x, dims.len(), airframe_var, &inputs).state(&v);
-        let k0 = nv + airframe_var.is_some() as usize;
+        let k0 = nv + airframe_var.map_or(0, Var::count);
         for (k, &i) in inputs.iter().enumerate() {
             sim.ws.inputs.set_initial(i, Signal::Constant(v[k0 + k]));
         }
@@ -494,6 +607,8 @@ impl Scenario for Touchdown {
 enum Var {
     Pitch,
     Speed,
+    /// On the ground: height and pitch, for zero vertical and pitch acceleration.
+    Ground,
 }
 
 /// The approach trim's system: its variables are each axle's offset from its hanging point
@@ -511,6 +626,17 @@ struct ApproachTrim<'a> {
     inputs: Vec<usize>,
 }
 
+impl Var {
+    /// How many trim variables it is.
+    fn count(self) -> usize {
+        if self == Var::Ground {
+            2
+        } else {
+            1
+        }
+    }
+}
+
 impl ApproachTrim<'_> {
     /// The case's state for trim variables `v`.
     fn state(&mut self, v: &[f64]) -> Vec<f64> {
@@ -521,9 +647,13 @@ impl ApproachTrim<'_> {
         match self.airframe_var {
             Some(Var::Pitch) => model.airframe.set_pitch(&mut x[a..], v[nv]),
             Some(Var::Speed) => x[a + ac::U] = v[nv],
+            Some(Var::Ground) => {
+                x[a + ac::Z] = v[nv];
+                model.airframe.set_pitch(&mut x[a..], v[nv + 1]);
+            }
             None => {}
         }
-        let k0 = nv + self.airframe_var.is_some() as usize;
+        let k0 = nv + self.airframe_var.map_or(0, Var::count);
         for (k, &i) in self.inputs.iter().enumerate() {
             self.sim.ws.inputs.hold(i, v[k0 + k]);
         }
@@ -574,9 +704,17 @@ impl crate::integrate::OdeSystem for ApproachTrim<'_> {
                 k += 1;
             }
         }
-        if self.airframe_var.is_some() {
-            out[k] = d[a + ac::W];
-            k += 1;
+        match self.airframe_var {
+            Some(Var::Ground) => {
+                out[k] = d[a + ac::W];
+                out[k + 1] = qdot;
+                k += 2;
+            }
+            Some(_) => {
+                out[k] = d[a + ac::W];
+                k += 1;
+            }
+            None => {}
         }
         for &i in &self.inputs {
             let name = model.inputs().names()[i];
