@@ -381,3 +381,25 @@ fn ground_start_is_static() {
         assert!(s[0] > 0.05, "gear.{leg} carries load on its strut");
     }
 }
+
+/// Engine failure as an input: on the 6-DOF aircraft rolling at full thrust, setting
+/// `failed_engine = 1` (the left engine) at 1 s halves the thrust at that instant and, the
+/// thrust now off the centre line, yaws the aircraft nose left (negative yaw rate).
+#[test]
+fn engine_failure_halves_thrust_and_yaws() {
+    let src = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml"))).unwrap();
+    let head = &src[..src.find("[scenario]").unwrap()];
+    let text = head.replace("aircraft/single_aisle.toml", "aircraft/single_aisle_6dof.toml").replace("../components", &root().join("studies/components").display().to_string())
+        + "[scenario]\nkind = \"touchdown\"\nstart = \"ground\"\nsink_rate = 0.0\nforward_speed = 40.0\nthrottle = 1.0\nduration = 3.0\n\n[[events]]\ninput = \"failed_engine\"\nwhen = { time = 1.0 }\nset = 1.0\n\n[output]\nevery = 1\nchannels = [\"aircraft.thrust\", \"aircraft.yaw_rate\"]\n";
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("eng.toml");
+    std::fs::write(&p, text).unwrap();
+    let r = run(&gearsim::config::load(&p, &[]).unwrap());
+    let (t, thrust, yaw) = (r.history.column("time").unwrap(), r.history.column("aircraft.thrust").unwrap(), r.history.column("aircraft.yaw_rate").unwrap());
+    let before = thrust[t.iter().position(|v| *v >= 0.99).unwrap()];
+    let k = t.iter().position(|v| *v >= 1.0).unwrap();
+    let after = thrust[k + 1];
+    assert!((after / before - 0.5).abs() < 0.02, "thrust {before} → {after}");
+    assert!(yaw[..k].iter().all(|v| v.abs() < 1e-9), "no yaw before the failure");
+    assert!(*yaw.last().unwrap() < -1e-3, "yaw rate {} deg/s after the failure", yaw.last().unwrap());
+}

@@ -132,6 +132,8 @@ pub struct AirframeInputs {
     pub reverse: f64,
     pub aileron: f64,
     pub rudder: f64,
+    /// The failed engine's number (1 for the first in the file), 0 for none.
+    pub failed_engine: f64,
 }
 
 impl AirframeEval {

@@ -2,7 +2,9 @@
 //!
 //! T = T_max(V)·(throttle − r·reverse), with T_max the maximum thrust table, r the reverse
 //! fraction (reverse thrust at full reverse as a fraction of maximum forward thrust) and
-//! throttle, reverse the inputs (0–1). A failed engine gives none. The thrust acts at the
+//! throttle, reverse the inputs (0–1). A failed engine gives none: one marked `failed` in
+//! the file, or the one the input `failed_engine` names (1 for the first engine of the
+//! file; 0, the default, for none), so an event can fail it at V1. The thrust acts at the
 //! engine's position along its thrust line, inclined `pitch` nose-up from the body x axis.
 
 use serde::{Deserialize, Serialize};
@@ -77,6 +79,16 @@ impl Engine {
             return 0.0;
         }
         self.max_thrust.eval(airspeed) * (throttle - self.reverse_fraction * reverse)
+    }
+
+    /// As [`Self::thrust`], for engine number `number` (1-based) with the input
+    /// `failed_engine` naming the failed one (0 for none).
+    #[inline]
+    pub fn thrust_unless_failed(&self, number: usize, failed_engine: f64, airspeed: f64, throttle: f64, reverse: f64) -> f64 {
+        if failed_engine.round() as usize == number {
+            return 0.0;
+        }
+        self.thrust(airspeed, throttle, reverse)
     }
 }
 

@@ -133,6 +133,7 @@ impl Subsystem for LongitudinalModel {
         InputDecl { name: "throttle", unit: "-", default: 0.0 },
         InputDecl { name: "spoiler", unit: "-", default: 0.0 },
         InputDecl { name: "reverse", unit: "-", default: 0.0 },
+        InputDecl { name: "failed_engine", unit: "-", default: 0.0 },
     ];
     const CHANNELS: &'static [ChannelDecl<AirframeEval>] = &[
         ChannelDecl { name: "lift", unit: "N", get: |e| e.lift },
@@ -217,8 +218,8 @@ impl LongitudinalModel {
             e.height = -x[1];
         }
         e.thrust = 0.0;
-        for (eng, arm, axis) in &self.engines {
-            let t = eng.thrust(v, u.throttle, u.reverse);
+        for (k, (eng, arm, axis)) in self.engines.iter().enumerate() {
+            let t = eng.thrust_unless_failed(k + 1, u.failed_engine, v, u.throttle, u.reverse);
             let ft = body.direction(axis) * t;
             let r = body.direction(arm);
             f_ext += ft;

@@ -160,6 +160,7 @@ impl Subsystem for RigidBodyModel {
         InputDecl { name: "throttle", unit: "-", default: 0.0 },
         InputDecl { name: "spoiler", unit: "-", default: 0.0 },
         InputDecl { name: "reverse", unit: "-", default: 0.0 },
+        InputDecl { name: "failed_engine", unit: "-", default: 0.0 },
         InputDecl { name: "aileron", unit: "rad", default: 0.0 },
         InputDecl { name: "rudder", unit: "rad", default: 0.0 },
     ];
@@ -269,8 +270,8 @@ impl RigidBodyModel {
             e.height = -x[1];
         }
         e.thrust = 0.0;
-        for (eng, arm, axis) in &self.engines {
-            let t = eng.thrust(speed, u.throttle, u.reverse);
+        for (k, (eng, arm, axis)) in self.engines.iter().enumerate() {
+            let t = eng.thrust_unless_failed(k + 1, u.failed_engine, speed, u.throttle, u.reverse);
             let ft = axis * t;
             f_b += ft;
             m_b += arm.cross(&ft);

@@ -151,7 +151,7 @@ pub struct Model {
     /// The airframe's CG in the aircraft's axes (the origin of the body axes).
     cg: [f64; 3],
     /// The airframe's control inputs (elevator, throttle, spoiler, reverse), where declared.
-    control_inputs: [Option<usize>; 6],
+    control_inputs: [Option<usize>; 7],
     /// Weight of the whole dropped assembly (N), the reference of the lift factor.
     drop_weight: f64,
     /// The fixed integration step the model will be stepped with (s), 0 for an adaptive
@@ -282,7 +282,7 @@ impl Model {
         }
         let lift_input = inputs.index("lift_factor").expect("declared");
         let friction_input = inputs.index("friction_scale").expect("declared");
-        let control_inputs = ["elevator", "throttle", "spoiler", "reverse", "aileron", "rudder"].map(|n| inputs.index(n));
+        let control_inputs = ["elevator", "throttle", "spoiler", "reverse", "aileron", "rudder", "failed_engine"].map(|n| inputs.index(n));
         let mut m = Self {
             layout,
             channels: Vec::new(),
@@ -595,6 +595,7 @@ impl OdeSystem for Sim {
             // A whole aircraft's controls (the drop mass has none).
             let control = |k: usize| m.control_inputs[k].map_or(0.0, |i| ws.inputs.value(i, t));
             (u_air.elevator, u_air.throttle, u_air.spoiler, u_air.reverse, u_air.aileron, u_air.rudder) = (control(0), control(1), control(2), control(3), control(4), control(5));
+            u_air.failed_engine = control(6);
         }
         let friction_input = ws.inputs.value(m.friction_input, t);
         let ac = &x[m.airframe_offset..];
