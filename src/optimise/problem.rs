@@ -568,18 +568,19 @@ impl DesignProblem {
 
     /// Simulates every (design, load case) pair in parallel: the metric vectors per design,
     /// in load-case order, or why a design could not be evaluated.
-    pub fn simulate(&self, xs: &[Vec<f64>]) -> Vec<Result<Vec<Vec<f64>>, String>> {
+    pub fn simulate(&self, xs: &[Vec<f64>]) -> Vec<Result<Vec<Vec<f64>>, DesignError>> {
         let nc = self.cases.len();
-        let runs: Vec<Result<Vec<f64>, String>> = (0..xs.len() * nc)
+        let runs: Vec<Result<Vec<f64>, DesignError>> = (0..xs.len() * nc)
             .into_par_iter()
             .map(|k| {
                 let (i, j) = (k / nc, k % nc);
-                let cfg = self.base.build(&self.overrides(&xs[i], j)).map_err(|e| format!("load case {}: invalid design: {}", self.cases[j].name, e.problems().iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; ")))?;
+                let case = self.cases[j].name.clone();
+                let cfg = self.base.build(&self.overrides(&xs[i], j)).map_err(|e| DesignError::Invalid { case: case.clone(), problems: e.problems().iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; ") })?;
                 match crate::study::runner::evaluate(&cfg, &self.reducers, &self.cache) {
                     Ok((RunStatus::Completed, m)) => Ok(m),
-                    Ok((RunStatus::Diverged { time, reason }, _)) => Err(format!("load case {}: diverged at t = {time:.4} s: {reason}", self.cases[j].name)),
-                    Ok((RunStatus::Cancelled { time }, _)) => Err(format!("load case {}: cancelled at t = {time:.4} s", self.cases[j].name)),
-                    Err(e) => Err(format!("load case {}: {e}", self.cases[j].name)),
+                    Ok((RunStatus::Diverged { time, reason }, _)) => Err(DesignError::Diverged { case, time, reason }),
+                    Ok((RunStatus::Cancelled { time }, _)) => Err(DesignError::Cancelled { case, time }),
+                    Err(e) => Err(DesignError::Run { case, message: e.to_string() }),
                 }
             })
             .collect();
@@ -628,6 +629,27 @@ impl DesignProblem {
     }
 }
 
+/// Why a design could not be evaluated on a load case.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    #[error("load case {case}: invalid design: {problems}")]
+    Invalid { case: String, problems: String },
+    #[error("load case {case}: diverged at t = {time:.4} s: {reason}")]
+    Diverged { case: String, time: f64, reason: String },
+    #[error("load case {case}: cancelled at t = {time:.4} s")]
+    Cancelled { case: String, time: f64 },
+    #[error("load case {case}: {message}")]
+    Run { case: String, message: String },
+    #[error("metric {metric} is {value} on load case {case}")]
+    NotFinite { metric: String, value: f64, case: String },
+}
+
+impl From<DesignError> for super::sqp::EvaluationError {
+    fn from(e: DesignError) -> Self {
+        Self { reason: e.to_string() }
+    }
+}
+
 impl sqp::Problem for DesignProblem {
     fn senses(&self) -> Vec<Sense> {
         vec![Sense::Le; self.constraints.iter().map(|k| k.cases.len()).sum()]
@@ -637,11 +659,11 @@ impl sqp::Problem for DesignProblem {
         self.simulate(xs)
             .into_iter()
             .map(|r| {
-                let m = r?;
+                let m = r.map_err(super::sqp::EvaluationError::from)?;
                 let used = std::iter::once((self.objective_metric, &self.objective_cases)).chain(self.constraints.iter().map(|k| (k.metric, &k.cases)));
                 for (metric, cases) in used {
                     if let Some(&j) = cases.iter().find(|&&j| !m[j][metric].is_finite()) {
-                        return Err(format!("metric {} is {} on load case {}", self.metrics[metric].0, m[j][metric], self.cases[j].name).into());
+                        return Err(DesignError::NotFinite { metric: self.metrics[metric].0.clone(), value: m[j][metric], case: self.cases[j].name.clone() }.into());
                     }
                 }
                 Ok(self.point(&m))

@@ -9,6 +9,13 @@ use plotters::prelude::*;
 
 use super::OutputError;
 
+/// A plotters drawing error, whatever the backend.
+type DrawError = Box<dyn std::error::Error + Send + Sync>;
+
+fn draw<E: std::error::Error + Send + Sync + 'static>(e: E) -> DrawError {
+    Box::new(e)
+}
+
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 fn register_font() {
@@ -44,12 +51,12 @@ fn bounds<'a>(it: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw_panels<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, title: &str, x_label: &str, panels: &[Panel]) -> Result<(), String>
+fn draw_panels<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, title: &str, x_label: &str, panels: &[Panel]) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let root = root.titled(title, ("sans-serif", 22)).map_err(|e| e.to_string())?;
+    root.fill(&WHITE).map_err(draw)?;
+    let root = root.titled(title, ("sans-serif", 22)).map_err(draw)?;
     let areas = root.split_evenly((panels.len(), 1));
     for (k, (panel, area)) in panels.iter().zip(areas).enumerate() {
         let (x0, x1) = bounds(panel.series.iter().flat_map(|s| s.1.iter()));
@@ -59,18 +66,18 @@ where
             .x_label_area_size(if k + 1 == panels.len() { 36 } else { 18 })
             .y_label_area_size(70)
             .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| e.to_string())?;
+            .map_err(draw)?;
         let mut mesh = chart.configure_mesh();
         mesh.y_desc(panel.y_label.as_str()).label_style(("sans-serif", 12)).light_line_style(RGBColor(235, 235, 235));
         if k + 1 == panels.len() {
             mesh.x_desc(x_label);
         }
-        mesh.draw().map_err(|e| e.to_string())?;
+        mesh.draw().map_err(draw)?;
         for (i, (label, xs, ys)) in panel.series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
             let s = chart
                 .draw_series(LineSeries::new(xs.iter().zip(ys.iter()).map(|(&x, &y)| (x, y)), colour.stroke_width(2)))
-                .map_err(|e| e.to_string())?;
+                .map_err(draw)?;
             if !label.is_empty() {
                 s.label(label.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2)));
             }
@@ -83,10 +90,10 @@ where
                 .label_font(("sans-serif", 12))
                 .position(SeriesLabelPosition::UpperRight)
                 .draw()
-                .map_err(|e| e.to_string())?;
+                .map_err(draw)?;
         }
     }
-    root.present().map_err(|e| e.to_string())
+    root.present().map_err(draw)
 }
 
 /// Draws the panels to `stem.png` and `stem.svg`.
@@ -106,12 +113,12 @@ pub enum Shape {
     Marker { label: String, at: (f64, f64), colour: usize },
 }
 
-fn draw_side_view<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, title: &str, shapes: &[Shape], size: (u32, u32)) -> Result<(), String>
+fn draw_side_view<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, title: &str, shapes: &[Shape], size: (u32, u32)) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let root = root.titled(title, ("sans-serif", 20)).map_err(|e| e.to_string())?;
+    root.fill(&WHITE).map_err(draw)?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(draw)?;
     let pts: Vec<(f64, f64)> = shapes
         .iter()
         .flat_map(|s| match s {
@@ -132,8 +139,8 @@ where
         let extra = (sy * w / h - sx) / 2.0;
         (x0, x1) = (x0 - extra, x1 + extra);
     }
-    let mut chart = ChartBuilder::on(&root).margin(10).x_label_area_size(36).y_label_area_size(50).build_cartesian_2d(x0..x1, y0..y1).map_err(|e| e.to_string())?;
-    chart.configure_mesh().x_desc("x forward (m)").y_desc("height (m)").label_style(("sans-serif", 12)).light_line_style(RGBColor(240, 240, 240)).draw().map_err(|e| e.to_string())?;
+    let mut chart = ChartBuilder::on(&root).margin(10).x_label_area_size(36).y_label_area_size(50).build_cartesian_2d(x0..x1, y0..y1).map_err(draw)?;
+    chart.configure_mesh().x_desc("x forward (m)").y_desc("height (m)").label_style(("sans-serif", 12)).light_line_style(RGBColor(240, 240, 240)).draw().map_err(draw)?;
     for s in shapes {
         match s {
             Shape::Line { label, points, colour, dashed } => {
@@ -146,31 +153,31 @@ where
                         let n = 40;
                         for k in (0..n).step_by(2) {
                             let (t0, t1) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
-                            chart.draw_series(LineSeries::new([(ax + (bx - ax) * t0, ay + (by - ay) * t0), (ax + (bx - ax) * t1, ay + (by - ay) * t1)], style)).map_err(|e| e.to_string())?;
+                            chart.draw_series(LineSeries::new([(ax + (bx - ax) * t0, ay + (by - ay) * t0), (ax + (bx - ax) * t1, ay + (by - ay) * t1)], style)).map_err(draw)?;
                         }
                     }
                 } else {
-                    chart.draw_series(LineSeries::new(points.iter().copied(), style)).map_err(|e| e.to_string())?;
+                    chart.draw_series(LineSeries::new(points.iter().copied(), style)).map_err(draw)?;
                 }
                 if !label.is_empty() {
                     if let Some(&(x, y)) = points.last() {
-                        chart.draw_series(std::iter::once(Text::new(label.clone(), (x, y), ("sans-serif", 12).into_font().color(&c)))).map_err(|e| e.to_string())?;
+                        chart.draw_series(std::iter::once(Text::new(label.clone(), (x, y), ("sans-serif", 12).into_font().color(&c)))).map_err(draw)?;
                     }
                 }
             }
             Shape::Circle { centre, radius, colour } => {
                 let c = COLOURS[colour % COLOURS.len()];
                 let ring: Vec<(f64, f64)> = (0..=48).map(|k| k as f64 * std::f64::consts::TAU / 48.0).map(|a| (centre.0 + radius * a.cos(), centre.1 + radius * a.sin())).collect();
-                chart.draw_series(LineSeries::new(ring, c.stroke_width(2))).map_err(|e| e.to_string())?;
+                chart.draw_series(LineSeries::new(ring, c.stroke_width(2))).map_err(draw)?;
             }
             Shape::Marker { label, at, colour } => {
                 let c = if *colour == usize::MAX { BLACK } else { COLOURS[colour % COLOURS.len()] };
-                chart.draw_series(std::iter::once(Cross::new(*at, 6, c.stroke_width(2)))).map_err(|e| e.to_string())?;
-                chart.draw_series(std::iter::once(Text::new(label.clone(), (at.0, at.1), ("sans-serif", 13).into_font().color(&c)))).map_err(|e| e.to_string())?;
+                chart.draw_series(std::iter::once(Cross::new(*at, 6, c.stroke_width(2)))).map_err(draw)?;
+                chart.draw_series(std::iter::once(Text::new(label.clone(), (at.0, at.1), ("sans-serif", 13).into_font().color(&c)))).map_err(draw)?;
             }
         }
     }
-    root.present().map_err(|e| e.to_string())
+    root.present().map_err(draw)
 }
 
 /// Draws a side-view sketch to `stem.png` and `stem.svg`, with equal scales on both axes.

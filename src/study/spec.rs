@@ -393,7 +393,7 @@ impl Study {
                         (None, Some(csv)) => match read_csv(&dir.join(csv), &bs.parameters) {
                             Ok(r) => r,
                             Err(e) => {
-                                errs.push(inv(f("csv"), format!("\"{csv}\""), e));
+                                errs.push(inv(f("csv"), format!("\"{csv}\""), e.to_string()));
                                 Vec::new()
                             }
                         },
@@ -630,22 +630,37 @@ impl Study {
     }
 }
 
+/// Why a design's CSV cannot be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CsvError {
+    #[error("cannot read: {0}")]
+    Read(String),
+    #[error("is empty")]
+    Empty,
+    #[error("has no column `{name}` (header: {header:?})")]
+    NoColumn { name: String, header: Vec<String> },
+    #[error("row {row} has too few columns")]
+    TooFewColumns { row: usize },
+    #[error("row {row}: `{cell}` is not a number")]
+    NotANumber { row: usize, cell: String },
+}
+
 /// Reads a CSV of numbers with a header naming the parameters (any order).
-fn read_csv(path: &Path, names: &[String]) -> Result<Vec<Vec<f64>>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
+fn read_csv(path: &Path, names: &[String]) -> Result<Vec<Vec<f64>>, CsvError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CsvError::Read(e.to_string()))?;
     let mut lines = text.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
-    let header: Vec<&str> = lines.next().ok_or("is empty")?.split(',').map(str::trim).collect();
+    let header: Vec<&str> = lines.next().ok_or(CsvError::Empty)?.split(',').map(str::trim).collect();
     let cols: Vec<usize> = names
         .iter()
-        .map(|n| header.iter().position(|h| h == n).ok_or_else(|| format!("has no column `{n}` (header: {header:?})")))
+        .map(|n| header.iter().position(|h| h == n).ok_or_else(|| CsvError::NoColumn { name: n.clone(), header: header.iter().map(|h| h.to_string()).collect() }))
         .collect::<Result<_, _>>()?;
     let mut rows = Vec::new();
     for (i, l) in lines.enumerate() {
         let cells: Vec<&str> = l.split(',').map(str::trim).collect();
         let mut row = Vec::new();
         for &c in &cols {
-            let cell = cells.get(c).ok_or_else(|| format!("row {} has too few columns", i + 1))?;
-            row.push(cell.parse::<f64>().map_err(|_| format!("row {}: `{cell}` is not a number", i + 1))?);
+            let cell = cells.get(c).ok_or(CsvError::TooFewColumns { row: i + 1 })?;
+            row.push(cell.parse::<f64>().map_err(|_| CsvError::NotANumber { row: i + 1, cell: cell.to_string() })?);
         }
         rows.push(row);
     }
