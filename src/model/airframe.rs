@@ -196,7 +196,7 @@ impl Airframe {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn motion(&self, x: &[f64]) -> BodyMotion {
         match self {
             Self::DropMass(a) => a.motion(x),
@@ -207,7 +207,7 @@ impl Airframe {
 
     /// The airframe's derivatives given the gear's force and moment about the CG (earth
     /// axes).
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn derivatives(&self, x: &[f64], body: &BodyMotion, force: &Vector3<f64>, moment: &Vector3<f64>, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
         match self {

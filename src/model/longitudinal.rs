@@ -184,7 +184,7 @@ impl LongitudinalModel {
 
     /// Derivatives of `[x, z, u, w, θ, q]` given the gear's force and pitching moment about
     /// the CG (earth axes), the inputs and the whole aircraft's weight (for prescribed lift).
-    #[inline]
+    #[inline(never)]
     pub fn derivatives(&self, x: &[f64], body: &BodyMotion, gear_force: &Vector3<f64>, gear_moment: f64, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
         let (vx, vz, q) = (x[2], x[3], x[state::Q]);
         let mut f = *gear_force;

@@ -587,7 +587,7 @@ impl OleoModel {
 
     /// Strut forces at stroke s and closure rate ṡ, with transverse axle load `q` (N) for
     /// the bearing friction.
-    #[inline]
+    #[inline(always)]
     pub fn forces(&self, s: f64, sdot: f64, q: f64) -> StrutForces {
         let spring = self.spring_force(s);
         let (damping, friction, gas_pressure) = match &self.kind {

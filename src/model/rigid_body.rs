@@ -231,7 +231,7 @@ impl RigidBodyModel {
     }
 
     /// Derivatives given the gear's force (earth axes) and moment about the CG (earth axes).
-    #[inline]
+    #[inline(never)]
     #[allow(clippy::too_many_arguments)]
     pub fn derivatives(&self, x: &[f64], body: &BodyMotion, gear_force: &Vector3<f64>, gear_moment: &Vector3<f64>, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
         let r = &body.attitude;

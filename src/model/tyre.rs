@@ -425,7 +425,7 @@ impl TyreModel {
     /// `vx` relative to the surface, the wheel speed ω, the transient slip κ, the runway
     /// friction scale λ and the fixed integration step h (0 for an adaptive integrator; see
     /// the module doc on the step-aware relaxation).
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn contact(&self, delta: f64, delta_rate: f64, vx: f64, omega: f64, slip: f64, friction_scale: f64, step: f64) -> TyreContact {
         let mut c = TyreContact { rolling_radius: self.radius, loaded_radius: self.radius, omega, ..Default::default() };

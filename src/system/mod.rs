@@ -422,18 +422,25 @@ impl Model {
         (x[self.airframe_offset + ac::X] - x_start, x[self.airframe_offset + ac::U])
     }
 
-    /// The leg's strut and fore axes in earth axes for the airframe's present attitude.
-    #[inline]
-    fn leg_axes(&self, leg: &LegNode, body: &BodyMotion) -> (Vector3<f64>, Vector3<f64>) {
-        (body.direction(&leg.frame.strut), body.direction(&leg.frame.fore))
-    }
-
     /// The kinematics down one leg at state x: the axle's motion in earth axes and the leg
     /// coordinates (attachment → leg frame → axle). The one place the tree computes them:
     /// the derivatives, the stored energy and the contact functions all read it.
     #[inline]
     pub fn leg_kinematics(&self, leg: &LegNode, body: &BodyMotion, x: &[f64]) -> LegKinematics {
-        let (ra, va) = if leg.mode_shape.is_empty() {
+        if body.rotates {
+            self.leg_kinematics_of::<true>(leg, body, x)
+        } else {
+            self.leg_kinematics_of::<false>(leg, body, x)
+        }
+    }
+
+    /// [`Self::leg_kinematics`] for an airframe that turns (`ROTATES`) or only translates,
+    /// so the drop mass's derivative carries no rotation at all.
+    #[inline(always)]
+    fn leg_kinematics_of<const ROTATES: bool>(&self, leg: &LegNode, body: &BodyMotion, x: &[f64]) -> LegKinematics {
+        let (ra, va) = if !ROTATES {
+            (body.position + leg.attachment, body.velocity)
+        } else if leg.mode_shape.is_empty() {
             body.point(&leg.attachment)
         } else {
             // The airframe modes move the attachment along the body z axis.
@@ -446,10 +453,9 @@ impl Model {
             (ra, va + body.direction(&Vector3::new(0.0, 0.0, dv)))
         };
         let (axle, axle_velocity) = leg.axle.motion(&x[leg.axle_offset..]);
-        let (strut, fore) = self.leg_axes(leg, body);
-        let side = body.direction(&leg.frame.side);
+        let (strut, fore, side) = if ROTATES { (body.direction(&leg.frame.strut), body.direction(&leg.frame.fore), body.direction(&leg.frame.side)) } else { (leg.frame.strut, leg.frame.fore, leg.frame.side) };
         let (mut rel, mut vrel) = (axle - ra, axle_velocity - va);
-        if body.rotates {
+        if ROTATES {
             // The leg axes turn with the body: the rates of the leg coordinates are the
             // projections of the velocity seen in the body, ṙ − ω × r.
             vrel -= body.rate.cross(&rel);
@@ -587,6 +593,18 @@ impl OdeSystem for Sim {
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], d: &mut [f64]) {
+        if self.model.airframe.rotates() {
+            self.rhs_of::<true>(t, x, d)
+        } else {
+            self.rhs_of::<false>(t, x, d)
+        }
+    }
+}
+
+impl Sim {
+    /// The derivatives, for an airframe that turns (`ROTATES`) or only translates.
+    #[inline]
+    fn rhs_of<const ROTATES: bool>(&mut self, t: f64, x: &[f64], d: &mut [f64]) {
         let m = &*self.model;
         let ws = &mut self.ws;
         let lift_factor = ws.inputs.value(m.lift_input, t);
@@ -605,12 +623,12 @@ impl OdeSystem for Sim {
         d[lo..lo + m.ledger.len()].fill(0.0);
         let mut f_air = Vector3::zeros();
         let mut m_air = Vector3::zeros();
-        let rotates = body.rotates;
+        let rotates = ROTATES;
         let body_z = body.direction(&Vector3::z());
         let mut modal_force = [0.0; MAX_MODES];
         for (leg, ev) in m.legs.iter().zip(ws.scratch.legs.iter_mut()) {
             // Kinematics down: airframe → attachment → leg frame → axle → tyre contact.
-            let LegKinematics { axle: r_axle, axle_velocity: v_axle, strut: es, fore: ep, stroke, stroke_rate, deflection: defl, deflection_rate: defl_rate, side: el, side_deflection, side_rate } = m.leg_kinematics(leg, &body, x);
+            let LegKinematics { axle: r_axle, axle_velocity: v_axle, strut: es, fore: ep, stroke, stroke_rate, deflection: defl, deflection_rate: defl_rate, side: el, side_deflection, side_rate } = m.leg_kinematics_of::<ROTATES>(leg, &body, x);
             let (h, dh) = if flat { (0.0, 0.0) } else { m.runway.profile(r_axle.x) };
             let lambda = friction_input * m.runway.friction(r_axle.x);
             let (mut fz, mut drag, mut slope) = (0.0, 0.0, 0.0);
@@ -644,7 +662,7 @@ impl OdeSystem for Sim {
                 f_leg += el * st.side_force;
             }
             f_air += f_leg;
-            if !leg.mode_shape.is_empty() {
+            if ROTATES && !leg.mode_shape.is_empty() {
                 let fz = f_leg.dot(&body_z);
                 for &(k, _, phi) in &leg.mode_shape {
                     modal_force[k] += phi * fz;
@@ -662,20 +680,25 @@ impl OdeSystem for Sim {
             ev.structure = st;
             ev.axle = AxleEval { vertical_load: fz, drag_load: drag, slope_load: slope };
         }
-        let mut ae = AirframeEval::default();
-        m.airframe.derivatives(ac, &body, &f_air, &m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], &mut ae);
+        // The record is written in place: each airframe kind sets the same fields at every
+        // evaluation, and the rest keep their zeros.
+        let ae = &mut ws.scratch.airframe;
+        m.airframe.derivatives(ac, &body, &f_air, &m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], ae);
         match m.airframe {
-            Airframe::DropMass(_) => feed::<SingleLegMass>(&m.airframe_ledger, &ae, &mut d[lo..]),
-            Airframe::Longitudinal(_) => feed::<LongitudinalModel>(&m.airframe_ledger, &ae, &mut d[lo..]),
-            Airframe::RigidBody(_) => feed::<RigidBodyModel>(&m.airframe_ledger, &ae, &mut d[lo..]),
+            Airframe::DropMass(_) => feed::<SingleLegMass>(&m.airframe_ledger, ae, &mut d[lo..]),
+            Airframe::Longitudinal(_) => feed::<LongitudinalModel>(&m.airframe_ledger, ae, &mut d[lo..]),
+            Airframe::RigidBody(_) => feed::<RigidBodyModel>(&m.airframe_ledger, ae, &mut d[lo..]),
         }
         ws.scratch.t = t;
-        for (k, n) in m.modes.iter().enumerate() {
-            let e = &mut ws.scratch.modes[k];
-            n.mode.derivatives(&x[n.offset..], modal_force[k], &mut d[n.offset..], e);
-            feed::<Mode>(&n.ledger, e, &mut d[lo..]);
-            ae.flex_accel_z += n.mode.cg_shape * e.accel;
+        if ROTATES && !m.modes.is_empty() {
+            let mut flex = 0.0;
+            for (k, n) in m.modes.iter().enumerate() {
+                let e = &mut ws.scratch.modes[k];
+                n.mode.derivatives(&x[n.offset..], modal_force[k], &mut d[n.offset..], e);
+                feed::<Mode>(&n.ledger, e, &mut d[lo..]);
+                flex += n.mode.cg_shape * e.accel;
+            }
+            ws.scratch.airframe.flex_accel_z = flex;
         }
-        ws.scratch.airframe = ae;
     }
 }
