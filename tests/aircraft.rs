@@ -259,6 +259,10 @@ fn six_dof_with_no_lateral_input_equals_three_dof() {
     let mut worst = (0.0f64, String::new());
     for (a, b) in three.metrics.iter().zip(&six.metrics) {
         assert_eq!(a.name, b.name);
+        if a.name.contains("side_load") {
+            // No side load on either (the 6-DOF legs' is rounding, checked below).
+            continue;
+        }
         let rel = (a.value - b.value).abs() / a.value.abs().max(1.0);
         if rel > worst.0 {
             worst = (rel, a.name.clone());
@@ -266,6 +270,7 @@ fn six_dof_with_no_lateral_input_equals_three_dof() {
     }
     assert!(worst.0 < 1e-9, "{} differs by {:.2e} relative", worst.1, worst.0);
     assert!(six.metric("nose_peak_vertical_load") > 0.0);
+    assert!(six.metric("left_main_peak_side_load") < 1e-3, "a symmetric landing has no side load");
 }
 
 /// A rolled landing (CS/FAR 25.483's one-gear condition approached by roll at touchdown):
@@ -285,6 +290,8 @@ fn rolled_landing_loads_the_low_side_first() {
     let (tl, tr) = (r.metric("left_main_time_of_peak_vertical_load"), r.metric("right_main_time_of_peak_vertical_load"));
     let (fl, fr) = (r.metric("left_main_peak_vertical_load"), r.metric("right_main_peak_vertical_load"));
     assert!(fr > fl * 1.02 && tr < tl, "right {fr:.0} N at {tr} s, left {fl:.0} N at {tl} s");
+    // Rolling under the impact swings the axles sideways on their legs' side springs.
+    assert!(r.metric("right_main_peak_side_load") > 1e3, "side load {}", r.metric("right_main_peak_side_load"));
     assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
 }
 

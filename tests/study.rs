@@ -202,7 +202,7 @@ fn failed_cases_are_rows() {
     let stdout = String::from_utf8_lossy(&o.stdout);
     let r = rows(&out);
     assert_eq!(r.len(), 20, "every case is a row");
-    let status_col = 1 + 5 + 19 + 1; // case_id, 5 parameters, 19 drop metrics, 1 custom
+    let status_col = 1 + 5 + gearsim::record::DropSummary::default().fields().len() + 1; // case_id, 5 parameters, the drop metrics, 1 custom
     let invalid = r.iter().filter(|row| row[status_col] == "invalid").count();
     let ok = r.iter().filter(|row| row[status_col] == "ok").count();
     assert!(invalid > 0 && ok > 0 && invalid + ok == 20, "{invalid} invalid, {ok} ok: {stdout}");

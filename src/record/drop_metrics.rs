@@ -1,7 +1,8 @@
 //! Envelope metrics of a drop or touchdown, reduced online while the case runs.
 //!
 //! - Peak vertical ground load on the gear and its time; peak load factor at the mass.
-//! - Peak ground drag (the spin-up drag peak) and the fore–aft leg load extremes: the
+//! - Peak ground drag (the spin-up drag peak), the peak side load of a leg with lateral
+//!   freedom, and the fore–aft leg load extremes: the
 //!   spin-up peak (largest aft load, the axle wound back) and the spring-back peak
 //!   (largest forward load as the leg springs forward once the wheel is up to speed),
 //!   CS/FAR 25.473(d)'s "spin-up and spring-back".
@@ -27,6 +28,9 @@ pub struct DropSummary {
     pub peak_load_factor: f64,
     pub peak_drag_load: f64,
     pub time_of_peak_drag_load: f64,
+    /// Largest side load of the leg, |k_l·δ_l + c_l·δ̇_l| (N; zero under a planar airframe).
+    pub peak_side_load: f64,
+    pub time_of_peak_side_load: f64,
     pub spin_up_load: f64,
     pub time_of_spin_up_load: f64,
     pub spring_back_load: f64,
@@ -45,13 +49,15 @@ pub struct DropSummary {
 
 impl DropSummary {
     /// The built-in drop metrics as (column suffix, unit, value).
-    pub fn fields(&self) -> [(&'static str, &'static str, f64); 19] {
+    pub fn fields(&self) -> [(&'static str, &'static str, f64); 21] {
         [
             ("peak_vertical_load", "N", self.peak_vertical_load),
             ("time_of_peak_vertical_load", "s", self.time_of_peak_vertical_load),
             ("peak_load_factor", "g", self.peak_load_factor),
             ("peak_drag_load", "N", self.peak_drag_load),
             ("time_of_peak_drag_load", "s", self.time_of_peak_drag_load),
+            ("peak_side_load", "N", self.peak_side_load),
+            ("time_of_peak_side_load", "s", self.time_of_peak_side_load),
             ("spin_up_load", "N", self.spin_up_load),
             ("time_of_spin_up_load", "s", self.time_of_spin_up_load),
             ("spring_back_load", "N", self.spring_back_load),
@@ -78,12 +84,12 @@ pub struct DropMetrics {
     wheels: usize,
     stroke_limit: f64,
     bottoming: f64,
-    idx: [usize; 7],
+    idx: [usize; 8],
     tyre_idx: Vec<usize>,
     s: DropSummary,
     /// Peaks of the vertical load, ground drag, aft and forward leg load, stroke and load
     /// factor, refined between samples.
-    peaks: [Peak; 6],
+    peaks: [Peak; 7],
     prev: Option<(f64, f64, f64, f64)>,
     compressing: bool,
     strut_work: f64,
@@ -101,10 +107,10 @@ impl DropMetrics {
             wheels,
             stroke_limit,
             bottoming,
-            idx: [usize::MAX; 7],
+            idx: [usize::MAX; 8],
             tyre_idx: Vec::new(),
             s: DropSummary { leg: leg.to_string(), spring_back_load: 0.0, ..Default::default() },
-            peaks: [Peak::new(0.0); 6],
+            peaks: [Peak::new(0.0); 7],
             prev: None,
             compressing: true,
             strut_work: 0.0,
@@ -119,7 +125,7 @@ impl DropMetrics {
         &self.leg
     }
 
-    /// Channel names this reducer reads: seven leg channels, then each tyre's deflection.
+    /// Channel names this reducer reads: eight leg channels, then each tyre's deflection.
     pub fn required_channels(&self) -> Vec<String> {
         let leg = &self.leg;
         let mut v: Vec<String> = ["vertical_load", "drag_load", "axle.bending_force", "oleo.stroke", "oleo.force"]
@@ -128,6 +134,7 @@ impl DropMetrics {
             .collect();
         v.push("aircraft.load_factor".into());
         v.push("time".into());
+        v.push(format!("gear.{leg}.axle.side_force"));
         for w in 0..self.wheels {
             v.push(format!("gear.{leg}.wheel[{w}].tyre.deflection"));
         }
@@ -136,7 +143,8 @@ impl DropMetrics {
 
     pub fn summary(&self) -> DropSummary {
         let mut s = self.s.clone();
-        let [v, d, up, back, st, nz] = &self.peaks;
+        let [v, d, up, back, st, nz, side] = &self.peaks;
+        (s.peak_side_load, s.time_of_peak_side_load) = (side.value, side.time);
         (s.peak_vertical_load, s.time_of_peak_vertical_load) = (v.value, v.time);
         (s.peak_drag_load, s.time_of_peak_drag_load) = (d.value, d.time);
         (s.spin_up_load, s.time_of_spin_up_load) = (up.value, up.time);
@@ -158,19 +166,19 @@ impl Recorder for DropMetrics {
     fn begin(&mut self, channels: &[Channel]) {
         let find = |n: &String| channels.iter().position(|c| &c.name == n).unwrap_or(usize::MAX);
         let names = self.required_channels();
-        for (k, n) in names[..7].iter().enumerate() {
+        for (k, n) in names[..8].iter().enumerate() {
             self.idx[k] = find(n);
         }
-        self.tyre_idx = names[7..].iter().map(find).collect();
+        self.tyre_idx = names[8..].iter().map(find).collect();
         assert!(self.idx.iter().chain(&self.tyre_idx).all(|&i| i != usize::MAX), "DropMetrics needs its channels in the row");
     }
 
     fn record(&mut self, t: f64, row: &[f64]) {
-        let [iv, id, ib, is, iforce, inz, _] = self.idx;
+        let [iv, id, ib, is, iforce, inz, _, iside] = self.idx;
         let (fv, fd, fb, s, fs, nz) = (row[iv], row[id], row[ib], row[is], row[iforce], row[inz]);
         // The fore–aft leg load, positive aft, is minus the bending force on the axle.
         let aft = -fb;
-        for (p, y) in self.peaks.iter_mut().zip([fv, fd, aft, -aft, s, nz]) {
+        for (p, y) in self.peaks.iter_mut().zip([fv, fd, aft, -aft, s, nz, row[iside].abs()]) {
             p.push(t, y);
         }
         let max_stroke = self.peaks[4].value;

@@ -278,6 +278,9 @@ impl MetricSet for TouchdownMetricSet {
             out.push(format!("gear.{}:", s.leg));
             out.push(format!("  peak vertical load   {:10.1} kN at {:.3} s", s.peak_vertical_load * 1e-3, s.time_of_peak_vertical_load));
             out.push(format!("  spin-up (aft) load   {:10.1} kN at {:.3} s", s.spin_up_load * 1e-3, s.time_of_spin_up_load));
+            if s.peak_side_load > 1.0 {
+                out.push(format!("  peak side load       {:10.1} kN at {:.3} s", s.peak_side_load * 1e-3, s.time_of_peak_side_load));
+            }
             out.push(format!("  spring-back (fwd)    {:10.1} kN at {:.3} s", s.spring_back_load * 1e-3, s.time_of_spring_back_load));
             out.push(format!("  max stroke           {:10.4} m  (margin to stop {:.4} m)", s.max_stroke, s.stroke_margin));
             out.push(format!("  max tyre deflection  {:10.4} m  (margin to rim {:.4} m)", s.max_tyre_deflection, s.tyre_bottoming_margin));
