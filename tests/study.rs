@@ -411,3 +411,42 @@ fn fast_case_patch_equals_the_document_path() {
     let bad = vec![("test".to_string(), "oleo.discharge_coefficient".to_string(), toml::Value::Float(2.0))];
     assert!(s.base_config.as_ref().unwrap().patched(&bad).is_none());
 }
+
+/// A per-leg grouped envelope (`per_leg = true`) writes one row per load condition and leg,
+/// with a `leg` column and each metric under its name without the leg prefix; its values
+/// are the wide envelope's per-leg maxima.
+#[test]
+fn per_leg_envelope_has_a_row_per_condition_and_leg() {
+    let d = tempfile::tempdir().unwrap();
+    let s = d.path().join("ll.toml");
+    let config = root().join("studies/configs/single_aisle_touchdown_3p05.toml");
+    std::fs::write(
+        &s,
+        format!(
+            "name = \"ll\"\nconfig = \"{}\"\nseed = 1\n\n[[parameters]]\nname = \"sink_rate\"\npath = \"scenario.sink_rate\"\nunit = \"m/s\"\nvalues = [2.0, 3.05]\n\n[[parameters]]\nname = \"cg_x\"\npath = \"aircraft.cg.0\"\nunit = \"m\"\nvalues = [-16.5, -16.8]\n\n[[design]]\nkind = \"grid\"\nparameters = [\"sink_rate\", \"cg_x\"]\n\n[[envelopes]]\nname = \"legs\"\nby = [\"sink_rate\"]\nper_leg = true\nmetrics = [\"peak_vertical_load\", \"max_stroke\"]\n\n[[envelopes]]\nname = \"wide\"\nby = [\"sink_rate\"]\nmetrics = [\"nose_peak_vertical_load\", \"left_main_peak_vertical_load\"]\n",
+            config.display()
+        ),
+    )
+    .unwrap();
+    let out = d.path().join("o");
+    let o = run(&s, &out, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Read back with pyarrow, the users' reader (the envelopes are polars-written, zstd).
+    let script = r#"
+import sys, pyarrow.parquet as pq
+long = pq.read_table(sys.argv[1] + "/envelope_legs.parquet").to_pylist()
+wide = pq.read_table(sys.argv[1] + "/envelope_wide.parquet").to_pylist()
+assert len(long) == 2 * 3, len(long)
+assert all("max_max_stroke" in r and "cases" in r for r in long)
+for g, w in enumerate(wide):
+    rows = long[3 * g:3 * g + 3]
+    assert [r["leg"] for r in rows] == ["left_main", "nose", "right_main"], rows
+    assert all(r["sink_rate"] == w["sink_rate"] for r in rows)
+    assert rows[0]["max_peak_vertical_load"] == w["max_left_main_peak_vertical_load"]
+    assert rows[1]["max_peak_vertical_load"] == w["max_nose_peak_vertical_load"]
+    assert rows[2]["max_peak_vertical_load"] == rows[0]["max_peak_vertical_load"]
+print("per-leg ok")
+"#;
+    let o = Command::new("python3").arg("-c").arg(script).arg(&out).output().expect("python3 runs");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("per-leg ok"), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -119,8 +119,16 @@ pub fn write_extremes(path: &Path, ex: &[Extreme], units: &dyn Fn(&str) -> Strin
 /// `by` parameters, written to `envelope_<name>.parquet`; returns the polars frames.
 pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Result<Vec<(String, DataFrame)>, EnvelopeError> {
     let mut frames = Vec::new();
+    let legs: Vec<String> = study.base_config.as_ref().map(|c| c.system.legs.iter().map(|l| l.name.clone()).collect()).unwrap_or_default();
     for e in &study.file.envelopes {
-        let ms: Vec<&String> = if e.metrics.is_empty() { metrics.iter().collect() } else { e.metrics.iter().collect() };
+        let per_leg: Vec<String> = if e.per_leg { legs.iter().flat_map(|l| e.metrics.iter().map(move |m| format!("{l}_{m}"))).filter(|m| metrics.contains(m)).collect() } else { Vec::new() };
+        let ms: Vec<&String> = if e.per_leg {
+            per_leg.iter().collect()
+        } else if e.metrics.is_empty() {
+            metrics.iter().collect()
+        } else {
+            e.metrics.iter().collect()
+        };
         let by: Vec<Expr> = e.by.iter().map(|b| col(b.as_str())).collect();
         let mut aggs: Vec<Expr> = ms.iter().map(|m| col(m.as_str()).fill_nan(lit(NULL)).max().alias(format!("max_{m}"))).collect();
         aggs.push(len().cast(DataType::UInt64).alias("cases"));
@@ -143,6 +151,27 @@ pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Res
             .sort(e.by.iter().map(|s| s.as_str()).collect::<Vec<_>>(), SortMultipleOptions::default())
             .collect()
             .map_err(pl(dir))?;
+        if e.per_leg {
+            // One row per group and leg: the leg's columns renamed to the metric's.
+            let mut long = Vec::new();
+            for l in &legs {
+                let mut sel: Vec<Expr> = e.by.iter().map(|b| col(b.as_str())).collect();
+                sel.push(lit(l.as_str()).alias("leg"));
+                for m in &e.metrics {
+                    let c = format!("max_{l}_{m}");
+                    if df.get_column_names().iter().any(|n| n.as_str() == c) {
+                        sel.push(col(c.as_str()).alias(format!("max_{m}")));
+                    } else {
+                        sel.push(lit(NULL).cast(DataType::Float64).alias(format!("max_{m}")));
+                    }
+                }
+                sel.push(col("cases"));
+                long.push(df.clone().lazy().select(sel));
+            }
+            let mut keys: Vec<&str> = e.by.iter().map(|s| s.as_str()).collect();
+            keys.push("leg");
+            df = concat(long, UnionArgs::default()).map_err(pl(dir))?.sort(keys, SortMultipleOptions::default()).collect().map_err(pl(dir))?;
+        }
         let path = out.join(format!("envelope_{}.parquet", e.name));
         let tmp = path.with_extension("parquet.partial");
         let f = std::fs::File::create(&tmp).map_err(|source| EnvelopeError::Io { file: tmp.clone(), source })?;

@@ -150,6 +150,11 @@ pub struct EnvelopeSpec {
     /// Metrics to envelope (all when empty).
     #[serde(default)]
     pub metrics: Vec<String>,
+    /// One row per group and leg, with a `leg` column: `metrics` then names the per-leg
+    /// metrics without their leg prefix (`peak_vertical_load` for `nose_peak_vertical_load`,
+    /// `left_main_peak_vertical_load`, …).
+    #[serde(default)]
+    pub per_leg: bool,
 }
 
 /// Which cases also write a time history.
@@ -507,6 +512,9 @@ impl Study {
             }
         }
         for (e, es) in file.envelopes.iter().enumerate() {
+            if es.per_leg && es.metrics.is_empty() {
+                errs.push(inv(format!("envelopes[{e}].metrics"), "[]".into(), "a per-leg envelope names its metrics without the leg prefix, e.g. [\"peak_vertical_load\"]".into()));
+            }
             for n in &es.by {
                 if !params.iter().any(|p| &p.name == n) {
                     errs.push(inv(format!("envelopes[{e}].by"), format!("\"{n}\""), "is not a declared parameter".into()));
