@@ -43,6 +43,8 @@
 //! [[envelopes]]               # grouped envelopes
 //! name = "by_mass_and_sink"
 //! by = ["mass", "sink"]
+//! # metrics = ["main_peak_vertical_load"]          # all metrics when absent
+//! # per_leg = true            # a row per group and leg; metrics then without the leg prefix
 //!
 //! [time_histories]
 //! cases = "critical"          # none | critical | all
