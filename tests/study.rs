@@ -450,3 +450,19 @@ print("per-leg ok")
     let o = Command::new("python3").arg("-c").arg(script).arg(&out).output().expect("python3 runs");
     assert!(String::from_utf8_lossy(&o.stdout).contains("per-leg ok"), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// Every shipped study file (and the optimisation problem) passes `study check`: its
+/// configuration, parameters, designs and a sample of its cases build.
+#[test]
+fn every_shipped_study_checks() {
+    let mut n = 0;
+    for e in std::fs::read_dir(root().join("studies")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") && p.file_stem().is_some_and(|s| s != "oleo_tune") {
+            let o = gearsim().args(["study", "check"]).arg(&p).output().unwrap();
+            assert!(o.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&o.stderr));
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "{n} studies");
+}
