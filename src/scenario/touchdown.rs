@@ -413,7 +413,8 @@ impl Scenario for Touchdown {
         c.rule(self.duration > 0.0 && self.duration <= 600.0, "duration", self.duration, "must lie in (0, 600] s");
         c.rule(legs >= 1, "kind", "\"touchdown\" with no legs", "needs at least one leg");
         if let Some(s) = &self.stop {
-            c.rule(s.trigger().is_some(), "stop", format!("{s:?}"), "give exactly one of speed_below (m/s), pitch_below (deg)");
+            let given: Vec<String> = [("speed_below", s.speed_below), ("pitch_below", s.pitch_below)].iter().filter_map(|(n, v)| v.map(|v| format!("{n} = {v}"))).collect();
+            c.rule(s.trigger().is_some(), "stop", format!("{{ {} }}", given.join(", ")), "give exactly one of speed_below (m/s), pitch_below (deg)");
         }
     }
 
