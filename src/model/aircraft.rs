@@ -137,12 +137,6 @@ pub struct AirframeInputs {
 }
 
 impl AirframeEval {
-    /// The quaternion laid out as a 6-DOF state slice reads it.
-    pub fn quaternion_slice(&self) -> [f64; super::rigid_body::state::LEN] {
-        let mut s = [0.0; super::rigid_body::state::LEN];
-        s[super::rigid_body::state::Q0..super::rigid_body::state::Q0 + 4].copy_from_slice(&self.quaternion);
-        s
-    }
 
     /// Load factor at the mass (g): (lift + upward gear force)/weight of the mass, i.e.
     /// 1 − ẇ/g; 1 in level flight, peaks at landing impact.
@@ -173,11 +167,15 @@ impl Subsystem for SingleLegMass {
         ChannelDecl { name: "lift", unit: "N", get: |e| e.lift },
         ChannelDecl { name: "load_factor", unit: "g", get: |e| e.load_factor() },
     ];
-    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl { name: "external_work", what: "work done on the system by lift, guides and the runway", kind: EnergyKind::External }];
+    const ENERGY: &'static [EnergyDecl] = EXTERNAL_WORK;
     fn power(e: &AirframeEval, out: &mut [f64]) {
         out[0] = e.external_power;
     }
 }
+
+/// The energy-ledger entry every airframe declares: the work of the external forces on
+/// the system (lift, guides, aerodynamics, thrust), fed from [`AirframeEval::external_power`].
+pub const EXTERNAL_WORK: &[EnergyDecl] = &[EnergyDecl { name: "external_work", what: "work done on the system by lift, guides, aerodynamics and thrust", kind: EnergyKind::External }];
 
 impl SingleLegMass {
     pub fn check(&self, c: &mut Checks) {

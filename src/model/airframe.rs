@@ -234,6 +234,18 @@ impl Airframe {
     }
 }
 
+/// The numbers every whole-aircraft airframe has besides its freedoms, by path: the CG
+/// (`cg.0` …) and the aerodynamic data (`aero.…`).
+pub fn whole_aircraft_number<'a>(cg: &'a mut [f64; 3], aero: Option<&'a mut AeroParams>, path: &str) -> Option<&'a mut f64> {
+    use super::NumberFields;
+    match path {
+        "cg.0" => Some(&mut cg[0]),
+        "cg.1" => Some(&mut cg[1]),
+        "cg.2" => Some(&mut cg[2]),
+        _ => aero?.number_mut(path.strip_prefix("aero.")?),
+    }
+}
+
 /// Checks what every whole-aircraft airframe has besides its freedoms: the CG, the lift
 /// model, the aerodynamics and the engines.
 pub fn check_whole_aircraft(cg: &[f64; 3], lift: LiftModel, aero: Option<&AeroParams>, engines: &[EngineParams], c: &mut Checks) {

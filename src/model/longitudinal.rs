@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 use super::aero::{Aero, AeroParams, FlightState};
 use super::aircraft::{AirframeEval, AirframeInputs, BodyMotion};
 use super::engine::{Engine, EngineParams};
-use super::{ChannelDecl, Checks, EnergyDecl, EnergyKind, InputDecl, StateDecl, Subsystem};
+use super::{ChannelDecl, Checks, EnergyDecl, InputDecl, StateDecl, Subsystem};
 
 /// Where the lift comes from.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -73,10 +73,7 @@ impl super::NumberFields for Longitudinal {
         match path {
             "mass" => Some(&mut self.mass),
             "pitch_inertia" => Some(&mut self.pitch_inertia),
-            "cg.0" => Some(&mut self.cg[0]),
-            "cg.1" => Some(&mut self.cg[1]),
-            "cg.2" => Some(&mut self.cg[2]),
-            _ => self.aero.as_mut()?.number_mut(path.strip_prefix("aero.")?),
+            _ => super::airframe::whole_aircraft_number(&mut self.cg, self.aero.as_mut(), path),
         }
     }
 }
@@ -148,7 +145,7 @@ impl Subsystem for LongitudinalModel {
         ChannelDecl { name: "aero_moment", unit: "N*m", get: |e| e.aero_moment },
         ChannelDecl { name: "height", unit: "m", get: |e| e.height },
     ];
-    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl { name: "external_work", what: "work done on the system by lift, guides, aerodynamics and thrust", kind: EnergyKind::External }];
+    const ENERGY: &'static [EnergyDecl] = super::aircraft::EXTERNAL_WORK;
     fn power(e: &AirframeEval, out: &mut [f64]) {
         out[0] = e.external_power;
     }

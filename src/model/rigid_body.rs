@@ -25,7 +25,7 @@ use super::aero::{Aero, AeroParams, FlightState};
 use super::aircraft::{AirframeEval, AirframeInputs, BodyMotion};
 use super::engine::{Engine, EngineParams};
 use super::longitudinal::LiftModel;
-use super::{ChannelDecl, Checks, EnergyDecl, EnergyKind, InputDecl, StateDecl, Subsystem};
+use super::{ChannelDecl, Checks, EnergyDecl, InputDecl, StateDecl, Subsystem};
 
 /// The inertia tensor about the CG in body axes (kg·m²); products of inertia are the
 /// integrals ∫xy dm etc., so the tensor's off-diagonal terms are their negatives.
@@ -79,10 +79,7 @@ impl super::NumberFields for RigidBody {
             "inertia.yy" => Some(&mut self.inertia.yy),
             "inertia.zz" => Some(&mut self.inertia.zz),
             "inertia.xz" => Some(&mut self.inertia.xz),
-            "cg.0" => Some(&mut self.cg[0]),
-            "cg.1" => Some(&mut self.cg[1]),
-            "cg.2" => Some(&mut self.cg[2]),
-            _ => self.aero.as_mut()?.number_mut(path.strip_prefix("aero.")?),
+            _ => super::airframe::whole_aircraft_number(&mut self.cg, self.aero.as_mut(), path),
         }
     }
 }
@@ -167,9 +164,9 @@ impl Subsystem for RigidBodyModel {
     const CHANNELS: &'static [ChannelDecl<AirframeEval>] = &[
         ChannelDecl { name: "lift", unit: "N", get: |e| e.lift },
         ChannelDecl { name: "load_factor", unit: "g", get: |e| e.load_factor() },
-        ChannelDecl { name: "roll", unit: "deg", get: |e| RigidBodyModel::euler_angles(&e.quaternion_slice()).0.to_degrees() },
-        ChannelDecl { name: "pitch", unit: "deg", get: |e| RigidBodyModel::euler_angles(&e.quaternion_slice()).1.to_degrees() },
-        ChannelDecl { name: "heading", unit: "deg", get: |e| RigidBodyModel::euler_angles(&e.quaternion_slice()).2.to_degrees() },
+        ChannelDecl { name: "roll", unit: "deg", get: |e| RigidBodyModel::euler_of(e.quaternion).0.to_degrees() },
+        ChannelDecl { name: "pitch", unit: "deg", get: |e| RigidBodyModel::euler_of(e.quaternion).1.to_degrees() },
+        ChannelDecl { name: "heading", unit: "deg", get: |e| RigidBodyModel::euler_of(e.quaternion).2.to_degrees() },
         ChannelDecl { name: "roll_rate", unit: "deg/s", get: |e| e.roll_rate.to_degrees() },
         ChannelDecl { name: "pitch_rate", unit: "deg/s", get: |e| e.pitch_rate.to_degrees() },
         ChannelDecl { name: "yaw_rate", unit: "deg/s", get: |e| e.yaw_rate.to_degrees() },
@@ -182,7 +179,7 @@ impl Subsystem for RigidBodyModel {
         ChannelDecl { name: "aero_moment", unit: "N*m", get: |e| e.aero_moment },
         ChannelDecl { name: "height", unit: "m", get: |e| e.height },
     ];
-    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl { name: "external_work", what: "work done on the system by lift, guides, aerodynamics and thrust", kind: EnergyKind::External }];
+    const ENERGY: &'static [EnergyDecl] = super::aircraft::EXTERNAL_WORK;
     fn power(e: &AirframeEval, out: &mut [f64]) {
         out[0] = e.external_power;
     }
@@ -228,6 +225,11 @@ impl RigidBodyModel {
     /// Roll, pitch and heading of the state (rad).
     pub fn euler_angles(x: &[f64]) -> (f64, f64, f64) {
         attitude(x).euler_angles()
+    }
+
+    /// Roll, pitch and heading (rad) of a quaternion (scalar first).
+    pub fn euler_of(q: [f64; 4]) -> (f64, f64, f64) {
+        UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])).euler_angles()
     }
 
     /// Derivatives given the gear's force (earth axes) and moment about the CG (earth axes).

@@ -18,7 +18,7 @@ use serde::Serialize;
 use super::Solver;
 use crate::integrate::{Direction, Dopri5, Dopri5Options, EventFunctions, FixedStep, NoEvents, Stepper};
 use crate::record::Recorder;
-use crate::system::{Channel, Model, Sim, Source, Trigger, TriggerState};
+use crate::system::{Channel, Model, Sim, Source, Trigger};
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -189,12 +189,7 @@ impl EventFunctions for Located {
     }
     fn eval(&mut self, t: f64, x: &[f64], g: &mut [f64]) {
         let m = &*self.model;
-        let (distance, speed) = m.distance_and_speed(x, self.x_start);
-        if self.triggers.iter().any(|t| matches!(t, Trigger::Touchdown(_) | Trigger::WeightOnWheels(_))) {
-            m.leg_contacts(x, &mut self.deflection, &mut self.stroke);
-        }
-        let pitch = m.airframe.pitch(&x[m.airframe_offset..]);
-        let s = TriggerState { time: t, distance, speed, pitch, deflection: &self.deflection, stroke: &self.stroke };
+        let s = m.trigger_state(t, x, self.x_start, self.triggers.iter(), &mut self.deflection, &mut self.stroke);
         for (gi, tr) in g.iter_mut().zip(&self.triggers) {
             *gi = tr.value(&s);
         }

@@ -89,9 +89,8 @@ impl crate::model::NumberFields for DropTest {
     }
 }
 
-/// A fresh [`DropMetrics`] for every leg of the model (the drop test's and the touchdown's
-/// per-leg metrics).
-pub fn leg_metrics(model: &Model) -> Vec<DropMetrics> {
+/// A fresh [`DropMetrics`] for every leg of the model.
+fn leg_metrics(model: &Model) -> Vec<DropMetrics> {
     model
         .legs
         .iter()
@@ -108,6 +107,16 @@ pub struct DropMetricSet {
 }
 
 impl DropMetricSet {
+    /// One [`DropMetrics`] per leg of the model.
+    pub fn new(model: &Model) -> Self {
+        Self { legs: leg_metrics(model) }
+    }
+
+    /// The legs' names.
+    pub fn leg_names(&self) -> impl Iterator<Item = &str> {
+        self.legs.iter().map(|l| l.leg())
+    }
+
     /// Each leg's summary.
     pub fn summaries(&self) -> Vec<DropSummary> {
         self.legs.iter().map(|l| l.summary()).collect()
@@ -291,7 +300,7 @@ impl Scenario for DropTest {
     }
 
     fn metrics(&self, model: &Model) -> DropMetricSet {
-        DropMetricSet { legs: leg_metrics(model) }
+        DropMetricSet::new(model)
     }
 
     fn figures(&self, model: &Model, metrics: &DropMetricSet) -> Vec<Figure> {

@@ -27,9 +27,10 @@ use super::{Figure, MetricSet, PanelSpec, Scenario, SeriesSpec};
 use crate::model::aircraft::state as ac;
 use crate::model::airframe::Airframe;
 use crate::model::longitudinal::LiftModel;
-use crate::model::rigid_body::{state as rb, RigidBodyModel};
+use crate::model::rigid_body::RigidBodyModel;
 use crate::model::Checks;
-use crate::record::{DropMetrics, DropSummary, Peak, Recorder};
+use super::drop_test::DropMetricSet;
+use crate::record::{DropSummary, Peak, Recorder};
 use crate::system::{Channel, Model, Signal, Sim, Trigger};
 
 /// Touchdown settings in a configuration file's `[scenario]`.
@@ -177,9 +178,9 @@ impl AirframeSummary {
     }
 }
 
-/// The touchdown's metric set: one [`DropMetrics`] per leg and the aircraft's own.
+/// The touchdown's metric set: the drop test's per-leg set and the aircraft's own.
 pub struct TouchdownMetricSet {
-    legs: Vec<DropMetrics>,
+    legs: DropMetricSet,
     /// Channel indices: load factor, pitch, pitch rate, x, u, then each leg's vertical load.
     idx: Vec<usize>,
     air: AirframeSummary,
@@ -192,23 +193,21 @@ pub struct TouchdownMetricSet {
 
 impl TouchdownMetricSet {
     pub fn summaries(&self) -> Vec<DropSummary> {
-        self.legs.iter().map(|l| l.summary()).collect()
+        self.legs.summaries()
     }
     pub fn airframe(&self) -> &AirframeSummary {
         &self.air
     }
     fn airframe_channels(&self) -> Vec<String> {
         let mut v: Vec<String> = ["aircraft.load_factor", "aircraft.pitch", "aircraft.pitch_rate", "aircraft.x", "aircraft.u"].iter().map(|s| s.to_string()).collect();
-        v.extend(self.legs.iter().map(|l| format!("gear.{}.vertical_load", l.leg())));
+        v.extend(self.legs.leg_names().map(|l| format!("gear.{l}.vertical_load")));
         v
     }
 }
 
 impl Recorder for TouchdownMetricSet {
     fn begin(&mut self, c: &[Channel]) {
-        for l in &mut self.legs {
-            l.begin(c);
-        }
+        self.legs.begin(c);
         self.idx = self.airframe_channels().iter().map(|n| c.iter().position(|ch| &ch.name == n).expect("touchdown metrics need their channels in the row")).collect();
         self.air = AirframeSummary { max_pitch: f64::NEG_INFINITY, ..Default::default() };
         self.peaks = [Peak::new(0.0); 2];
@@ -216,9 +215,7 @@ impl Recorder for TouchdownMetricSet {
         self.touched = false;
     }
     fn record(&mut self, t: f64, row: &[f64]) {
-        for l in &mut self.legs {
-            l.record(t, row);
-        }
+        self.legs.record(t, row);
         let (nz, pitch, rate, x, u) = (row[self.idx[0]], row[self.idx[1]], row[self.idx[2]], row[self.idx[3]], row[self.idx[4]]);
         if !self.started {
             self.x0 = x;
@@ -241,8 +238,8 @@ impl Recorder for TouchdownMetricSet {
 
 impl MetricSet for TouchdownMetricSet {
     fn required_channels(&self) -> Vec<String> {
-        let mut v = Vec::new();
-        for c in self.legs.iter().flat_map(|l| l.required_channels()).chain(self.airframe_channels()) {
+        let mut v = self.legs.required_channels();
+        for c in self.airframe_channels() {
             if !v.contains(&c) {
                 v.push(c);
             }
@@ -250,19 +247,12 @@ impl MetricSet for TouchdownMetricSet {
         v
     }
     fn catalogue(&self) -> Vec<(String, &'static str)> {
-        let mut v = Vec::new();
-        for l in &self.legs {
-            for (suffix, unit, _) in DropSummary::default().fields() {
-                v.push((format!("{}_{suffix}", l.leg()), unit));
-            }
-        }
-        for (suffix, unit, _) in AirframeSummary::default().fields() {
-            v.push((format!("aircraft_{suffix}"), unit));
-        }
+        let mut v = self.legs.catalogue();
+        v.extend(AirframeSummary::default().fields().map(|(suffix, unit, _)| (format!("aircraft_{suffix}"), unit)));
         v
     }
     fn values(&self) -> Vec<f64> {
-        let mut v: Vec<f64> = self.legs.iter().flat_map(|l| l.summary().fields().map(|f| f.2)).collect();
+        let mut v = self.legs.values();
         v.extend(self.air.fields().map(|f| f.2));
         v
     }
@@ -292,7 +282,7 @@ impl MetricSet for TouchdownMetricSet {
         serde_json::json!({ "aircraft": self.air, "legs": self.summaries() })
     }
     fn travel(&self) -> f64 {
-        self.summaries().iter().map(|s| s.max_stroke.max(0.0) + s.max_tyre_deflection).fold(0.0, f64::max)
+        self.legs.travel()
     }
     /// The energy the gear has to absorb: the vertical kinetic energy at release plus the
     /// weight's work over the gear's travel (the forward kinetic energy, a hundred times
@@ -304,7 +294,31 @@ impl MetricSet for TouchdownMetricSet {
     }
 }
 
+/// The trims' unknowns for the gear: each axle's offset from its hanging point in body
+/// axes (x and z, and y with lateral freedom), with their names and those of the targets
+/// (each axle's acceleration relative to its body point).
+fn axle_unknowns(model: &Model) -> (&'static [&'static str], Vec<String>, Vec<String>) {
+    let dims: &'static [&'static str] = if model.airframe.lateral() { &["x", "y", "z"] } else { &["x", "z"] };
+    let mut names = Vec::new();
+    let mut targets = Vec::new();
+    for leg in &model.legs {
+        for d in dims {
+            names.push(format!("gear.{}.axle.{d} (body)", leg.name));
+            targets.push(format!("gear.{} axle relative acceleration {d}", leg.name));
+        }
+    }
+    (dims, names, targets)
+}
+
 impl Touchdown {
+    /// Writes the release attitude: the pitch, and on a 6-DOF aircraft the roll.
+    fn set_attitude(&self, air: &Airframe, x: &mut [f64], pitch: f64) {
+        match air {
+            Airframe::RigidBody(_) => RigidBodyModel::set_attitude(x, self.roll.to_radians(), pitch, 0.0),
+            _ => air.set_pitch(x, pitch),
+        }
+    }
+
     /// The ground start: at rest (or rolling at the forward speed) on the runway, trimmed for
     /// zero vertical and pitch acceleration of the aircraft and zero acceleration of every
     /// axle relative to its leg, with the wheels rolling.
@@ -316,20 +330,8 @@ impl Touchdown {
         let speed = self.forward_speed.unwrap_or(0.0);
         x[a + ac::U] = speed;
         let pitch = self.pitch.unwrap_or(0.0).to_radians();
-        if let Airframe::RigidBody(_) = air {
-            RigidBodyModel::set_attitude(&mut x[a..], self.roll.to_radians(), pitch, 0.0);
-        } else {
-            air.set_pitch(&mut x[a..], pitch);
-        }
-        let dims: &[&str] = if air.lateral() { &["x", "y", "z"] } else { &["x", "z"] };
-        let mut names: Vec<String> = Vec::new();
-        let mut targets: Vec<String> = Vec::new();
-        for leg in &model.legs {
-            for d in dims {
-                names.push(format!("gear.{}.axle.{d} (body)", leg.name));
-                targets.push(format!("gear.{} axle relative acceleration {d}", leg.name));
-            }
-        }
+        self.set_attitude(air, &mut x[a..], pitch);
+        let (dims, mut names, mut targets) = axle_unknowns(&model);
         names.extend(["aircraft.z".to_string(), "aircraft.pitch (rad)".to_string()]);
         targets.extend(["aircraft ẇ".to_string(), "aircraft q̇".to_string()]);
         for n in &model.modes {
@@ -349,11 +351,7 @@ impl Touchdown {
             (None, Some(f), Some(b)) if f.x - b.x > 1e-3 => ((f.z - b.z) / (f.x - b.x)).atan(),
             _ => pitch,
         };
-        if let Airframe::RigidBody(_) = air {
-            RigidBodyModel::set_attitude(&mut x[a..], self.roll.to_radians(), pitch, 0.0);
-        } else {
-            air.set_pitch(&mut x[a..], pitch);
-        }
+        self.set_attitude(air, &mut x[a..], pitch);
         let body = air.motion(&x[a..]);
         let mut lowest = f64::NEG_INFINITY;
         for leg in &model.legs {
@@ -446,23 +444,17 @@ impl Scenario for Touchdown {
         x[a + ac::U] = self.forward_speed.unwrap_or(SPEED_GUESS);
         x[a + ac::W] = self.sink_rate;
         let pitch = self.pitch.unwrap_or(0.0).to_radians();
-        if let Airframe::RigidBody(_) = air {
-            RigidBodyModel::set_attitude(&mut x[a..], self.roll.to_radians(), pitch, 0.0);
-            x[a + rb::V] = self.side_velocity;
-        } else {
-            air.set_pitch(&mut x[a..], pitch);
+        self.set_attitude(air, &mut x[a..], pitch);
+        if let Some(v) = air.lateral_velocity_index() {
+            x[a + v] = self.side_velocity;
         }
         // The trim's unknowns: each axle's offset from its hanging point (body axes; x and z,
         // and y with lateral freedom), the speed or the pitch, the throttle and the elevator.
         let mut names: Vec<String> = Vec::new();
         let mut trim_targets: Vec<String> = Vec::new();
-        let dims: &[&str] = if air.lateral() { &["x", "y", "z"] } else { &["x", "z"] };
-        for leg in &model.legs {
-            for d in dims {
-                names.push(format!("gear.{}.axle.{d} (body)", leg.name));
-                trim_targets.push(format!("gear.{} axle relative acceleration {d}", leg.name));
-            }
-        }
+        let (dims, axle_names, axle_targets) = axle_unknowns(&model);
+        names.extend(axle_names);
+        trim_targets.extend(axle_targets);
         let aerodynamic = air.lift_model() == Some(LiftModel::Aerodynamic);
         let airframe_var = match (aerodynamic, self.forward_speed, self.pitch) {
             (true, Some(_), None) => Some(Var::Pitch),
@@ -475,12 +467,12 @@ impl Scenario for Touchdown {
         }
         let mut inputs = Vec::new();
         if air.engine_count() > 0 {
-            inputs.push(thr_i);
+            inputs.push((thr_i, Zeroes::Forward));
             names.push("input.throttle".into());
             trim_targets.push("aircraft u̇".into());
         }
         if air.aero_params().is_some_and(|p| p.cm_elevator != 0.0) {
-            inputs.push(elev_i);
+            inputs.push((elev_i, Zeroes::Pitch));
             names.push("input.elevator".into());
             trim_targets.push("aircraft q̇".into());
         }
@@ -496,7 +488,7 @@ impl Scenario for Touchdown {
             Some(Var::Speed) => v.push(x[a + ac::U]),
             Some(Var::Ground) | None => {}
         }
-        v.extend(inputs.iter().map(|&i| if i == thr_i { 0.3 } else { 0.0 }));
+        v.extend(inputs.iter().map(|&(_, z)| if z == Zeroes::Forward { 0.3 } else { 0.0 }));
         v.extend(model.modes.iter().map(|_| 0.0));
         let problem = TrimProblem {
             free: names.iter().cloned().enumerate().collect(),
@@ -506,7 +498,7 @@ impl Scenario for Touchdown {
             max_iterations: 60,
         };
         let mut report = TrimReport { converged: true, iterations: 0, residual: 0.0, free_states: vec![] };
-        fn trim_system<'s>(sim: &'s mut Sim, base: Vec<f64>, dims: usize, airframe_var: Option<Var>, inputs: &[usize]) -> ApproachTrim<'s> {
+        fn trim_system<'s>(sim: &'s mut Sim, base: Vec<f64>, dims: usize, airframe_var: Option<Var>, inputs: &[(usize, Zeroes)]) -> ApproachTrim<'s> {
             let n = base.len();
             ApproachTrim { sim, base, d: vec![0.0; n], dims, airframe_var, inputs: inputs.to_vec() }
         }
@@ -531,7 +523,7 @@ impl Scenario for Touchdown {
         }
         x = trim_system(&mut *sim, x, dims.len(), airframe_var, &inputs).state(&v);
         let k0 = nv + airframe_var.map_or(0, Var::count);
-        for (k, &i) in inputs.iter().enumerate() {
+        for (k, &(i, _)) in inputs.iter().enumerate() {
             sim.ws.inputs.set_initial(i, Signal::Constant(v[k0 + k]));
         }
         sim.ws.inputs.reset();
@@ -577,7 +569,7 @@ impl Scenario for Touchdown {
     }
 
     fn metrics(&self, model: &Model) -> TouchdownMetricSet {
-        let legs = super::drop_test::leg_metrics(model);
+        let legs = DropMetricSet::new(model);
         TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), peaks: [Peak::new(0.0); 2], touched: false, started: false, x0: 0.0 }
     }
 
@@ -627,7 +619,16 @@ struct ApproachTrim<'a> {
     /// Offsets per axle: 2 (x, z) or 3 (x, y, z).
     dims: usize,
     airframe_var: Option<Var>,
-    inputs: Vec<usize>,
+    /// Each trimmed input with the acceleration it zeroes.
+    inputs: Vec<(usize, Zeroes)>,
+}
+
+/// The acceleration a trimmed control zeroes: the throttle the forward one, the elevator
+/// the pitch one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Zeroes {
+    Forward,
+    Pitch,
 }
 
 impl Var {
@@ -658,7 +659,7 @@ impl ApproachTrim<'_> {
             None => {}
         }
         let k0 = nv + self.airframe_var.map_or(0, Var::count);
-        for (k, &i) in self.inputs.iter().enumerate() {
+        for (k, &(i, _)) in self.inputs.iter().enumerate() {
             self.sim.ws.inputs.hold(i, v[k0 + k]);
         }
         let k1 = k0 + self.inputs.len();
@@ -720,9 +721,8 @@ impl crate::integrate::OdeSystem for ApproachTrim<'_> {
             }
             None => {}
         }
-        for &i in &self.inputs {
-            let name = model.inputs().names()[i];
-            out[k] = if name == "throttle" { d[a + ac::U] } else { qdot };
+        for &(_, z) in &self.inputs {
+            out[k] = if z == Zeroes::Forward { d[a + ac::U] } else { qdot };
             k += 1;
         }
         for n in &model.modes {

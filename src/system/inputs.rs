@@ -75,6 +75,15 @@ pub struct TriggerState<'a> {
 }
 
 impl Trigger {
+    /// Whether the trigger reads the legs (tyre deflections, strokes).
+    pub fn reads_legs(&self) -> bool {
+        matches!(self, Trigger::Touchdown(_) | Trigger::WeightOnWheels(_))
+    }
+    /// Whether the trigger reads the pitch.
+    pub fn reads_pitch(&self) -> bool {
+        matches!(self, Trigger::PitchBelow(_))
+    }
+
     /// The trigger's function: it fires where this rises through zero.
     #[inline]
     pub fn value(&self, s: &TriggerState) -> f64 {

@@ -475,6 +475,22 @@ impl Model {
         LegKinematics { axle, axle_velocity, strut, fore, stroke, stroke_rate, deflection, deflection_rate, side, side_deflection, side_rate }
     }
 
+    /// What the given triggers read at (t, x): the legs' contacts and the pitch only if one
+    /// of them needs them (`deflection` and `stroke` are the per-leg buffers they fill).
+    pub fn trigger_state<'a, 't>(&self, t: f64, x: &[f64], x_start: f64, triggers: impl Iterator<Item = &'t Trigger>, deflection: &'a mut [f64], stroke: &'a mut [f64]) -> TriggerState<'a> {
+        let (distance, speed) = self.distance_and_speed(x, x_start);
+        let (mut legs, mut pitch) = (false, false);
+        for tr in triggers {
+            legs |= tr.reads_legs();
+            pitch |= tr.reads_pitch();
+        }
+        if legs {
+            self.leg_contacts(x, deflection, stroke);
+        }
+        let pitch = if pitch { self.airframe.pitch(&x[self.airframe_offset..]) } else { 0.0 };
+        TriggerState { time: t, distance, speed, pitch, deflection, stroke }
+    }
+
     /// Per leg, the largest tyre deflection (negative: the gap to the runway) and the
     /// stroke at state x: what the touchdown and weight-on-wheels triggers read.
     pub fn leg_contacts(&self, x: &[f64], deflection: &mut [f64], stroke: &mut [f64]) {
@@ -564,26 +580,18 @@ impl Sim {
 
     /// Fires the events due at (t, x); how many fired.
     pub fn apply_events(&mut self, t: f64, x: &[f64]) -> usize {
-        let (distance, speed) = self.model.distance_and_speed(x, self.ws.x_start);
         let ws = &mut self.ws;
-        if ws.inputs.events.iter().any(|e| e.fired_at.is_none() && matches!(e.trigger, Trigger::Touchdown(_) | Trigger::WeightOnWheels(_))) {
-            self.model.leg_contacts(x, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
-        }
-        let pitch = self.model.airframe.pitch(&x[self.model.airframe_offset..]);
-        let s = TriggerState { time: t, distance, speed, pitch, deflection: &ws.trigger_deflection, stroke: &ws.trigger_stroke };
+        let pending = ws.inputs.events.iter().filter(|e| e.fired_at.is_none()).map(|e| &e.trigger);
+        let s = self.model.trigger_state(t, x, ws.x_start, pending, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
         ws.inputs.apply_events(&s)
     }
 
     /// Whether the case's stop condition holds at (t, x).
     pub fn stop_reached(&mut self, t: f64, x: &[f64]) -> bool {
         let Some(stop) = self.ws.stop else { return false };
-        let (distance, speed) = self.model.distance_and_speed(x, self.ws.x_start);
         let ws = &mut self.ws;
-        if matches!(stop, Trigger::Touchdown(_) | Trigger::WeightOnWheels(_)) {
-            self.model.leg_contacts(x, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
-        }
-        let pitch = self.model.airframe.pitch(&x[self.model.airframe_offset..]);
-        stop.value(&TriggerState { time: t, distance, speed, pitch, deflection: &ws.trigger_deflection, stroke: &ws.trigger_stroke }) >= 0.0
+        let s = self.model.trigger_state(t, x, ws.x_start, std::iter::once(&stop), &mut ws.trigger_deflection, &mut ws.trigger_stroke);
+        stop.value(&s) >= 0.0
     }
 }
 
