@@ -17,6 +17,11 @@ use clap::{Parser, Subcommand};
 /// names the scenario. Units are SI throughout; axes are x forward, y right, z down;
 /// stroke is positive in compression and drag positive aft.
 ///
+/// Scenarios ([scenario] kind): drop_test (a single-leg mass on one leg), touchdown and
+/// rollout (a whole aircraft, trimmed in the approach or on the ground). Airframes (the
+/// aircraft file's kind): drop_mass, longitudinal (3-DOF), rigid_body (6-DOF), either
+/// whole aircraft optionally flexible with [[modes]].
+///
 /// Exit codes: 0 success; 1 an error (a file that cannot be written, say); 2 invalid
 /// input (every problem is listed with its file, field, value and rule); 3 a study case
 /// failed (with --fail-on-case-error); 4 a study dataset is incomplete; 5 a single run
@@ -34,7 +39,8 @@ enum Command {
     /// Parquet, summary.json, manifest.json, PNG and SVG plots). A run that diverges
     /// writes what it has and exits with code 5; Ctrl-C stops it (code 130).
     Run {
-        /// Configuration file, e.g. studies/configs/main_gear_drop_3p05_spinup.toml
+        /// Configuration file, e.g. studies/configs/main_gear_drop_3p05_spinup.toml or
+        /// studies/configs/single_aisle_touchdown_3p05.toml
         config: PathBuf,
         /// Results folder (default: results/<configuration name>).
         #[arg(long)]
