@@ -686,3 +686,78 @@ fn five_dof_turn_keeps_the_mains_level() {
     let (l6, r6) = vertical("rigid_body");
     assert!(l6 > 1.2 * r6, "6-DOF outer main {l6} N, inner {r6} N");
 }
+
+/// CS/FAR 25.503 pivoting, the shipped case with the rule's friction coefficient 0.8
+/// (every tyre's sliding friction raised to its peak, 0.8): the aircraft, its left main
+/// gear's brakes locked by the `brake_lock` input and its nose wheel turned 70° left,
+/// turns on the locked gear under a steady thrust. The locked wheels do not turn (their
+/// brakes hold some 58 kN·m, twice their 10 MPa capacity: locked, not merely braked); the
+/// aircraft yaws left through more than 20°. The gear's outer wheel slides round at the
+/// full friction 0.8·F_z, the inner one, near the pivot centre, holds on its tread below
+/// it, so the gear's torque lies between a half and the whole of the rule's couple
+/// 0.8·V·s/2 (both wheels sliding; s = 0.93 m, V the gear's mean vertical load): 84 % of
+/// it here, the thrust pushing the gear as it turns. The energy ledger closes.
+#[test]
+fn pivoting_on_a_locked_gear_stays_within_the_rule_couple() {
+    let cfg = load("single_aisle_pivot", &["tyre.longitudinal.sliding_friction=0.8", "output.every=1"]);
+    let r = run(&cfg);
+    assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
+    let last = |name: &str| *crate::common::column(&r, name).last().unwrap();
+    for w in 0..2 {
+        let omega = last(&format!("gear.left_main.wheel[{w}].omega"));
+        assert!(omega.abs() < 1e-3, "wheel {w} turns at {omega} rad/s");
+    }
+    let heading = last("aircraft.heading").to_degrees();
+    assert!(heading < -20.0, "heading {heading}°");
+    let mu: Vec<f64> = (0..2).map(|w| last(&format!("gear.left_main.wheel[{w}].tyre.friction")).abs()).collect();
+    let (outer, inner) = (mu[0].max(mu[1]), mu[0].min(mu[1]));
+    assert!((outer - 0.8).abs() < 1e-2 && inner < outer, "friction outer {outer}, inner {inner}");
+    let held = (0..2).map(|w| last(&format!("gear.left_main.wheel[{w}].brake.torque")).abs()).fold(0.0, f64::max);
+    assert!(held > 1.5 * last("gear.left_main.wheel[0].brake.capacity"), "brake holds {held} N·m");
+    let couple = 0.8 * r.metric("left_main_mean_vertical_load") * 0.93 / 2.0;
+    let torque = r.metric("left_main_mean_yaw_moment");
+    eprintln!("pivot torque {torque:.0} N·m against the rule's couple {couple:.0} N·m");
+    assert!(torque > 0.5 * couple && torque < couple, "pivot torque {torque} N·m, rule couple {couple} N·m");
+}
+
+/// The aircraft parked on a runway sloping 2 % up ahead with a 1.5 % crown, every main
+/// wheel's brake locked, nose wheels free: it starts trimmed on the profile (the ground
+/// start sets its tyres on the runway under them) and stays parked. Along the runway the
+/// stylus forces normal to the slope push it back by s·ΣF_z, and the locked tyres hold it:
+/// their drag, averaged over the last 5 s (it rocks slowly on its gear), is −s·ΣF_z
+/// within 2 % (statics on the incline). Across, the crown's forces on the mains, outwards
+/// either side, cancel, so the aircraft does not drift sideways.
+#[test]
+fn parked_on_a_slope_the_locked_brakes_hold_the_slope_force() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("sloped.toml"), "friction_scale = 1.0\nslope = 0.02\ncrown = 0.015\n").unwrap();
+    let src = std::fs::read_to_string(crate::common::example("single_aisle_pivot")).unwrap();
+    let text = src.replace("../components/runway/dry_runway.toml", &dir.path().join("sloped.toml").display().to_string()).replace("../components", &root().join("studies/components").display().to_string());
+    let locks: String = (0..2).map(|w| format!("\n[[events]]\ninput = \"gear.right_main.wheel[{w}].brake_lock\"\nwhen = {{ time = 0.0 }}\nset = 1.0\n")).collect();
+    let p = dir.path().join("parked.toml");
+    std::fs::write(&p, text + &locks).unwrap();
+    let o: Vec<String> = ["scenario.speed=0.01", "scenario.steering=0", "scenario.throttle=0", "scenario.duration=20", "output.every=1"].map(String::from).to_vec();
+    let cfg = gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"));
+    let r = run(&cfg);
+    let t = crate::common::column(&r, "time");
+    let k0 = t.iter().position(|&x| x >= t[t.len() - 1] - 5.0).unwrap();
+    let mean = |names: &[String]| -> f64 {
+        let cols: Vec<&[f64]> = names.iter().map(|n| crate::common::column(&r, n)).collect();
+        let (mut s, mut w) = (0.0, 0.0);
+        for k in k0 + 1..t.len() {
+            let dt = t[k] - t[k - 1];
+            let (a, b): (f64, f64) = (cols.iter().map(|c| c[k]).sum(), cols.iter().map(|c| c[k - 1]).sum());
+            s += 0.5 * (a + b) * dt;
+            w += dt;
+        }
+        s / w
+    };
+    let model = assemble(&cfg).unwrap();
+    let tyres = |q: &str| -> Vec<String> { model.legs.iter().flat_map(|l| (0..l.wheels.len()).map(move |w| format!("gear.{}.wheel[{w}].tyre.{q}", l.name))).collect() };
+    let (drag, fz) = (mean(&tyres("drag")), mean(&tyres("vertical_force")));
+    assert!((drag / (-0.02 * fz) - 1.0).abs() < 2e-2, "Σ drag {drag} N against −s·ΣF_z {}", -0.02 * fz);
+    let u = crate::common::column(&r, "aircraft.u");
+    let y = crate::common::column(&r, "aircraft.y");
+    assert!(u[k0..].iter().all(|v| v.abs() < 0.05), "creeps at {:?} m/s", u.last());
+    assert!(y.last().unwrap().abs() < 1e-3, "drifts sideways {} m", y.last().unwrap());
+}

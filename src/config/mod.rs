@@ -789,10 +789,20 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         a.check(&mut c);
         push_checks(c, &file("autobrake"), "", &mut errors);
     }
-    if let Some(r) = &runway {
+    let mut runway = runway;
+    if let Some(r) = &mut runway {
         let mut c = Checks::default();
         r.check(&mut c);
+        let ok = c.errors.is_empty();
         push_checks(c, &file("runway"), "", &mut errors);
+        // The measured and random profiles, tabulated once; a CSV is read relative to the
+        // runway file.
+        let f = file("runway");
+        if ok {
+            if let Err((field, value, rule)) = r.prepare(f.parent().unwrap_or(Path::new("."))) {
+                errors.push(ConfigError::Invalid { file: f, field, value, rule });
+            }
+        }
     }
     let mut legs = Vec::new();
     if top.gear.is_empty() {

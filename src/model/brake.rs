@@ -349,13 +349,23 @@ impl BrakeModel {
     /// carries `hold_torque` (what keeps rotor and stator together: the tyre's torque
     /// about the axle, D·R_l − M_rr, for a rigid housing) plus the restoring I·ω/τ_s of
     /// inertia `inertia` (the wheel's, or the wheel's and stator's reduced). Its
-    /// temperatures are `x` = [θ_s, θ_h]; writes their derivatives.
+    /// temperatures are `x` = [θ_s, θ_h]; writes their derivatives. `locked`: the brake
+    /// holds at any speed and torque (the stuck brake of CS/FAR 25.503's pivoting), its
+    /// restoring term stopping a turning wheel in the stiction time.
     #[inline]
-    pub fn evaluate(&self, p: f64, omega: f64, hold_torque: f64, inertia: f64, x: &[f64], d: &mut [f64]) -> BrakeEval {
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate(&self, p: f64, locked: bool, omega: f64, hold_torque: f64, inertia: f64, x: &[f64], d: &mut [f64]) -> BrakeEval {
         let (theta_s, theta_h) = (x[0], x[1]);
         let (cap, friction) = self.capacity(p, omega, theta_s);
-        let held = omega.abs() < self.stick_speed;
-        let torque = if held { (hold_torque + inertia * omega * self.inv_stiction_time).clamp(-cap, cap) } else { cap.copysign(omega) };
+        let held = locked || omega.abs() < self.stick_speed;
+        let hold = hold_torque + inertia * omega * self.inv_stiction_time;
+        let torque = if locked {
+            hold
+        } else if held {
+            hold.clamp(-cap, cap)
+        } else {
+            cap.copysign(omega)
+        };
         let power = torque * omega;
         let q = self.conductance * (theta_s - theta_h);
         d[0] = (power - q) / self.c_surface;

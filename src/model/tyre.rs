@@ -57,6 +57,9 @@ use serde::{Deserialize, Serialize};
 use super::{ChannelDecl, Checks, EnergyDecl, EnergyKind, StateDecl, Subsystem};
 use crate::table::Table1;
 
+pub mod smiley_horne;
+pub use smiley_horne::smiley_horne_force;
+
 /// Tyre data file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -108,19 +111,33 @@ pub struct TyreParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Lateral {
+    /// `"smiley_horne"`: the fields left out — cornering coefficient, relaxation length,
+    /// pneumatic trail, half contact length and torsional stiffness — are estimated from the
+    /// tyre's basic data by Smiley & Horne's correlations ([`smiley_horne`]) at
+    /// `estimate_load`, and re-estimated whenever a study changes those data. Fields given
+    /// override the estimate. None: the cornering coefficient and relaxation length are
+    /// required.
+    #[serde(default)]
+    pub estimate: Option<LateralEstimateKind>,
+    /// Vertical load at which the estimate is made (N); the rated load if omitted.
+    #[serde(default)]
+    pub estimate_load: Option<f64>,
     /// Cornering coefficient C_α/F_z: side force per unit vertical load per radian of slip
     /// angle at small angles (1/rad).
-    pub cornering_coefficient: f64,
+    #[serde(default)]
+    pub cornering_coefficient: Option<f64>,
     /// Lateral relaxation length σ_y (m): travel for the side force to build up.
-    pub relaxation_length: f64,
+    #[serde(default)]
+    pub relaxation_length: Option<f64>,
     /// Peak side friction coefficient (–); by default the longitudinal peak.
     #[serde(default)]
     pub peak_friction: Option<f64>,
     /// Pneumatic trail t_p at small slip (m): the self-aligning torque is t_p times the
     /// linear side force, M_z = t_p·C·F_z·(α_g/π)·sin(π·α/α_g) within |α| ≤ α_g and 0
-    /// beyond (Somieski's form, *Aerosp. Sci. Technol.* 1997). 0: no aligning torque.
+    /// beyond (Somieski's form, *Aerosp. Sci. Technol.* 1997). 0 (the default without an
+    /// estimate): no aligning torque.
     #[serde(default)]
-    pub pneumatic_trail: f64,
+    pub pneumatic_trail: Option<f64>,
     /// Slip angle α_g at which the aligning torque has fallen back to zero (rad).
     #[serde(default = "default_aligning_limit")]
     pub aligning_limit: f64,
@@ -143,6 +160,14 @@ pub struct Lateral {
     /// of the half contact length (a circular patch's mean lever).
     #[serde(default)]
     pub pivot_radius: Option<f64>,
+}
+
+/// How a tyre's missing lateral data are estimated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LateralEstimateKind {
+    /// Smiley & Horne's correlations (NACA TN 4110) with the stretched string.
+    SmileyHorne,
 }
 
 fn default_aligning_limit() -> f64 {
@@ -186,6 +211,14 @@ pub struct Longitudinal {
 
 fn default_crr() -> f64 {
     0.02
+}
+
+/// An optional field for a study to set: as given, else filled from `estimated`.
+fn fill(slot: &mut Option<f64>, estimated: Option<f64>) -> Option<&mut f64> {
+    if slot.is_none() {
+        *slot = estimated;
+    }
+    slot.as_mut()
 }
 
 /// Smallest relaxation-length factor s_min, reached at and past the friction peak.
@@ -276,12 +309,33 @@ impl TyreParams {
         );
         c.in_range("longitudinal.rolling_resistance", l.rolling_resistance, 0.0, 0.2);
         if let Some(y) = &self.lateral {
-            c.positive("lateral.cornering_coefficient", y.cornering_coefficient);
-            c.positive("lateral.relaxation_length", y.relaxation_length);
+            if let Some(f) = y.estimate_load {
+                c.positive("lateral.estimate_load", f);
+            }
+            match self.lateral_estimate() {
+                Some(Err(why)) if y.cornering_coefficient.is_none() || y.relaxation_length.is_none() => {
+                    c.rule(false, "lateral.estimate", "smiley_horne", &why)
+                }
+                None if y.cornering_coefficient.is_none() => {
+                    c.rule(false, "lateral.cornering_coefficient", "missing", "is required unless lateral.estimate = \"smiley_horne\"")
+                }
+                None if y.relaxation_length.is_none() => {
+                    c.rule(false, "lateral.relaxation_length", "missing", "is required unless lateral.estimate = \"smiley_horne\"")
+                }
+                _ => {}
+            }
+            if let Some(v) = y.cornering_coefficient {
+                c.positive("lateral.cornering_coefficient", v);
+            }
+            if let Some(v) = y.relaxation_length {
+                c.positive("lateral.relaxation_length", v);
+            }
             if let Some(m) = y.peak_friction {
                 c.rule(m > 0.0 && m <= 2.0, "lateral.peak_friction", m, "must lie in (0, 2]");
             }
-            c.in_range("lateral.pneumatic_trail", y.pneumatic_trail, 0.0, 0.5);
+            if let Some(t) = y.pneumatic_trail {
+                c.in_range("lateral.pneumatic_trail", t, 0.0, 0.5);
+            }
             c.rule(y.aligning_limit > 0.0 && y.aligning_limit <= 0.8, "lateral.aligning_limit", y.aligning_limit, "must lie in (0, 0.8] rad");
             c.non_negative("lateral.tread_damping", y.tread_damping);
             if let Some(a) = y.contact_half_length {
@@ -297,8 +351,41 @@ impl TyreParams {
     }
 }
 
+impl TyreParams {
+    /// Smiley & Horne's lateral estimate at the estimate load, if the lateral data ask for
+    /// one.
+    pub fn lateral_estimate(&self) -> Option<Result<smiley_horne::LateralEstimate, String>> {
+        let y = self.lateral.as_ref()?;
+        y.estimate?;
+        Some(smiley_horne::lateral_estimate(self, y.estimate_load.unwrap_or(self.rated_load)))
+    }
+
+    /// The side-force law with any estimate filled in. Call only on checked parameters.
+    fn lateral_law(&self) -> Option<LateralLaw> {
+        let y = self.lateral.as_ref()?;
+        let e = self.lateral_estimate().map(|e| e.expect("checked"));
+        let pick = |given: Option<f64>, estimated: fn(&smiley_horne::LateralEstimate) -> f64| given.or(e.as_ref().map(estimated));
+        Some(LateralLaw {
+            cornering: pick(y.cornering_coefficient, |e| e.cornering_coefficient).expect("checked"),
+            sigma: pick(y.relaxation_length, |e| e.relaxation_length).expect("checked"),
+            mu: y.peak_friction.unwrap_or(self.longitudinal.peak_friction),
+            trail: pick(y.pneumatic_trail, |e| e.pneumatic_trail).unwrap_or(0.0),
+            aligning_limit: y.aligning_limit,
+            tread: y.tread_damping,
+            half_length: pick(y.contact_half_length, |e| e.half_length),
+            torsion: pick(y.torsional_stiffness, |e| e.torsional_stiffness),
+            pivot_radius: y.pivot_radius,
+        })
+    }
+}
+
 impl super::NumberFields for TyreParams {
     fn number_mut(&mut self, path: &str) -> Option<&mut f64> {
+        // A study may set a field an estimate would fill: it then starts from the estimate.
+        let law = match self.lateral_estimate() {
+            Some(Ok(_)) => self.lateral_law(),
+            _ => None,
+        };
         let l = &mut self.longitudinal;
         Some(match path {
             "outside_diameter" => &mut self.outside_diameter,
@@ -318,38 +405,20 @@ impl super::NumberFields for TyreParams {
             _ => {
                 let y = self.lateral.as_mut()?;
                 match path.strip_prefix("lateral.")? {
-                    "cornering_coefficient" => &mut y.cornering_coefficient,
-                    "relaxation_length" => &mut y.relaxation_length,
-                    "pneumatic_trail" => &mut y.pneumatic_trail,
+                    "estimate_load" => y.estimate_load.as_mut()?,
+                    "cornering_coefficient" => fill(&mut y.cornering_coefficient, law.map(|l| l.cornering))?,
+                    "relaxation_length" => fill(&mut y.relaxation_length, law.map(|l| l.sigma))?,
+                    "pneumatic_trail" => fill(&mut y.pneumatic_trail, Some(law.map_or(0.0, |l| l.trail)))?,
                     "aligning_limit" => &mut y.aligning_limit,
                     "tread_damping" => &mut y.tread_damping,
                     "peak_friction" => y.peak_friction.as_mut()?,
-                    "contact_half_length" => y.contact_half_length.as_mut()?,
-                    "torsional_stiffness" => y.torsional_stiffness.as_mut()?,
+                    "contact_half_length" => fill(&mut y.contact_half_length, law.and_then(|l| l.half_length))?,
+                    "torsional_stiffness" => fill(&mut y.torsional_stiffness, law.and_then(|l| l.torsion))?,
                     "pivot_radius" => y.pivot_radius.as_mut()?,
                     _ => return None,
                 }
             }
         })
-    }
-}
-
-/// Smiley & Horne (NASA TR R-64) Type VII vertical force (N) at deflection δ (m), with the
-/// quadratic start below δ = 0.03·w described in the module doc.
-pub fn smiley_horne_force(p: &TyreParams, delta: f64) -> f64 {
-    if delta <= 0.0 {
-        return 0.0;
-    }
-    let w = p.section_width;
-    let d = p.outside_diameter;
-    let k = 2.4 * (p.inflation_pressure + 0.08 * p.rated_pressure) * w * (w * d).sqrt() / w;
-    // Linear law F = k·(δ − δ₀), δ₀ = 0.03 w; a parabola k·δ²/(4δ₀) meets it at δ = 2δ₀
-    // with the same value and slope.
-    let d0 = 0.03 * w;
-    if delta < 2.0 * d0 {
-        k * delta * delta / (4.0 * d0)
-    } else {
-        k * (delta - d0)
     }
 }
 
@@ -495,17 +564,7 @@ impl TyreModel {
             mu_slide: l.sliding_friction,
             c_rr: l.rolling_resistance,
             wet: super::runway::WetCurve::for_pressure(p.inflation_pressure),
-            lateral: p.lateral.as_ref().map(|y| LateralLaw {
-                cornering: y.cornering_coefficient,
-                sigma: y.relaxation_length,
-                mu: y.peak_friction.unwrap_or(l.peak_friction),
-                trail: y.pneumatic_trail,
-                aligning_limit: y.aligning_limit,
-                tread: y.tread_damping,
-                half_length: y.contact_half_length,
-                torsion: y.torsional_stiffness,
-                pivot_radius: y.pivot_radius,
-            }),
+            lateral: p.lateral_law(),
         }
     }
 
@@ -777,7 +836,7 @@ pub(crate) mod tests {
     #[test]
     fn side_force_relaxes_saturates_and_shares_the_ellipse() {
         let mut p = main_tyre();
-        p.lateral = Some(Lateral { cornering_coefficient: 8.0, relaxation_length: 0.5, peak_friction: None, pneumatic_trail: 0.1, aligning_limit: 0.17, tread_damping: 200.0, contact_half_length: Some(0.2), torsional_stiffness: None, pivot_radius: None });
+        p.lateral = Some(Lateral { estimate: None, estimate_load: None, cornering_coefficient: Some(8.0), relaxation_length: Some(0.5), peak_friction: None, pneumatic_trail: Some(0.1), aligning_limit: 0.17, tread_damping: 200.0, contact_half_length: Some(0.2), torsional_stiffness: None, pivot_radius: None });
         let m = TyreModel::build(&p);
         let (vx, vy) = (50.0, 0.25);
         let yawing = |s: f64, kappa: f64, r: f64| {

@@ -6,7 +6,9 @@
 //! acceleration V̄·Δχ/Δt (positive turning right) and the radius V̄/(Δχ/Δt), with V̄ the
 //! mean ground speed. Each leg's ratio ΣF_y/ΣF_z over its tyres is averaged over the window
 //! in time (trapezoids): in a steady turn every tyre carries m·a_y/W of its vertical load
-//! when the yaw moments balance (CS/FAR 25.495 asks for 0.5).
+//! when the yaw moments balance (CS/FAR 25.495 asks for 0.5). The mean yaw moment of each
+//! leg's tyres about its strut and its mean vertical load are what a pivoting gear's
+//! torque is checked with (CS/FAR 25.503).
 
 use serde::Serialize;
 
@@ -24,7 +26,10 @@ struct LegTurn {
     peak_yaw: f64,
     ratio_integral: f64,
     side_integral: f64,
-    last: Option<(f64, f64, f64)>,
+    yaw_integral: f64,
+    vertical_integral: f64,
+    /// time, ratio, ΣF_y, yaw moment, ΣF_z
+    last: Option<(f64, f64, f64, f64, f64)>,
 }
 
 /// The steady-turn recorder.
@@ -49,9 +54,23 @@ pub struct TurnSummary {
     pub lateral_acceleration: f64,
     pub radius: f64,
     pub speed: f64,
-    /// Per leg: (name, mean ΣF_y/ΣF_z, mean ΣF_y in N, largest |yaw moment| of its tyres
-    /// over the whole run in N·m — a pivoting gear's torque, CS/FAR 25.503).
-    pub legs: Vec<(String, f64, f64, f64)>,
+    /// Per leg, in [`LegTurnSummary`].
+    pub legs: Vec<LegTurnSummary>,
+}
+
+/// One leg's figures in a turn.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct LegTurnSummary {
+    pub name: String,
+    /// Mean ΣF_y/ΣF_z over the window (–) and mean ΣF_y (N).
+    pub side_load_ratio: f64,
+    pub mean_side_load: f64,
+    /// Largest |yaw moment| of its tyres about the strut over the whole run, and its mean
+    /// over the window (N·m): a pivoting gear's torque, CS/FAR 25.503.
+    pub peak_yaw_moment: f64,
+    pub mean_yaw_moment: f64,
+    /// Mean ΣF_z over the window (N).
+    pub mean_vertical_load: f64,
 }
 
 impl TurnMetrics {
@@ -60,7 +79,7 @@ impl TurnMetrics {
         Self {
             window_start,
             idx: [0; 2],
-            legs: legs.iter().map(|(n, w)| LegTurn { name: n.clone(), wheels: *w, idx: Vec::new(), yaw: 0, peak_yaw: 0.0, ratio_integral: 0.0, side_integral: 0.0, last: None }).collect(),
+            legs: legs.iter().map(|(n, w)| LegTurn { name: n.clone(), wheels: *w, idx: Vec::new(), yaw: 0, peak_yaw: 0.0, ratio_integral: 0.0, side_integral: 0.0, yaw_integral: 0.0, vertical_integral: 0.0, last: None }).collect(),
             chi: 0.0,
             start: None,
             end: (0.0, 0.0),
@@ -92,7 +111,18 @@ impl TurnMetrics {
             lateral_acceleration: speed * rate / crate::model::G,
             radius: speed / rate.abs(),
             speed,
-            legs: self.legs.iter().map(|l| (l.name.clone(), l.ratio_integral / span, l.side_integral / span, l.peak_yaw)).collect(),
+            legs: self
+                .legs
+                .iter()
+                .map(|l| LegTurnSummary {
+                    name: l.name.clone(),
+                    side_load_ratio: l.ratio_integral / span,
+                    mean_side_load: l.side_integral / span,
+                    peak_yaw_moment: l.peak_yaw,
+                    mean_yaw_moment: l.yaw_integral / span,
+                    mean_vertical_load: l.vertical_integral / span,
+                })
+                .collect(),
         }
     }
 
@@ -101,10 +131,18 @@ impl TurnMetrics {
         let s = self.summary();
         let mut v = vec![("turn_lateral_acceleration".to_string(), "g", s.lateral_acceleration), ("turn_radius".to_string(), "m", s.radius), ("turn_speed".to_string(), "m/s", s.speed)];
         for l in &self.legs {
-            let (ratio, side) = s.legs.iter().find(|x| x.0 == l.name).map_or((f64::NAN, f64::NAN), |x| (x.1, x.2));
-            v.push((format!("{}_side_load_ratio", l.name), "-", ratio));
-            v.push((format!("{}_mean_side_load", l.name), "N", side));
+            let f = s.legs.iter().find(|x| x.name == l.name).cloned().unwrap_or(LegTurnSummary {
+                side_load_ratio: f64::NAN,
+                mean_side_load: f64::NAN,
+                mean_yaw_moment: f64::NAN,
+                mean_vertical_load: f64::NAN,
+                ..Default::default()
+            });
+            v.push((format!("{}_side_load_ratio", l.name), "-", f.side_load_ratio));
+            v.push((format!("{}_mean_side_load", l.name), "N", f.mean_side_load));
             v.push((format!("{}_peak_yaw_moment", l.name), "N·m", l.peak_yaw));
+            v.push((format!("{}_mean_yaw_moment", l.name), "N·m", f.mean_yaw_moment));
+            v.push((format!("{}_mean_vertical_load", l.name), "N", f.mean_vertical_load));
         }
         v
     }
@@ -155,11 +193,14 @@ impl Recorder for TurnMetrics {
                 fz += row[j];
             }
             let ratio = if fz > 0.0 { fy / fz } else { 0.0 };
-            if let Some((t0, r0, f0)) = l.last {
+            let yaw = row[l.yaw];
+            if let Some((t0, r0, f0, y0, z0)) = l.last {
                 l.ratio_integral += 0.5 * (ratio + r0) * (t - t0);
                 l.side_integral += 0.5 * (fy + f0) * (t - t0);
+                l.yaw_integral += 0.5 * (yaw + y0) * (t - t0);
+                l.vertical_integral += 0.5 * (fz + z0) * (t - t0);
             }
-            l.last = Some((t, ratio, fy));
+            l.last = Some((t, ratio, fy, yaw, fz));
         }
     }
 }
@@ -186,6 +227,7 @@ mod tests {
         let s = m.summary();
         assert!((s.lateral_acceleration - v * v / r / crate::model::G).abs() < 1e-9, "{}", s.lateral_acceleration);
         assert!((s.radius - r).abs() < 1e-9 && (s.speed - v).abs() < 1e-9);
-        assert!((s.legs[0].1 - 0.5).abs() < 1e-12);
+        assert!((s.legs[0].side_load_ratio - 0.5).abs() < 1e-12);
+        assert!((s.legs[0].mean_yaw_moment - 1e4).abs() < 1e-9 && (s.legs[0].mean_vertical_load - 1e4).abs() < 1e-9);
     }
 }

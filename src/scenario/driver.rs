@@ -208,7 +208,7 @@ impl EventFunctions for Located {
             g[k + 1] = kin.stroke - leg.oleo.stroke;
             k += 2;
             let r = kin.axle;
-            let (h, _) = m.runway.profile(r.x);
+            let (h, _, _) = m.runway.profile(r.x, r.y);
             for w in &leg.wheels {
                 g[k] = w.tyre.radius + r.z + h;
                 k += 1;

@@ -8,8 +8,9 @@
 //! command is `steering` (deg); its servo turns the wheel at its rate limit. An
 //! autothrottle ([`crate::model::autothrottle`]) holds the ground speed unless
 //! `hold_speed = false` (then the throttle stays at `throttle`). Other inputs — brakes
-//! for a pivot (`gear.<leg>.wheel[<i>].brake_limit` set to 0 on the free side), rudder —
-//! come from `[[events]]`.
+//! for a pivot (`gear.<leg>.wheel[<i>].brake_lock` set to 1 on the pivoting side: the
+//! brakes hold whatever the torque, as CS/FAR 25.503 assumes), rudder — come from
+//! `[[events]]`.
 //!
 //! Metrics ([`crate::record::TurnMetrics`]), over the last `window` seconds of the run: the
 //! lateral acceleration, the radius and the speed of the turn, and for every leg the mean
@@ -157,8 +158,16 @@ impl OwnFigures for TaxiFigures {
     fn summary_lines(&self, legs: &DropMetricSet) -> Vec<String> {
         let s = self.turn.summary();
         let mut out = vec![format!("turn: {:.3} g lateral, radius {:.1} m at {:.2} m/s (over the closing window)", s.lateral_acceleration, s.radius, s.speed)];
-        for (leg, ratio, side, yaw) in &s.legs {
-            out.push(format!("  gear.{leg}: side load {:.1} kN, {:.3} of its vertical load; peak yaw moment {:.1} kN·m", side * 1e-3, ratio, yaw * 1e-3));
+        for l in &s.legs {
+            out.push(format!(
+                "  gear.{}: side load {:.1} kN, {:.3} of its vertical load {:.1} kN; yaw moment {:.1} kN·m mean, {:.1} peak",
+                l.name,
+                l.mean_side_load * 1e-3,
+                l.side_load_ratio,
+                l.mean_vertical_load * 1e-3,
+                l.mean_yaw_moment * 1e-3,
+                l.peak_yaw_moment * 1e-3
+            ));
         }
         if self.kicked {
             out.extend(self.shimmy.summary_lines(legs));

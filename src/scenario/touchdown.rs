@@ -367,9 +367,11 @@ impl Touchdown {
             names.push(format!("aircraft.mode.{}.eta", n.mode.name));
             targets.push(format!("aircraft.mode.{} η̈", n.mode.name));
         }
-        // Start with every tyre at one height — the pitch that levels the foremost and the
-        // aftmost tyre bottoms, unless the pitch is given — the lowest just touching, then
-        // lowered by a typical static closure, each axle pushed up its strut by as much.
+        // Start with every tyre at one height above the runway under it — the pitch that
+        // sets the foremost and the aftmost tyre bottoms on the profile, unless the pitch is
+        // given — the lowest just touching, then lowered by a typical static closure, each
+        // axle pushed up its strut by as much.
+        let elevation = |p: &nalgebra::Vector3<f64>| model.runway.profile(p.x, p.y).0;
         let bottom = |leg: &crate::system::LegNode| {
             let r = leg.wheels.iter().map(|w| w.tyre.radius).fold(0.0, f64::max);
             leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke()) + nalgebra::Vector3::new(0.0, 0.0, r)
@@ -377,7 +379,7 @@ impl Touchdown {
         let fore = model.legs.iter().map(bottom).fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x > m.x { p } else { m })));
         let aft = model.legs.iter().map(bottom).fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x < m.x { p } else { m })));
         let pitch = match (self.pitch, fore, aft) {
-            (None, Some(f), Some(b)) if f.x - b.x > 1e-3 => ((f.z - b.z) / (f.x - b.x)).atan(),
+            (None, Some(f), Some(b)) if f.x - b.x > 1e-3 => ((f.z - b.z + elevation(&f) - elevation(&b)) / (f.x - b.x)).atan(),
             _ => pitch,
         };
         self.set_attitude(air, &mut x[a..], pitch);
@@ -387,7 +389,7 @@ impl Touchdown {
             let hang = leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke());
             let (r, _) = body.point(&hang);
             for wh in &leg.wheels {
-                lowest = lowest.max(r.z + wh.tyre.radius);
+                lowest = lowest.max(r.z + wh.tyre.radius + elevation(&r));
             }
         }
         let closure = 0.25;

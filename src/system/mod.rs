@@ -104,7 +104,8 @@ pub struct SystemSpec {
 /// The inputs the tree's sub-systems declare, in index order, as (name, unit, default):
 /// each kind's shared inputs once (the airframe's, the runway's, the brakes' pressure
 /// command), then the per-instance ones — every braked wheel's pressure limit
-/// `gear.<leg>.wheel[<i>].brake_limit`, which an anti-skid law sets.
+/// `gear.<leg>.wheel[<i>].brake_limit`, which an anti-skid law sets, and its lock
+/// `gear.<leg>.wheel[<i>].brake_lock`.
 pub fn input_decls(airframe: &AirframeParams, legs: &[LegSpec]) -> Vec<(String, &'static str, f64)> {
     let mut v: Vec<(String, &'static str, f64)> = Vec::new();
     let braked = legs.iter().any(|l| l.brake.is_some());
@@ -117,6 +118,9 @@ pub fn input_decls(airframe: &AirframeParams, legs: &[LegSpec]) -> Vec<(String, 
     for l in legs.iter().filter(|l| l.brake.is_some()) {
         for i in 0..l.wheels.len() {
             v.push((brake_limit_input(&l.name, i), "Pa", f64::INFINITY));
+        }
+        for i in 0..l.wheels.len() {
+            v.push((brake_lock_input(&l.name, i), "-", 0.0));
         }
     }
     for l in legs.iter().filter(|l| l.brake.is_some() && l.hydraulics.as_ref().is_some_and(|h| h.pipe.is_some())) {
@@ -140,6 +144,12 @@ pub fn brake_line_input(leg: &str, wheel: usize) -> String {
 /// The name of the pressure-limit input of a braked wheel.
 pub fn brake_limit_input(leg: &str, wheel: usize) -> String {
     format!("gear.{leg}.wheel[{wheel}].brake_limit")
+}
+
+/// The name of the lock input of a braked wheel: above ½ the brake holds the wheel
+/// whatever the torque (CS/FAR 25.503's "brakes locked"), not only up to its capacity.
+pub fn brake_lock_input(leg: &str, wheel: usize) -> String {
+    format!("gear.{leg}.wheel[{wheel}].brake_lock")
 }
 
 /// One wheel position: tyre, wheel and, if braked, its brake.
@@ -171,8 +181,9 @@ pub struct BrakeNode {
     /// The servo valve and the state offset of its [p, ṗ]; none: the pressure is the
     /// command.
     pub valve: Option<(ValveModel, usize)>,
-    /// Index of the wheel's `brake_limit` input.
+    /// Index of the wheel's `brake_limit` and `brake_lock` inputs.
     pub limit_input: usize,
+    pub lock_input: usize,
     /// The stator mode and the state offset of its [θ_s, θ̇_s].
     pub stator: Option<(crate::model::brake::StatorParams, usize)>,
     /// The pipe's data and the index of the input it holds the brake pressure on.
@@ -370,7 +381,7 @@ impl Model {
                     // Resolved against the inputs below, once they exist.
                     let pipe = l.hydraulics.as_ref().and_then(|h| Some((h.pipe.clone()?, h.gallery.clone()?, usize::MAX)));
                     let stator = l.brake.as_ref().and_then(|p| p.stator).map(|s| (s, layout.push_decls(&format!("{path}.brake"), crate::model::brake::Stator::STATES)));
-                    BrakeNode { model: b.clone(), thermal, valve, limit_input: usize::MAX, stator, pipe, ledger: ledger.register::<BrakeModel>() }
+                    BrakeNode { model: b.clone(), thermal, valve, limit_input: usize::MAX, lock_input: usize::MAX, stator, pipe, ledger: ledger.register::<BrakeModel>() }
                 });
                 let lateral_slip = (t.lateral.is_some() && (airframe.lateral() || l.steering.is_some())).then(|| layout.push_decls(&path, &[crate::model::StateDecl { name: "lateral_slip", unit: "-" }]));
                 let tread_twist = (lateral_slip.is_some() && t.lateral.as_ref().is_some_and(|y| y.torsional_stiffness.is_some())).then(|| layout.push_decls(&path, &[crate::model::StateDecl { name: "tread_twist", unit: "rad" }]));
@@ -419,6 +430,7 @@ impl Model {
             for (i, w) in leg.wheels.iter_mut().enumerate() {
                 if let Some(b) = &mut w.brake {
                     b.limit_input = inputs.index(&brake_limit_input(&leg.name, i)).expect("declared");
+                    b.lock_input = inputs.index(&brake_lock_input(&leg.name, i)).expect("declared");
                     if let Some(p) = &mut b.pipe {
                         p.2 = inputs.index(&brake_line_input(&leg.name, i)).expect("declared");
                     }
@@ -587,7 +599,7 @@ impl Model {
             if let Some(st) = &leg.steering {
                 e += st.model.energy(&x[st.offset..]);
             }
-            let (h, _) = self.runway.profile(r_axle.x);
+            let (h, _, _) = self.runway.profile(r_axle.x, r_axle.y);
             for w in &leg.wheels {
                 e += w.wheel.kinetic_energy(x[w.omega]);
                 e += w.tyre.elastic_energy(w.tyre.radius + r_axle.z + h);
@@ -710,7 +722,7 @@ impl Model {
         let body = self.airframe.motion(&x[self.airframe_offset..]);
         for (k, leg) in self.legs.iter().enumerate() {
             let kin = self.leg_kinematics(leg, &body, x);
-            let (h, _) = self.runway.profile(kin.axle.x);
+            let (h, _, _) = self.runway.profile(kin.axle.x, kin.axle.y);
             deflection[k] = leg.wheels.iter().map(|w| w.tyre.radius + kin.axle.z + h).fold(f64::NEG_INFINITY, f64::max);
             stroke[k] = kin.stroke;
         }
@@ -856,10 +868,10 @@ impl Sim {
         for (leg, ev) in m.legs.iter().zip(ws.scratch.legs.iter_mut()) {
             // Kinematics down: airframe → attachment → leg frame → axle → tyre contact.
             let LegKinematics { axle: r_axle, axle_velocity: v_axle, strut: es, fore: ep, stroke, stroke_rate, deflection: defl, deflection_rate: defl_rate, side: el, side_deflection, side_rate } = m.leg_kinematics_of::<ROTATES>(leg, &body, x);
-            let (h, dh) = if flat { (0.0, 0.0) } else { m.runway.profile(r_axle.x) };
+            let (h, dh, dhy) = if flat { (0.0, 0.0, 0.0) } else { m.runway.profile(r_axle.x, r_axle.y) };
             let dry = m.runway_dry;
             let lambda = if dry { friction_input * m.runway.friction(r_axle.x) } else { 0.0 };
-            let (mut fz, mut drag, mut slope, mut side) = (0.0, 0.0, 0.0, 0.0);
+            let (mut fz, mut drag, mut slope, mut slope_y, mut side) = (0.0, 0.0, 0.0, 0.0, 0.0);
             // The wheel's forward and lateral axes on the ground, where it has lateral
             // freedom: the leg's fore axis made horizontal, and z × it.
             let (mut e_f, mut e_l) = if leg.axle.planar {
@@ -884,7 +896,7 @@ impl Sim {
             let mut tyre_torque = 0.0;
             for ((w, c_out), b_out) in leg.wheels.iter().zip(ev.tyres.iter_mut()).zip(ev.brakes.iter_mut()) {
                 let delta = w.tyre.radius + r_axle.z + h;
-                let delta_rate = v_axle.z + dh * v_axle.x;
+                let delta_rate = v_axle.z + dh * v_axle.x + dhy * v_axle.y;
                 let omega = x[w.omega];
                 // A wheel off the axle's centre rolls at its own speed while the group yaws.
                 let v_fwd = v_fwd - w.offset * yaw_rate;
@@ -917,16 +929,17 @@ impl Sim {
                             None => command.max(0.0),
                         };
                         let tyre_torque = c.drag * c.loaded_radius - c.rolling_moment;
+                        let locked = ws.inputs.value(b.lock_input, t) > 0.5;
                         // The brake acts on the wheel's speed relative to its axle (or to its
                         // stators, which twist on the torque tube).
                         let iw = w.wheel.inertia;
                         let e = match &b.stator {
-                            None => b.model.evaluate(p, omega + carried, tyre_torque, iw, &x[b.thermal..], &mut d[b.thermal..]),
+                            None => b.model.evaluate(p, locked, omega + carried, tyre_torque, iw, &x[b.thermal..], &mut d[b.thermal..]),
                             Some((s, o)) => {
                                 let tube = s.torque(&x[*o..]);
                                 let rate = x[*o + 1];
                                 let hold = (s.inertia * tyre_torque + iw * tube) / (iw + s.inertia);
-                                let mut e = b.model.evaluate(p, omega + carried - rate, hold, iw * s.inertia / (iw + s.inertia), &x[b.thermal..], &mut d[b.thermal..]);
+                                let mut e = b.model.evaluate(p, locked, omega + carried - rate, hold, iw * s.inertia / (iw + s.inertia), &x[b.thermal..], &mut d[b.thermal..]);
                                 d[*o] = rate;
                                 d[*o + 1] = (e.torque - tube) / s.inertia;
                                 e.reaction = tube;
@@ -951,13 +964,14 @@ impl Sim {
                 // The stylus force is normal to the local surface: on a slope h′ it has the
                 // horizontal part −F_z·h′ (the surface is fixed and does no work).
                 slope += c.vertical * dh;
+                slope_y += c.vertical * dhy;
                 *c_out = c;
             }
             // Forces up: bending and strut between axle and airframe.
             let planar = leg.axle.planar;
             let st = if planar { leg.structure.bending(defl, defl_rate) } else { leg.structure.bending_3d(defl, defl_rate, side_deflection, side_rate) };
             let strut = leg.oleo.forces(stroke, stroke_rate, st.bending);
-            let ground = if leg.axle.planar && leg.steering.is_none() { Vector3::new(-drag - slope, 0.0, -fz) } else { -e_f * drag + e_l * side + Vector3::new(-slope, 0.0, -fz) };
+            let ground = if leg.axle.planar && leg.steering.is_none() { Vector3::new(-drag - slope, 0.0, -fz) } else { -e_f * drag + e_l * side + Vector3::new(-slope, -slope_y, -fz) };
             // The swivel: the tyres' yaw torque against the links, actuator and damper,
             // whose reaction turns the airframe about the strut. Without one the tyres'
             // yaw torque (aligning and tread moments) acts on the airframe directly.

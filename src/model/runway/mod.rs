@@ -10,6 +10,19 @@
 //! [x₀, x₀ + n·ℓ] gives h = a·sin(2π(x − x₀)/ℓ). Friction patches scale the tyre friction
 //! by λ over [x₀, x₀ + ℓ] (a wet or icy stretch); elsewhere λ = `friction_scale`.
 //!
+//! Across and along: a longitudinal `slope` s adds s·x (positive rising ahead); a `crown`
+//! c (the cross slope either side of the centreline, falling outwards) subtracts
+//! c·(√(y² + b²) − b), rounded over b = 0.5 m about the centreline so its slope is
+//! continuous; a `measured` profile (CSV, one track per gear line) and a `random` one
+//! (from a roughness PSD and a seed) are tabulated once ([`profile`]) and added. The
+//! profile is read at the axle's (x, y); its slopes along and across give the stylus
+//! force's fore–aft and lateral parts.
+//!
+//! Envelopment: the stylus (the default) reads the profile at one point. With
+//! `footprint_length` ℓ_f the tyre reads the profile's mean over [x − ℓ_f/2, x + ℓ_f/2]
+//! (five-point Gauss–Legendre), and its slope (h(x + ℓ_f/2) − h(x − ℓ_f/2))/ℓ_f, exact:
+//! a short bump is enveloped by the footprint instead of being felt as a spike.
+//!
 //! Surface condition (`surface`, for the whole runway or a patch) sets each tyre's peak
 //! friction μ_p against ground speed; the tyre's friction curve is scaled to it:
 //! - `dry`: the tyre's own μ_p (times `friction_scale`);
@@ -24,9 +37,14 @@
 //!   Horne & Dreher, NASA TN D-2056, 1963) and held there above it. The shape between wet
 //!   and hydroplaning is this model's choice, not a rule's.
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
 use super::{Checks, InputDecl, Subsystem};
+
+pub mod profile;
+use profile::{BuiltProfile, MeasuredProfile, RandomProfile};
 
 /// Runway data file.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -48,9 +66,39 @@ pub struct RunwayParams {
     /// surface (–).
     #[serde(default = "hydroplaning_friction")]
     pub hydroplaning_friction: f64,
+    /// Longitudinal slope (rise over run, positive uphill ahead) and crown (cross slope,
+    /// falling away from the centreline either side) (–).
+    #[serde(default)]
+    pub slope: f64,
+    #[serde(default)]
+    pub crown: f64,
+    /// A measured profile from CSV, one track per gear line.
+    #[serde(default)]
+    pub measured: Option<MeasuredProfile>,
+    /// A random profile from a roughness PSD.
+    #[serde(default)]
+    pub random: Option<RandomProfile>,
+    /// Footprint length ℓ_f the tyres average the profile over (m); none: a stylus.
+    #[serde(default)]
+    pub footprint_length: Option<f64>,
     #[serde(default)]
     pub source: String,
+    /// The tabulated measured and random profiles, built when the configuration is read.
+    #[serde(skip)]
+    pub tables: Vec<Arc<BuiltProfile>>,
 }
+
+/// Five-point Gauss–Legendre nodes and weights on [−1, 1].
+const GAUSS5: [(f64, f64); 5] = [
+    (-0.906_179_845_938_664, 0.236_926_885_056_189),
+    (-0.538_469_310_105_683, 0.478_628_670_499_366),
+    (0.0, 0.568_888_888_888_889),
+    (0.538_469_310_105_683, 0.478_628_670_499_366),
+    (0.906_179_845_938_664, 0.236_926_885_056_189),
+];
+
+/// Half-width over which the crown is rounded (m).
+const CROWN_ROUNDING: f64 = 0.5;
 
 fn hydroplaning_friction() -> f64 {
     0.05
@@ -181,6 +229,27 @@ impl RunwayParams {
             c.in_range(&format!("friction_patches[{i}].friction_scale"), p.friction_scale, 0.0, 2.0);
         }
         c.in_range("hydroplaning_friction", self.hydroplaning_friction, 0.0, 1.0);
+        c.in_range("slope", self.slope, -0.2, 0.2);
+        c.in_range("crown", self.crown, -0.2, 0.2);
+        if let Some(r) = &self.random {
+            r.check(c, "random");
+        }
+        if let Some(l) = self.footprint_length {
+            c.in_range("footprint_length", l, 0.0, 2.0);
+        }
+    }
+
+    /// Tabulates the measured profile (its CSV relative to `dir`, the runway file's folder)
+    /// and the random one. Errors are (field, value, rule).
+    pub fn prepare(&mut self, dir: &std::path::Path) -> Result<(), (String, String, String)> {
+        self.tables.clear();
+        if let Some(m) = &self.measured {
+            self.tables.push(Arc::new(m.load(dir)?));
+        }
+        if let Some(r) = &self.random {
+            self.tables.push(profile::random_built(r));
+        }
+        Ok(())
     }
 
     /// Whether every stretch is dry (the tyres' own friction, scaled).
@@ -210,14 +279,46 @@ impl RunwayParams {
     }
 
     pub fn is_flat(&self) -> bool {
-        self.bumps.is_empty() && self.sinusoids.is_empty()
+        self.bumps.is_empty() && self.sinusoids.is_empty() && self.slope == 0.0 && self.crown == 0.0 && self.tables.is_empty()
     }
 
-    /// Elevation h(x) (m) and slope dh/dx.
+    /// Elevation h (m) and its slopes along and across, ∂h/∂x and ∂h/∂y, at (x, y) as a
+    /// tyre reads it: at the point (stylus) or averaged over its footprint.
     #[inline]
-    pub fn profile(&self, x: f64) -> (f64, f64) {
-        let mut h = 0.0;
-        let mut dh = 0.0;
+    pub fn profile(&self, x: f64, y: f64) -> (f64, f64, f64) {
+        match self.footprint_length {
+            Some(l) if l > 0.0 => {
+                // Five-point Gauss–Legendre over [x − ℓ/2, x + ℓ/2]; the mean slope exactly.
+                let (mut h, mut hy) = (0.0, 0.0);
+                for (u, w) in GAUSS5 {
+                    let p = self.point(x + 0.5 * l * u, y);
+                    h += 0.5 * w * p.0;
+                    hy += 0.5 * w * p.2;
+                }
+                let dx = (self.point(x + 0.5 * l, y).0 - self.point(x - 0.5 * l, y).0) / l;
+                (h, dx, hy)
+            }
+            _ => self.point(x, y),
+        }
+    }
+
+    /// Elevation and slopes at the point (x, y).
+    #[inline]
+    fn point(&self, x: f64, y: f64) -> (f64, f64, f64) {
+        let mut h = self.slope * x;
+        let mut dh = self.slope;
+        let mut dy = 0.0;
+        if self.crown != 0.0 {
+            let r = (y * y + CROWN_ROUNDING * CROWN_ROUNDING).sqrt();
+            h -= self.crown * (r - CROWN_ROUNDING);
+            dy -= self.crown * y / r;
+        }
+        for t in &self.tables {
+            let (th, tx, ty) = t.eval(x, y);
+            h += th;
+            dh += tx;
+            dy += ty;
+        }
         let tau = std::f64::consts::TAU;
         for b in &self.bumps {
             let r = x - b.start;
@@ -235,7 +336,7 @@ impl RunwayParams {
                 dh += s.amplitude * k * (k * r).cos();
             }
         }
-        (h, dh)
+        (h, dh, dy)
     }
 
     /// Friction scale λ at distance x.
@@ -279,13 +380,36 @@ mod tests {
             ..Default::default()
         };
         let r = RunwayParams { friction_scale: 1.0, ..r };
-        let (h, dh) = r.profile(12.0);
+        let (h, dh, _) = r.profile(12.0, 0.0);
         assert!((h - 0.05).abs() < 1e-15 && dh.abs() < 1e-12);
         let e = 1e-6;
-        let num = (r.profile(11.0 + e).0 - r.profile(11.0 - e).0) / (2.0 * e);
-        assert!((num - r.profile(11.0).1).abs() < 1e-8);
+        let num = (r.profile(11.0 + e, 0.0).0 - r.profile(11.0 - e, 0.0).0) / (2.0 * e);
+        assert!((num - r.profile(11.0, 0.0).1).abs() < 1e-8);
         assert_eq!(r.friction(350.0), 0.4);
         assert_eq!(r.friction(200.0), 1.0);
+    }
+
+    /// Slope and crown: h = s·x − c·(√(y² + b²) − b), the cross slope −c·y/√(y² + b²) (−c
+    /// far out on the right, +c on the left, 0 on the centreline). The footprint average of a
+    /// 1-cosine bump of length ℓ over a footprint ℓ_f = ℓ is the bump convolved with the
+    /// window: at the bump's middle, with ℓ_f = ℓ, the mean of a/2·(1 − cos) over one whole
+    /// wave, a/2, against the stylus's a — and its slope the exact difference quotient.
+    #[test]
+    fn slope_crown_and_footprint() {
+        let r = RunwayParams { friction_scale: 1.0, slope: 0.01, crown: 0.015, ..Default::default() };
+        let (h, dx, dy) = r.profile(100.0, 20.0);
+        let b = CROWN_ROUNDING;
+        assert!((h - (1.0 - 0.015 * ((400.0f64 + b * b).sqrt() - b))).abs() < 1e-12 && dx == 0.01);
+        assert!((dy + 0.015 * 20.0 / (400.0f64 + b * b).sqrt()).abs() < 1e-15);
+        assert_eq!(r.profile(0.0, 0.0), (0.0, 0.01, 0.0));
+        assert!(r.profile(0.0, -20.0).2 > 0.0);
+        let bump = |f: Option<f64>| RunwayParams { friction_scale: 1.0, bumps: vec![Bump { start: 10.0, length: 0.4, height: 0.02 }], footprint_length: f, ..Default::default() };
+        assert!((bump(None).profile(10.2, 0.0).0 - 0.02).abs() < 1e-15);
+        // Gauss's five points integrate 1 − cos(2π u) over a whole wave to 1e-4.
+        let env = bump(Some(0.4)).profile(10.2, 0.0).0;
+        assert!((env / 0.01 - 1.0).abs() < 1e-3, "{env}");
+        let s = bump(Some(0.3)).profile(10.05, 0.0).1;
+        assert!((s - (bump(None).profile(10.2, 0.0).0 - 0.0) / 0.3).abs() < 1e-12, "{s}");
     }
 
     /// 25.109(c)(1) at the rule's tabulated pressures: at 200 psi 0.692 at rest, 0.253 at
