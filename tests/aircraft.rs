@@ -761,3 +761,25 @@ fn parked_on_a_slope_the_locked_brakes_hold_the_slope_force() {
     assert!(u[k0..].iter().all(|v| v.abs() < 0.05), "creeps at {:?} m/s", u.last());
     assert!(y.last().unwrap().abs() < 1e-3, "drifts sideways {} m", y.last().unwrap());
 }
+
+/// The shipped rough-runway case (CS/FAR 25.491), shortened to 8 s at 40 m/s: the same
+/// seed gives the same bits; the class B profile (four times the PSD of class A, twice
+/// its RMS height) shakes the CG and the cockpit harder than class A, and the smooth
+/// runway not at all (RMS below 1e-3 g: the aircraft rolling level at a held speed);
+/// rough ground raises the main gear's peak load over the smooth runway's.
+#[test]
+fn rough_runway_shakes_the_aircraft_by_its_roughness() {
+    let o = ["scenario.duration=8", "scenario.window=6"];
+    let rms = |r: &crate::common::Ran| (r.metric("cg_vertical_acceleration_rms"), r.metric("cockpit_vertical_acceleration_rms"));
+    let a = run(&load("single_aisle_rough_runway", &o));
+    let again = run(&load("single_aisle_rough_runway", &o));
+    assert_eq!(a.metric("cockpit_vertical_acceleration_peak").to_bits(), again.metric("cockpit_vertical_acceleration_peak").to_bits());
+    let runway = |f: &str| format!("runway={{ random = {{ psd_at_reference = {f}, seed = 2 }} }}");
+    let b = run(&load("single_aisle_rough_runway", &[o[0], o[1], &runway("64e-6")]));
+    let smooth = run(&load("single_aisle_rough_runway", &[o[0], o[1], "runway={ friction_scale = 1.0 }"]));
+    let (ra, rb, rs) = (rms(&a), rms(&b), rms(&smooth));
+    eprintln!("RMS (CG, cockpit): class A {ra:?}, class B {rb:?}, smooth {rs:?}");
+    assert!(rb.0 > 1.3 * ra.0 && rb.1 > 1.3 * ra.1, "class B {rb:?}, class A {ra:?}");
+    assert!(rs.0 < 1e-3 && rs.1 < 1e-3, "smooth {rs:?}");
+    assert!(a.metric("left_main_peak_vertical_load") > 1.05 * smooth.metric("left_main_peak_vertical_load"));
+}

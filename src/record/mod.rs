@@ -7,6 +7,7 @@ mod braking;
 mod drop_metrics;
 mod peak;
 mod reducers;
+mod ride;
 mod shimmy;
 mod turn;
 
@@ -14,6 +15,7 @@ pub use braking::{BrakeMetrics, BrakeSummary, StopMetrics, StopSummary};
 pub use drop_metrics::{DropMetrics, DropSummary};
 pub use peak::Peak;
 pub use reducers::{ChannelReducers, Reduce};
+pub use ride::RideMetrics;
 pub use shimmy::{fit_decay, ShimmyMetrics, ShimmySummary};
 pub use turn::{TurnMetrics, TurnSummary};
 

@@ -28,7 +28,7 @@ use crate::model::aircraft::state as ac;
 use crate::model::autothrottle::{Autothrottle, SpeedHold};
 use crate::model::Checks;
 use super::steering_rig::{schedule_kick, ShimmySet};
-use crate::record::{Recorder, TurnMetrics};
+use crate::record::{Recorder, RideMetrics, TurnMetrics};
 use crate::system::{Action, Channel, Event, Model, Sim, Trigger};
 
 /// Taxi settings in a configuration's `[scenario]`.
@@ -62,6 +62,9 @@ pub struct Taxi {
     pub kick_at: f64,
     #[serde(default = "kick_duration")]
     pub kick_duration: f64,
+    /// The cockpit's distance ahead of the CG (m), for its ride figures over rough ground.
+    #[serde(default)]
+    pub cockpit_arm: Option<f64>,
 }
 
 fn kick_at() -> f64 {
@@ -96,6 +99,7 @@ impl crate::model::NumberFields for Taxi {
             "kick_torque" => &mut self.kick_torque,
             "kick_at" => &mut self.kick_at,
             "kick_duration" => &mut self.kick_duration,
+            "cockpit_arm" => self.cockpit_arm.as_mut()?,
             _ => return None,
         })
     }
@@ -124,6 +128,8 @@ impl Taxi {
 /// The taxi's own figures: the turn, and each steered leg's shimmy response to a kick.
 pub struct TaxiFigures {
     pub turn: TurnMetrics,
+    /// The CG's and cockpit's vertical load factor over the same window (CS/FAR 25.491).
+    pub ride: RideMetrics,
     pub shimmy: ShimmySet,
     /// Whether the case is kicked (the shimmy lines of the summary are then shown).
     pub kicked: bool,
@@ -132,11 +138,13 @@ pub struct TaxiFigures {
 impl Recorder for TaxiFigures {
     fn begin(&mut self, c: &[Channel]) {
         self.turn.begin(c);
+        self.ride.begin(c);
         self.shimmy.begin(c);
     }
     #[inline]
     fn record(&mut self, t: f64, row: &[f64]) {
         self.turn.record(t, row);
+        self.ride.record(t, row);
         self.shimmy.record(t, row);
     }
 }
@@ -147,11 +155,13 @@ pub type TaxiMetricSet = WithLegs<TaxiFigures>;
 impl OwnFigures for TaxiFigures {
     fn required_channels(&self) -> Vec<String> {
         let mut v = self.turn.required_channels();
+        v.extend(self.ride.required_channels());
         v.extend(OwnFigures::required_channels(&self.shimmy));
         v
     }
     fn fields(&self) -> Vec<(String, &'static str, f64)> {
         let mut v = self.turn.fields();
+        v.extend(self.ride.fields());
         v.extend(OwnFigures::fields(&self.shimmy));
         v
     }
@@ -169,6 +179,9 @@ impl OwnFigures for TaxiFigures {
                 l.peak_yaw_moment * 1e-3
             ));
         }
+        let f = self.ride.fields();
+        let line: Vec<String> = f.chunks(2).map(|p| format!("{} {:.3} g RMS, {:.3} g peak", p[0].0.trim_end_matches("_vertical_acceleration_rms"), p[0].2, p[1].2)).collect();
+        out.push(format!("vertical load factor about 1 g: {}", line.join("; ")));
         if self.kicked {
             out.extend(self.shimmy.summary_lines(legs));
         }
@@ -248,7 +261,7 @@ impl Scenario for Taxi {
         // Every steered leg's shimmy figures, fitted from the kick's end on (the columns are
         // there without a kick too, so a study may sweep it; unkicked, too few crests: NaN).
         let shimmy = ShimmySet::for_model(model, self.kick_at + self.kick_duration);
-        WithLegs::new(TaxiFigures { turn: TurnMetrics::new(&legs, self.duration - self.window), shimmy, kicked: self.kick_torque != 0.0 }, model)
+        WithLegs::new(TaxiFigures { turn: TurnMetrics::new(&legs, self.duration - self.window), ride: RideMetrics::new(self.duration - self.window, self.cockpit_arm), shimmy, kicked: self.kick_torque != 0.0 }, model)
     }
 
     fn figures(&self, model: &Model, _metrics: &TaxiMetricSet) -> Vec<Figure> {
