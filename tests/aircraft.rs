@@ -783,3 +783,38 @@ fn rough_runway_shakes_the_aircraft_by_its_roughness() {
     assert!(rs.0 < 1e-3 && rs.1 < 1e-3, "smooth {rs:?}");
     assert!(a.metric("left_main_peak_vertical_load") > 1.05 * smooth.metric("left_main_peak_vertical_load"));
 }
+
+/// A measured profile is the profile it samples: a (1 − cos) bump 10 m long and 30 mm high
+/// written as a CSV every 0.25 m (one track for every gear line) and read through a runway
+/// file beside it gives the same peak leg loads and load factors as the analytic bump,
+/// within 0.1 % (the cubic interpolation between samples; 1e-6 found), for the aircraft
+/// rolling over it at 20 m/s.
+#[test]
+fn measured_profile_is_the_bump_it_samples() {
+    let dir = tempfile::tempdir().unwrap();
+    let (start, length, height) = (120.0, 10.0, 0.03);
+    let mut csv = String::from("# a sampled (1 - cos) bump\ndistance,elevation\n");
+    for k in 0..=1200 {
+        let x = k as f64 * 0.25;
+        let r = x - start;
+        let h = if r > 0.0 && r < length { 0.5 * height * (1.0 - (std::f64::consts::TAU * r / length).cos()) } else { 0.0 };
+        csv.push_str(&format!("{x},{h}\n"));
+    }
+    std::fs::write(dir.path().join("bump.csv"), csv).unwrap();
+    std::fs::write(dir.path().join("measured.toml"), "friction_scale = 1.0\n[measured]\nfile = \"bump.csv\"\n").unwrap();
+    std::fs::write(dir.path().join("analytic.toml"), format!("friction_scale = 1.0\n[[bumps]]\nstart = {start}\nlength = {length}\nheight = {height}\n")).unwrap();
+    let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
+    let ran = |runway: &str| {
+        let text = src.replace("../components/runway/rough_runway_class_a.toml", &dir.path().join(runway).display().to_string()).replace("../components", &root().join("studies/components").display().to_string());
+        let p = dir.path().join(format!("case_{runway}"));
+        std::fs::write(&p, text).unwrap();
+        let o: Vec<String> = ["scenario.speed=20", "scenario.duration=8", "scenario.window=7"].map(String::from).to_vec();
+        run(&gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}")))
+    };
+    let (m, a) = (ran("measured.toml"), ran("analytic.toml"));
+    for name in ["nose_peak_vertical_load", "left_main_peak_vertical_load", "cg_vertical_acceleration_peak", "cockpit_vertical_acceleration_peak"] {
+        let (x, y) = (m.metric(name), a.metric(name));
+        assert!((x / y - 1.0).abs() < 1e-3, "{name}: measured {x}, analytic {y}");
+    }
+    assert!(a.metric("cockpit_vertical_acceleration_peak") > 0.02, "the bump is felt: {}", a.metric("cockpit_vertical_acceleration_peak"));
+}

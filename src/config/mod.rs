@@ -677,6 +677,15 @@ pub fn resolve(path: &Path) -> Result<Resolved, ConfigError> {
             }
         }
     }
+    // A measured runway profile's CSV is an input too: kept with the files read, for the
+    // manifest (the runway's check reads and reports on it).
+    if let Some(Value::String(csv)) = doc.get("runway").and_then(|r| r.get("measured")).and_then(|m| m.get("file")) {
+        let runway_file = loader.file_of("runway", path);
+        let p = normalise(&runway_file.parent().unwrap_or(Path::new(".")).join(csv));
+        if let Ok(text) = std::fs::read_to_string(&p) {
+            loader.files.push((p, text));
+        }
+    }
     loader.shared = std::sync::Arc::new(loader.files.clone());
     Ok(Resolved { path: path.to_path_buf(), doc, loader })
 }
