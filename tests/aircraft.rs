@@ -699,7 +699,7 @@ fn five_dof_turn_keeps_the_mains_level() {
 /// it here, the thrust pushing the gear as it turns. The energy ledger closes.
 #[test]
 fn pivoting_on_a_locked_gear_stays_within_the_rule_couple() {
-    let cfg = load("single_aisle_pivot", &["tyre.longitudinal.sliding_friction=0.8", "output.every=1"]);
+    let cfg = load("single_aisle_pivot", &["tyre.longitudinal.sliding_friction=0.8", "output.every=1", "output.channels=[\"all\"]"]);
     let r = run(&cfg);
     assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
     let last = |name: &str| *crate::common::column(&r, name).last().unwrap();
@@ -736,7 +736,7 @@ fn parked_on_a_slope_the_locked_brakes_hold_the_slope_force() {
     let locks: String = (0..2).map(|w| format!("\n[[events]]\ninput = \"gear.right_main.wheel[{w}].brake_lock\"\nwhen = {{ time = 0.0 }}\nset = 1.0\n")).collect();
     let p = dir.path().join("parked.toml");
     std::fs::write(&p, text + &locks).unwrap();
-    let o: Vec<String> = ["scenario.speed=0.01", "scenario.steering=0", "scenario.throttle=0", "scenario.duration=20", "output.every=1"].map(String::from).to_vec();
+    let o: Vec<String> = ["scenario.speed=0.01", "scenario.steering=0", "scenario.throttle=0", "scenario.duration=20", "output.every=1", "output.channels=[\"all\"]"].map(String::from).to_vec();
     let cfg = gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"));
     let r = run(&cfg);
     let t = crate::common::column(&r, "time");

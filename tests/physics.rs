@@ -106,9 +106,10 @@ fn rk4_step(name: &str) -> f64 {
 /// thresholds, so individual load peaks move with the integration error, but the stop does
 /// not — its distance and time, and the energy and peak temperature of every brake, agree
 /// within 1 % between the two pairs of runs (`[a, b, c, d]`: a against b, c against d).
-/// Whether the configuration is braked (and so was checked here).
+/// Whether the configuration is a braked stop (and so was checked here; a taxi on locked
+/// brakes is not).
 fn stop_converges(name: &str, cfg: &gearsim::config::Config, runs: [&crate::common::Ran; 4]) -> bool {
-    if !cfg.system.legs.iter().any(|l| l.brake.is_some()) {
+    if !cfg.system.legs.iter().any(|l| l.brake.is_some()) || runs[0].result.metric("stopping_distance").is_none() {
         return false;
     }
     let mut metrics = vec!["stopping_distance".to_string(), "stopping_time".to_string()];

@@ -172,22 +172,22 @@ mod tests {
         assert!((string_trail(1e6, 0.2) / 0.2 - 1.0).abs() < 1e-5);
     }
 
-    /// Eq. 82's two branches meet at δ/d = 0.0875 (to 1e-4 of their value: the report's
-    /// constants are rounded), the check that the equation is read right.
+    /// Eq. 82's two branches meet at δ/d = 0.0875 (0.037625 and 0.037650: to 0.07 %, the
+    /// report's constants being rounded), the check that the equation is read right.
     #[test]
     fn cornering_shape_is_continuous() {
         let (lo, hi) = (cornering_shape(0.0875 - 1e-12), cornering_shape(0.0875 + 1e-12));
-        assert!((lo - hi).abs() < 1e-4 * lo, "{lo} {hi}");
+        assert!((lo - hi).abs() < 1e-3 * lo, "{lo} {hi}");
     }
 
     /// The 46x17 main tyre at its rated load, 204.6 kN, on its manufacturer's vertical
     /// table (deflection 0.106 m at rated load): by hand from the correlations,
-    /// a = 0.85·√(1.17·0.106 − 0.106²) = 0.2856 m;
-    /// k_y = 2·0.432·(1.53 + 0.24·1.53)·10⁶·(1 − 0.7·0.106/0.432) = 1.3574e6 N/m;
+    /// a = 0.85·√(1.17·0.106 − 0.106²) = 0.28546 m;
+    /// k_y = 2·0.432·(1.53 + 0.24·1.53)·10⁶·(1 − 0.7·0.106/0.432) = 1.35764e6 N/m;
     /// δ/d = 0.09060 > 0.0875, so N = 69·(1.53 + 0.44·1.53)·10⁶·0.432²·(0.0674 − 0.34·0.09060)
-    /// = 1.0458e6 N/rad, a cornering coefficient of 5.11 /rad; σ = N/k_y − a = 0.4849 m.
-    /// The shipped class estimates (7 /rad, 0.55 m) are of the same size. The string's
-    /// identities hold: N = k_y·(σ + a), k_φ = N·t.
+    /// = 1.03827e6 N/rad, a cornering coefficient of 5.07 /rad; σ = N/k_y − a = 0.4793 m,
+    /// a trail of 0.192 m. The shipped class estimates (7 /rad, 0.55 m) are of the same
+    /// size. The string's identities hold: N = k_y·(σ + a), k_φ = N·t.
     #[test]
     fn main_tyre_estimate_by_hand() {
         let p = main_tyre();
@@ -196,11 +196,11 @@ mod tests {
         let a = 0.85 * (1.17f64 * 0.106 - 0.106 * 0.106).sqrt();
         let ky = 2.0 * 0.432 * 1.24 * 1.53e6 * (1.0 - 0.7 * 0.106 / 0.432);
         let n = 69.0 * 1.44 * 1.53e6 * 0.432f64.powi(2) * (0.0674 - 0.34 * 0.106 / 1.17);
-        assert!((e.half_length - a).abs() < 1e-9 && (a - 0.2856).abs() < 1e-4, "{a}");
-        assert!((e.lateral_stiffness / ky - 1.0).abs() < 1e-9 && (ky / 1.3574e6 - 1.0).abs() < 1e-4, "{ky}");
-        assert!((e.cornering_power / n - 1.0).abs() < 1e-9 && (n / 1.0458e6 - 1.0).abs() < 1e-4, "{n}");
+        assert!((e.half_length - a).abs() < 1e-9 && (a - 0.28546).abs() < 1e-5, "{a}");
+        assert!((e.lateral_stiffness / ky - 1.0).abs() < 1e-9 && (ky / 1.35764e6 - 1.0).abs() < 1e-5, "{ky}");
+        assert!((e.cornering_power / n - 1.0).abs() < 1e-9 && (n / 1.03827e6 - 1.0).abs() < 1e-5, "{n}");
         assert!((e.cornering_coefficient - n / 204.6e3).abs() < 1e-9);
-        assert!((e.relaxation_length - (n / ky - a)).abs() < 1e-9 && (e.relaxation_length - 0.4849).abs() < 1e-3, "{}", e.relaxation_length);
+        assert!((e.relaxation_length - (n / ky - a)).abs() < 1e-9 && (e.relaxation_length - 0.4793).abs() < 1e-4, "{}", e.relaxation_length);
         assert!((e.lateral_stiffness * (e.relaxation_length + e.half_length) / e.cornering_power - 1.0).abs() < 1e-12);
         assert!((e.torsional_stiffness - e.cornering_power * string_trail(e.relaxation_length, e.half_length)).abs() < 1e-6);
     }
