@@ -818,3 +818,32 @@ fn measured_profile_is_the_bump_it_samples() {
     }
     assert!(a.metric("cockpit_vertical_acceleration_peak") > 0.02, "the bump is felt: {}", a.metric("cockpit_vertical_acceleration_peak"));
 }
+
+/// The shipped take-off: released at full thrust, rotated at V_R = 70 m/s, the aircraft
+/// lifts off above V_R and where its lift carries it — at the instant the last tyre leaves
+/// the runway the lift and the thrust's vertical part, (L + T·sin θ), are the whole
+/// aircraft's weight (the airframe's and the unsprung masses) within 3 % (statics in the
+/// vertical: the gear carries nothing and the rotation is slow; 2.7 % found, the load
+/// factor 0.973 there). It clears its tail and reaches the screen height after lift-off;
+/// a harder rotation (−0.35 rad of elevator against −0.25) lifts off sooner and slower
+/// with less tail clearance (here a strike, −0.06 m). The energy ledger closes.
+#[test]
+fn takeoff_lifts_off_where_lift_carries_the_weight() {
+    let cfg = load("single_aisle_takeoff", &["output.every=1", "output.channels=[\"all\"]"]);
+    let r = run(&cfg);
+    assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
+    let (vlof, xlof) = (r.metric("liftoff_speed"), r.metric("liftoff_distance"));
+    assert!(vlof > 70.0 && (1000.0..2200.0).contains(&xlof), "lift-off at {vlof} m/s, {xlof} m");
+    assert!(r.metric("screen_distance") > xlof && r.metric("min_tail_clearance") > 0.0, "screen {}, tail {}", r.metric("screen_distance"), r.metric("min_tail_clearance"));
+    let t = crate::common::column(&r, "time");
+    let k = t.iter().position(|&x| x >= r.metric("liftoff_time")).unwrap();
+    let model = assemble(&cfg).unwrap();
+    let unsprung: f64 = model.legs.iter().map(|l| l.axle.mass).sum();
+    let weight = (model.airframe.mass() + unsprung) * G;
+    let col = |n: &str| crate::common::column(&r, n)[k];
+    let carried = col("aircraft.lift") + col("aircraft.thrust") * col("aircraft.pitch").to_radians().sin();
+    assert!((carried / weight - 1.0).abs() < 3e-2, "L + T·sin θ = {carried} N against the weight {weight} N");
+    let hard = run(&load("single_aisle_takeoff", &["scenario.rotation_elevator=-0.35"]));
+    let (xh, vh, th) = (hard.metric("liftoff_distance"), hard.metric("liftoff_speed"), hard.metric("min_tail_clearance"));
+    assert!(xh < xlof && vh < vlof && th < r.metric("min_tail_clearance"), "harder rotation: {xh} m at {vh} m/s, tail {th} m");
+}

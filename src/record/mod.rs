@@ -9,6 +9,7 @@ mod peak;
 mod reducers;
 mod ride;
 mod shimmy;
+mod takeoff;
 mod turn;
 
 pub use braking::{BrakeMetrics, BrakeSummary, StopMetrics, StopSummary};
@@ -17,6 +18,7 @@ pub use peak::Peak;
 pub use reducers::{ChannelReducers, Reduce};
 pub use ride::RideMetrics;
 pub use shimmy::{fit_decay, ShimmyMetrics, ShimmySummary};
+pub use takeoff::TakeOffMetrics;
 pub use turn::{TurnMetrics, TurnSummary};
 
 use crate::system::Channel;

@@ -17,6 +17,7 @@ pub mod drop_test;
 pub mod linearise;
 pub mod run;
 pub mod steering_rig;
+pub mod takeoff;
 pub mod taxi;
 pub mod touchdown;
 pub mod trim;
@@ -191,6 +192,8 @@ pub enum ScenarioSpec {
     SteeringRig(steering_rig::SteeringRig),
     /// A whole aircraft rolling at a held speed, steered into a turn to a steady state.
     Taxi(taxi::Taxi),
+    /// A whole aircraft's take-off: ground roll at take-off thrust, rotation, lift-off.
+    Takeoff(takeoff::TakeOff),
     Touchdown(touchdown::Touchdown),
     /// A touchdown continued along the runway to its stop condition (the same settings).
     Rollout(touchdown::Touchdown),
@@ -205,6 +208,7 @@ macro_rules! with_scenario {
             $crate::scenario::ScenarioSpec::Braking($s) => $body,
             $crate::scenario::ScenarioSpec::SteeringRig($s) => $body,
             $crate::scenario::ScenarioSpec::Taxi($s) => $body,
+            $crate::scenario::ScenarioSpec::Takeoff($s) => $body,
             $crate::scenario::ScenarioSpec::Touchdown($s) | $crate::scenario::ScenarioSpec::Rollout($s) => $body,
         }
     };
@@ -227,14 +231,14 @@ impl ScenarioSpec {
     pub fn airframes(&self) -> &'static [&'static str] {
         match self {
             ScenarioSpec::DropTest(_) | ScenarioSpec::Braking(_) | ScenarioSpec::SteeringRig(_) => &["drop_mass"],
-            ScenarioSpec::Touchdown(_) | ScenarioSpec::Rollout(_) => &["longitudinal", "five_dof", "rigid_body"],
+            ScenarioSpec::Touchdown(_) | ScenarioSpec::Rollout(_) | ScenarioSpec::Takeoff(_) => &["longitudinal", "five_dof", "rigid_body"],
             ScenarioSpec::Taxi(_) => &["five_dof", "rigid_body"],
         }
     }
     /// The release roll angle (deg) and side velocity (m/s) of a whole-aircraft case.
     pub fn lateral_release(&self) -> Option<(f64, f64)> {
         match self {
-            ScenarioSpec::DropTest(_) | ScenarioSpec::Braking(_) | ScenarioSpec::SteeringRig(_) | ScenarioSpec::Taxi(_) => None,
+            ScenarioSpec::DropTest(_) | ScenarioSpec::Braking(_) | ScenarioSpec::SteeringRig(_) | ScenarioSpec::Taxi(_) | ScenarioSpec::Takeoff(_) => None,
             ScenarioSpec::Touchdown(t) | ScenarioSpec::Rollout(t) => Some((t.roll.unwrap_or(0.0), t.side_velocity)),
         }
     }

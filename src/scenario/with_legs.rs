@@ -17,6 +17,10 @@ pub trait OwnFigures: Recorder {
     fn summary_lines(&self, legs: &DropMetricSet) -> Vec<String>;
     /// Its part of `summary.json` (the legs' summaries are added as `legs`).
     fn summary_json(&self) -> serde_json::Map<String, serde_json::Value>;
+    /// The energy balance's scale, if not the kinetic energy at the start.
+    fn energy_scale(&self, _model: &Model, _x0: &[f64]) -> Option<f64> {
+        None
+    }
 }
 
 /// The scenario's figures `own` and every leg's drop metrics.
@@ -72,6 +76,6 @@ impl<F: OwnFigures> MetricSet for WithLegs<F> {
         serde_json::Value::Object(m)
     }
     fn energy_scale(&self, model: &Model, x0: &[f64]) -> Option<f64> {
-        Some(model.kinetic_energy(x0))
+        self.own.energy_scale(model, x0).or_else(|| Some(model.kinetic_energy(x0)))
     }
 }

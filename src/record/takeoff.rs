@@ -1,0 +1,109 @@
+//! A take-off's figures: lift-off (the instant the last tyre leaves the runway: its time,
+//! the distance rolled from the start and the ground speed), the screen (the CG risen
+//! `screen_height` above its height standing: time, distance, speed) and the least tail
+//! clearance on the way, for a tail point `tail_arm` = (Δx, Δz) from the CG in body axes
+//! (z down): clearance = −z_cg + Δx·sin θ − Δz·cos θ above a flat runway, θ the pitch.
+
+use super::Recorder;
+use crate::system::Channel;
+
+/// The take-off recorder.
+#[derive(Debug, Clone)]
+pub struct TakeOffMetrics {
+    legs: Vec<String>,
+    screen_height: f64,
+    tail_arm: Option<[f64; 2]>,
+    /// Row indices of x, u, z, pitch (deg) and each leg's vertical load.
+    idx: [usize; 4],
+    loads: Vec<usize>,
+    start: Option<(f64, f64)>,
+    on_ground: bool,
+    liftoff: Option<[f64; 3]>,
+    screen: Option<[f64; 3]>,
+    min_tail: f64,
+}
+
+impl TakeOffMetrics {
+    pub fn new(legs: &[String], screen_height: f64, tail_arm: Option<[f64; 2]>) -> Self {
+        Self { legs: legs.to_vec(), screen_height, tail_arm, idx: [0; 4], loads: Vec::new(), start: None, on_ground: false, liftoff: None, screen: None, min_tail: f64::INFINITY }
+    }
+
+    pub fn required_channels(&self) -> Vec<String> {
+        let mut v: Vec<String> = ["aircraft.x", "aircraft.u", "aircraft.z", "aircraft.pitch"].map(String::from).to_vec();
+        v.extend(self.legs.iter().map(|l| format!("gear.{l}.vertical_load")));
+        v
+    }
+
+    /// (metric name, unit, value): NaN for what the run did not reach.
+    pub fn fields(&self) -> Vec<(String, &'static str, f64)> {
+        let n = f64::NAN;
+        let (l, s) = (self.liftoff.unwrap_or([n; 3]), self.screen.unwrap_or([n; 3]));
+        let mut v = vec![
+            ("liftoff_time".to_string(), "s", l[0]),
+            ("liftoff_distance".to_string(), "m", l[1]),
+            ("liftoff_speed".to_string(), "m/s", l[2]),
+            ("screen_time".to_string(), "s", s[0]),
+            ("screen_distance".to_string(), "m", s[1]),
+            ("screen_speed".to_string(), "m/s", s[2]),
+        ];
+        if self.tail_arm.is_some() {
+            v.push(("min_tail_clearance".to_string(), "m", if self.min_tail.is_finite() { self.min_tail } else { n }));
+        }
+        v
+    }
+}
+
+impl Recorder for TakeOffMetrics {
+    fn begin(&mut self, c: &[Channel]) {
+        let find = |n: &str| c.iter().position(|ch| ch.name == n).unwrap_or_else(|| panic!("TakeOffMetrics needs channel {n} in the row"));
+        self.idx = [find("aircraft.x"), find("aircraft.u"), find("aircraft.z"), find("aircraft.pitch")];
+        self.loads = self.legs.iter().map(|l| find(&format!("gear.{l}.vertical_load"))).collect();
+    }
+
+    #[inline]
+    fn record(&mut self, t: f64, row: &[f64]) {
+        let (x, u, z, pitch) = (row[self.idx[0]], row[self.idx[1]], row[self.idx[2]], row[self.idx[3]].to_radians());
+        let (x0, z0) = *self.start.get_or_insert((x, z));
+        let loaded = self.loads.iter().any(|&i| row[i] > 0.0);
+        if loaded {
+            self.on_ground = true;
+        } else if self.on_ground && self.liftoff.is_none() {
+            self.liftoff = Some([t, x - x0, u]);
+        }
+        if self.screen.is_none() {
+            if let Some([dx, dz]) = self.tail_arm {
+                self.min_tail = self.min_tail.min(-z + dx * pitch.sin() - dz * pitch.cos());
+            }
+            if z0 - z >= self.screen_height {
+                self.screen = Some([t, x - x0, u]);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scripted climb: on the ground (z = −3 m, loaded) to t = 10 s, then airborne and
+    /// climbing at 2 m/s, pitched 10°: lift-off at 10 s and the distance rolled, the screen
+    /// (10.7 m) 5.35 s later; the tail point 20 m aft and 1 m below the CG clears
+    /// 3 − 20·sin 10° − cos 10° = −1.458 m at the rotation: a strike.
+    #[test]
+    fn scripted_climb() {
+        let mut m = TakeOffMetrics::new(&["main".to_string()], 10.7, Some([-20.0, 1.0]));
+        m.idx = [0, 1, 2, 3];
+        m.loads = vec![4];
+        for k in 0..=3000 {
+            let t = k as f64 * 0.01;
+            let (z, load, pitch) = if t <= 10.0 { (-3.0, 1e5, if t > 9.0 { 10.0 } else { 0.0 }) } else { (-3.0 - 2.0 * (t - 10.0), 0.0, 10.0) };
+            m.record(t, &[50.0 * t, 50.0, z, pitch, load]);
+        }
+        let f = m.fields();
+        let get = |n: &str| f.iter().find(|x| x.0 == n).unwrap().2;
+        assert!((get("liftoff_time") - 10.01).abs() < 1e-9 && (get("liftoff_distance") - 500.5).abs() < 1e-9);
+        assert!((get("screen_time") - 15.36).abs() < 0.011, "{}", get("screen_time"));
+        let c = 3.0 - 20.0 * 10f64.to_radians().sin() - 10f64.to_radians().cos();
+        assert!((get("min_tail_clearance") - c).abs() < 1e-9, "{}", get("min_tail_clearance"));
+    }
+}
