@@ -20,7 +20,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::drop_test::DropMetricSet;
-use super::touchdown::{Start, Touchdown};
+use super::touchdown::Touchdown;
 use super::trim::{TrimError, TrimReport};
 use super::with_legs::{OwnFigures, WithLegs};
 use super::{Figure, PanelSpec, Scenario, SeriesSpec};
@@ -108,20 +108,7 @@ impl crate::model::NumberFields for Taxi {
 impl Taxi {
     /// The ground start this case begins from.
     fn ground_start(&self) -> Touchdown {
-        Touchdown {
-            sink_rate: 0.0,
-            forward_speed: Some(self.speed),
-            pitch: None,
-            initial_clearance: 0.0,
-            lift_factor: 1.0,
-            spoiler: 0.0,
-            roll: None,
-            side_velocity: 0.0,
-            duration: self.duration,
-            stop: None,
-            start: Start::Ground,
-            throttle: self.throttle,
-        }
+        Touchdown::on_ground(self.speed, self.throttle, self.duration)
     }
 }
 

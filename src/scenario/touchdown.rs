@@ -420,6 +420,27 @@ impl Touchdown {
     }
 }
 
+impl Touchdown {
+    /// A start on the ground at `speed` with the throttle at `throttle`, trimmed statically
+    /// on the gear: what the taxi and the take-off begin from.
+    pub fn on_ground(speed: f64, throttle: f64, duration: f64) -> Self {
+        Touchdown {
+            sink_rate: 0.0,
+            forward_speed: Some(speed),
+            pitch: None,
+            initial_clearance: 0.0,
+            lift_factor: 1.0,
+            spoiler: 0.0,
+            roll: None,
+            side_velocity: 0.0,
+            duration,
+            stop: None,
+            start: Start::Ground,
+            throttle,
+        }
+    }
+}
+
 impl Scenario for Touchdown {
     type Metrics = TouchdownMetricSet;
 
