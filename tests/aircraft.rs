@@ -847,3 +847,25 @@ fn takeoff_lifts_off_where_lift_carries_the_weight() {
     let (xh, vh, th) = (hard.metric("liftoff_distance"), hard.metric("liftoff_speed"), hard.metric("min_tail_clearance"));
     assert!(xh < xlof && vh < vlof && th < r.metric("min_tail_clearance"), "harder rotation: {xh} m at {vh} m/s, tail {th} m");
 }
+
+/// The shipped rejected take-off: accelerated at full thrust to V₁ = 65 m/s, then idle,
+/// spoilers and 10 MPa on the main brakes, to a stop. It stops (below 0.25 m/s) without
+/// lifting off; the four brakes together absorb most, not all, of the kinetic energy at
+/// V₁ — between 60 % and 100 % of ½·m·V₁² (aerodynamic and spoiler drag, rolling
+/// resistance and the thrust's spool-down take the rest); both sides' brakes alike; the
+/// ledger closes.
+#[test]
+fn rejected_takeoff_stops_on_its_brakes() {
+    let cfg = load("single_aisle_rto", &[]);
+    let r = run(&cfg);
+    assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
+    assert!(r.metric("final_speed") <= 0.25 && r.metric("liftoff_time").is_nan(), "final speed {}, lift-off {}", r.metric("final_speed"), r.metric("liftoff_time"));
+    let model = assemble(&cfg).unwrap();
+    let mass = model.airframe.mass() + model.legs.iter().map(|l| l.axle.mass).sum::<f64>();
+    let kinetic = 0.5 * mass * 65.0 * 65.0;
+    let (left, right) = (r.metric("left_main_brake_energy"), r.metric("right_main_brake_energy"));
+    let absorbed = 2.0 * (left + right);
+    assert!((0.6..1.0).contains(&(absorbed / kinetic)), "brakes {absorbed} J of {kinetic} J");
+    assert!((left / right - 1.0).abs() < 1e-6, "left {left}, right {right}");
+    assert!(r.metric("stopping_distance") > 1000.0, "{}", r.metric("stopping_distance"));
+}

@@ -12,6 +12,14 @@
 //! screen (the CG risen `screen_height`, 10.7 m = 35 ft by default) time, distance and
 //! speed; with `tail_arm`, the least tail clearance on the way; and every leg's drop
 //! metrics (its peak loads on the roll among them).
+//!
+//! Rejected take-off: with `reject_speed` (V₁) the aircraft does not rotate. At V₁ the
+//! thrust goes to idle over `reaction_time`, the ground spoilers deploy over the same time
+//! and the brakes are commanded `brake_pressure` (the anti-skid and the brake line, where
+//! configured, act on it), and the run ends when the aircraft has stopped (below
+//! 0.25 m/s). Metrics add the stop's ([`crate::record::StopMetrics`]): the
+//! accelerate–stop distance and time from the release, and every brake's energy, torque
+//! and temperatures.
 
 use serde::{Deserialize, Serialize};
 
@@ -21,7 +29,7 @@ use super::trim::{TrimError, TrimReport};
 use super::with_legs::{OwnFigures, WithLegs};
 use super::{Figure, PanelSpec, Scenario, SeriesSpec};
 use crate::model::Checks;
-use crate::record::{Recorder, TakeOffMetrics};
+use crate::record::{Recorder, StopMetrics, TakeOffMetrics};
 use crate::system::{Action, Channel, Event, Model, Sim, Trigger};
 
 /// Take-off settings in a configuration's `[scenario]`.
@@ -50,7 +58,25 @@ pub struct TakeOff {
     /// Simulated time (s).
     #[serde(default = "duration")]
     pub duration: f64,
+    /// V₁ (ground speed, m/s) of a rejected take-off; none: the take-off goes on.
+    #[serde(default)]
+    pub reject_speed: Option<f64>,
+    /// The rejection's thrust-to-idle and spoiler time (s) and its brake pressure (Pa).
+    #[serde(default = "reaction_time")]
+    pub reaction_time: f64,
+    #[serde(default = "brake_pressure")]
+    pub brake_pressure: f64,
 }
+
+fn reaction_time() -> f64 {
+    1.0
+}
+fn brake_pressure() -> f64 {
+    10.0e6
+}
+
+/// The ground speed below which a rejected take-off has stopped (m/s).
+const STOPPED: f64 = 0.25;
 
 fn full() -> f64 {
     1.0
@@ -81,6 +107,9 @@ impl crate::model::NumberFields for TakeOff {
             "rotation_time" => &mut self.rotation_time,
             "screen_height" => &mut self.screen_height,
             "duration" => &mut self.duration,
+            "reject_speed" => self.reject_speed.as_mut()?,
+            "reaction_time" => &mut self.reaction_time,
+            "brake_pressure" => &mut self.brake_pressure,
             _ => return None,
         })
     }
@@ -95,6 +124,8 @@ impl TakeOff {
 /// The take-off's own figures.
 pub struct TakeOffFigures {
     pub takeoff: TakeOffMetrics,
+    /// The stop of a rejected take-off.
+    pub stop: Option<StopMetrics>,
     /// V_R (m/s), for the energy balance's scale.
     pub rotate_speed: f64,
 }
@@ -102,10 +133,16 @@ pub struct TakeOffFigures {
 impl Recorder for TakeOffFigures {
     fn begin(&mut self, c: &[Channel]) {
         self.takeoff.begin(c);
+        if let Some(s) = &mut self.stop {
+            s.begin(c);
+        }
     }
     #[inline]
     fn record(&mut self, t: f64, row: &[f64]) {
         self.takeoff.record(t, row);
+        if let Some(s) = &mut self.stop {
+            s.record(t, row);
+        }
     }
 }
 
@@ -114,10 +151,18 @@ pub type TakeOffMetricSet = WithLegs<TakeOffFigures>;
 
 impl OwnFigures for TakeOffFigures {
     fn required_channels(&self) -> Vec<String> {
-        self.takeoff.required_channels()
+        let mut v = self.takeoff.required_channels();
+        if let Some(s) = &self.stop {
+            v.extend(s.required_channels().into_iter().filter(|c| c != "time"));
+        }
+        v
     }
     fn fields(&self) -> Vec<(String, &'static str, f64)> {
-        self.takeoff.fields()
+        let mut v = self.takeoff.fields();
+        if let Some(s) = &self.stop {
+            v.extend(s.fields());
+        }
+        v
     }
     fn summary_lines(&self, _legs: &DropMetricSet) -> Vec<String> {
         let f = self.takeoff.fields();
@@ -129,10 +174,19 @@ impl OwnFigures for TakeOffFigures {
         if f.iter().any(|x| x.0 == "min_tail_clearance") {
             out.push(format!("least tail clearance {:.3} m", get("min_tail_clearance")));
         }
+        if let Some(s) = &self.stop {
+            out = vec!["rejected take-off (accelerate–stop, from the release):".to_string()];
+            out.extend(s.summary_lines());
+        }
         out
     }
     fn summary_json(&self) -> serde_json::Map<String, serde_json::Value> {
-        self.takeoff.fields().into_iter().map(|(n, _, v)| (n, serde_json::json!(v))).collect()
+        let mut m: serde_json::Map<String, serde_json::Value> = self.takeoff.fields().into_iter().map(|(n, _, v)| (n, serde_json::json!(v))).collect();
+        if let Some(s) = &self.stop {
+            m.insert("stop".into(), serde_json::to_value(s.summary()).unwrap_or_default());
+            m.insert("brakes".into(), serde_json::to_value(s.brakes.iter().map(|b| b.summary()).collect::<Vec<_>>()).unwrap_or_default());
+        }
+        m
     }
     fn energy_scale(&self, model: &Model, _x0: &[f64]) -> Option<f64> {
         // The kinetic energy at lift-off's order: the rotation speed's.
@@ -151,6 +205,11 @@ impl Scenario for TakeOff {
         c.positive("rotation_time", self.rotation_time);
         c.positive("screen_height", self.screen_height);
         c.rule(self.duration > 0.0 && self.duration <= 600.0, "duration", self.duration, "must lie in (0, 600] s");
+        if let Some(v1) = self.reject_speed {
+            c.rule(v1 > self.start_speed && v1 <= 150.0, "reject_speed", v1, "must lie in (start_speed, 150] m/s");
+        }
+        c.positive("reaction_time", self.reaction_time);
+        c.non_negative("brake_pressure", self.brake_pressure);
         if let Some([x, z]) = self.tail_arm {
             c.finite("tail_arm[0]", x);
             c.finite("tail_arm[1]", z);
@@ -168,12 +227,26 @@ impl Scenario for TakeOff {
     fn initial_state(&self, sim: &mut Sim) -> Result<(Vec<f64>, TrimReport), TrimError> {
         let model = sim.model.clone();
         let (x, report) = self.ground_start().initial_state(sim)?;
-        if let Some(i) = model.input_index("elevator") {
-            let events = &mut sim.ws.inputs.events;
-            // Once, however often the case is started.
-            if !events.iter().any(|e| e.input == i && e.trigger == Trigger::SpeedAbove(self.rotate_speed)) {
-                events.push(Event { trigger: Trigger::SpeedAbove(self.rotate_speed), input: i, action: Action::RampBy { by: self.rotation_elevator, duration: self.rotation_time }, fired_at: None });
+        // Once, however often the case is started.
+        let mut schedule = |name: &str, trigger: Trigger, action: Action| {
+            if let Some(i) = model.input_index(name) {
+                let events = &mut sim.ws.inputs.events;
+                if !events.iter().any(|e| e.input == i && e.trigger == trigger) {
+                    events.push(Event { trigger, input: i, action, fired_at: None });
+                }
             }
+        };
+        match self.reject_speed {
+            None => schedule("elevator", Trigger::SpeedAbove(self.rotate_speed), Action::RampBy { by: self.rotation_elevator, duration: self.rotation_time }),
+            Some(v1) => {
+                let at = Trigger::SpeedAbove(v1);
+                schedule("throttle", at, Action::Ramp { to: 0.0, duration: self.reaction_time });
+                schedule("spoiler", at, Action::Ramp { to: 1.0, duration: self.reaction_time });
+                schedule("brake_command", at, Action::Set(self.brake_pressure));
+            }
+        }
+        if self.reject_speed.is_some() {
+            sim.ws.stop = Some(Trigger::SpeedBelow(STOPPED));
         }
         Ok((x, report))
     }
@@ -190,7 +263,8 @@ impl Scenario for TakeOff {
 
     fn metrics(&self, model: &Model) -> TakeOffMetricSet {
         let legs: Vec<String> = model.legs.iter().map(|l| l.name.clone()).collect();
-        WithLegs::new(TakeOffFigures { takeoff: TakeOffMetrics::new(&legs, self.screen_height, self.tail_arm), rotate_speed: self.rotate_speed }, model)
+        let stop = self.reject_speed.map(|_| StopMetrics::new(model));
+        WithLegs::new(TakeOffFigures { takeoff: TakeOffMetrics::new(&legs, self.screen_height, self.tail_arm), stop, rotate_speed: self.rotate_speed }, model)
     }
 
     fn figures(&self, model: &Model, _metrics: &TakeOffMetricSet) -> Vec<Figure> {
