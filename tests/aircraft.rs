@@ -848,8 +848,9 @@ fn takeoff_lifts_off_where_lift_carries_the_weight() {
     assert!(xh < xlof && vh < vlof && th < r.metric("min_tail_clearance"), "harder rotation: {xh} m at {vh} m/s, tail {th} m");
 }
 
-/// The shipped rejected take-off: accelerated at full thrust to V₁ = 65 m/s, then idle,
-/// spoilers and 10 MPa on the main brakes, to a stop. It stops (below 0.25 m/s) without
+/// The shipped rejected take-off: accelerated at full thrust to V₁ = 65 m/s, then an
+/// engine failure, the other engine to idle, spoilers and 10 MPa on the main brakes, to a
+/// stop. It stops (below 0.25 m/s) without
 /// lifting off; the four brakes together absorb most, not all, of the kinetic energy at
 /// V₁ — between 60 % and 100 % of ½·m·V₁² (aerodynamic and spoiler drag, rolling
 /// resistance and the thrust's spool-down take the rest); both sides' brakes alike; the

@@ -13,8 +13,9 @@
 //! speed; with `tail_arm`, the least tail clearance on the way; and every leg's drop
 //! metrics (its peak loads on the roll among them).
 //!
-//! Rejected take-off: with `reject_speed` (V₁) the aircraft does not rotate. At V₁ the
-//! thrust goes to idle over `reaction_time`, the ground spoilers deploy over the same time
+//! Rejected take-off: with `reject_speed` (V₁) the aircraft does not rotate. At V₁ engine
+//! `failed_engine` (1 for the aircraft file's first; 0: none) fails, the others' thrust
+//! goes to idle over `reaction_time`, the ground spoilers deploy over the same time
 //! and the brakes are commanded `brake_pressure` (the anti-skid and the brake line, where
 //! configured, act on it), and the run ends when the aircraft has stopped (below
 //! 0.25 m/s). Metrics add the stop's ([`crate::record::StopMetrics`]): the
@@ -66,6 +67,13 @@ pub struct TakeOff {
     pub reaction_time: f64,
     #[serde(default = "brake_pressure")]
     pub brake_pressure: f64,
+    /// The engine that fails at V₁ (1 for the aircraft file's first; 0: none).
+    #[serde(default = "first")]
+    pub failed_engine: u32,
+}
+
+fn first() -> u32 {
+    1
 }
 
 fn reaction_time() -> f64 {
@@ -243,6 +251,9 @@ impl Scenario for TakeOff {
                 schedule("throttle", at, Action::Ramp { to: 0.0, duration: self.reaction_time });
                 schedule("spoiler", at, Action::Ramp { to: 1.0, duration: self.reaction_time });
                 schedule("brake_command", at, Action::Set(self.brake_pressure));
+                if self.failed_engine > 0 {
+                    schedule("failed_engine", at, Action::Set(self.failed_engine as f64));
+                }
             }
         }
         if self.reject_speed.is_some() {
