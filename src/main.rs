@@ -20,9 +20,11 @@ use clap::{Parser, Subcommand};
 /// Scenarios ([scenario] kind): drop_test (a single-leg mass on one leg), braking (a leg
 /// on a carriage, or a dynamometer wheel on its flywheel, braked to rest), steering_rig (a
 /// steered leg on a road at speed, kicked in yaw: shimmy damping), taxi (a whole aircraft
-/// at a held speed steered into a steady turn, CS/FAR 25.495), touchdown and
-/// rollout (a whole aircraft, trimmed in the approach or on the ground; braked legs stop
-/// it). Airframes (the
+/// at a held speed steered into a steady turn, CS/FAR 25.495; pivoting on locked brakes,
+/// 25.503; rolling over a rough runway, 25.491), touchdown and rollout (a whole aircraft,
+/// trimmed in the approach or on the ground; braked legs stop it), takeoff (ground roll,
+/// rotation at V_R, lift-off and the screen; with reject_speed a rejected take-off to a
+/// stop). Airframes (the
 /// aircraft file's kind): drop_mass, longitudinal (3-DOF), five_dof (roll locked, for
 /// ground handling), rigid_body (6-DOF), each whole aircraft optionally flexible with
 /// [[modes]].

@@ -870,3 +870,24 @@ fn rejected_takeoff_stops_on_its_brakes() {
     assert!((left / right - 1.0).abs() < 1e-6, "left {left}, right {right}");
     assert!(r.metric("stopping_distance") > 1000.0, "{}", r.metric("stopping_distance"));
 }
+
+/// A runway whose measured profile names a CSV that is not there is refused when the
+/// configuration is read, naming the runway file, the field and the missing file; a CSV
+/// with a bad row is refused naming the CSV's row.
+#[test]
+fn measured_profile_file_errors_name_the_file_and_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
+    let try_runway = |runway: &str| {
+        std::fs::write(dir.path().join("runway.toml"), runway).unwrap();
+        let text = src.replace("../components/runway/rough_runway_class_a.toml", &dir.path().join("runway.toml").display().to_string()).replace("../components", &root().join("studies/components").display().to_string());
+        let p = dir.path().join("case.toml");
+        std::fs::write(&p, text).unwrap();
+        gearsim::config::load(&p, &[]).err().map(|e| e.to_string()).unwrap_or_default()
+    };
+    let e = try_runway("friction_scale = 1.0\n[measured]\nfile = \"nope.csv\"\n");
+    assert!(e.contains("runway.toml") && e.contains("measured.file") && e.contains("nope.csv"), "{e}");
+    std::fs::write(dir.path().join("bad.csv"), "distance,h\n0,0\n2,0.01\n1,0\n").unwrap();
+    let e = try_runway("friction_scale = 1.0\n[measured]\nfile = \"bad.csv\"\n");
+    assert!(e.contains("bad.csv row 4") && e.contains("must increase"), "{e}");
+}

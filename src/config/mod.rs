@@ -630,6 +630,14 @@ fn mirror_legs(gear: &mut toml::Table, here: &Path, loader: &mut Loader, errors:
     }
 }
 
+/// The path of the runway's measured-profile CSV (relative to the runway file) and the
+/// name as written, if the runway has one.
+fn measured_csv(loader: &Loader, doc: &Value, path: &Path) -> Option<(PathBuf, String)> {
+    let rel = doc.get("runway")?.get("measured")?.get("file")?.as_str()?;
+    let runway_file = loader.file_of("runway", path);
+    Some((normalise(&runway_file.parent().unwrap_or(Path::new(".")).join(rel)), rel.to_string()))
+}
+
 /// Reads a configuration and every file it names, and fills in default sections.
 pub fn resolve(path: &Path) -> Result<Resolved, ConfigError> {
     let mut loader = Loader { files: Vec::new(), shared: Default::default(), origin: BTreeMap::new() };
@@ -677,13 +685,15 @@ pub fn resolve(path: &Path) -> Result<Resolved, ConfigError> {
             }
         }
     }
-    // A measured runway profile's CSV is an input too: kept with the files read, for the
-    // manifest (the runway's check reads and reports on it).
-    if let Some(Value::String(csv)) = doc.get("runway").and_then(|r| r.get("measured")).and_then(|m| m.get("file")) {
-        let runway_file = loader.file_of("runway", path);
-        let p = normalise(&runway_file.parent().unwrap_or(Path::new(".")).join(csv));
-        if let Ok(text) = std::fs::read_to_string(&p) {
-            loader.files.push((p, text));
+    // A measured runway profile's CSV is an input too: read once here, kept with the files
+    // read (the manifest lists it), and parsed when the runway is typed.
+    if let Some((p, rel)) = measured_csv(&loader, &doc, path) {
+        match std::fs::read_to_string(&p) {
+            Ok(text) => loader.files.push((p, text)),
+            Err(e) => {
+                let rule = format!("names a file that cannot be read ({}: {e})", p.display());
+                return Err(ConfigError::Invalid { file: loader.file_of("runway", path), field: "measured.file".into(), value: format!("\"{rel}\""), rule });
+            }
         }
     }
     loader.shared = std::sync::Arc::new(loader.files.clone());
@@ -804,12 +814,21 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         r.check(&mut c);
         let ok = c.errors.is_empty();
         push_checks(c, &file("runway"), "", &mut errors);
-        // The measured and random profiles, tabulated once; a CSV is read relative to the
-        // runway file.
-        let f = file("runway");
+        // The measured and random profiles, tabulated once: the CSV from its text as read
+        // with the configuration, or — a runway a study's file parameter swapped in — read
+        // now.
         if ok {
-            if let Err((field, value, rule)) = r.prepare(f.parent().unwrap_or(Path::new("."))) {
-                errors.push(ConfigError::Invalid { file: f, field, value, rule });
+            let csv = measured_csv(loader, &doc, path).map(|(p, rel)| match loader.files.iter().find(|(f, _)| *f == p) {
+                Some((_, t)) => Ok((p, t.clone())),
+                None => std::fs::read_to_string(&p).map(|t| (p.clone(), t)).map_err(|e| (rel, format!("names a file that cannot be read ({}: {e})", p.display()))),
+            });
+            let result = match &csv {
+                Some(Err((rel, rule))) => Err(("measured.file".to_string(), format!("\"{rel}\""), rule.clone())),
+                Some(Ok((p, t))) => r.prepare(Some((p.as_path(), t.as_str()))),
+                None => r.prepare(None),
+            };
+            if let Err((field, value, rule)) = result {
+                errors.push(ConfigError::Invalid { file: file("runway"), field, value, rule });
             }
         }
     }

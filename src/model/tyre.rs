@@ -381,12 +381,6 @@ impl TyreParams {
 
 impl super::NumberFields for TyreParams {
     fn number_mut(&mut self, path: &str) -> Option<&mut f64> {
-        // A study may set a field an estimate would fill: it then starts from the estimate.
-        let law = match self.lateral_estimate() {
-            Some(Ok(_)) => self.lateral_law(),
-            _ => None,
-        };
-        let l = &mut self.longitudinal;
         Some(match path {
             "outside_diameter" => &mut self.outside_diameter,
             "section_width" => &mut self.section_width,
@@ -397,14 +391,21 @@ impl super::NumberFields for TyreParams {
             "vertical_damping" => &mut self.vertical_damping,
             "damping_depth" => &mut self.damping_depth,
             "rim_stiffness" => &mut self.rim_stiffness,
-            "longitudinal.relaxation_length" => &mut l.relaxation_length,
-            "longitudinal.peak_friction" => &mut l.peak_friction,
-            "longitudinal.slip_at_peak" => &mut l.slip_at_peak,
-            "longitudinal.sliding_friction" => &mut l.sliding_friction,
-            "longitudinal.rolling_resistance" => &mut l.rolling_resistance,
+            "longitudinal.relaxation_length" => &mut self.longitudinal.relaxation_length,
+            "longitudinal.peak_friction" => &mut self.longitudinal.peak_friction,
+            "longitudinal.slip_at_peak" => &mut self.longitudinal.slip_at_peak,
+            "longitudinal.sliding_friction" => &mut self.longitudinal.sliding_friction,
+            "longitudinal.rolling_resistance" => &mut self.longitudinal.rolling_resistance,
             _ => {
+                let field = path.strip_prefix("lateral.")?;
+                // A study may set a field an estimate would fill: it then starts from the
+                // estimate.
+                let law = match self.lateral_estimate() {
+                    Some(Ok(_)) => self.lateral_law(),
+                    _ => None,
+                };
                 let y = self.lateral.as_mut()?;
-                match path.strip_prefix("lateral.")? {
+                match field {
                     "estimate_load" => y.estimate_load.as_mut()?,
                     "cornering_coefficient" => fill(&mut y.cornering_coefficient, law.map(|l| l.cornering))?,
                     "relaxation_length" => fill(&mut y.relaxation_length, law.map(|l| l.sigma))?,

@@ -63,6 +63,15 @@ impl RideMetrics {
         vec!["aircraft.load_factor".to_string(), "aircraft.pitch_acceleration".to_string()]
     }
 
+    /// The summary line: RMS and peak at the CG and, with an arm, at the cockpit.
+    pub fn summary_line(&self) -> String {
+        let mut s = format!("vertical load factor about 1 g: CG {:.3} g RMS, {:.3} g peak", self.cg.rms(), self.cg.peak());
+        if self.arm.is_some() {
+            s += &format!("; cockpit {:.3} g RMS, {:.3} g peak", self.cockpit.rms(), self.cockpit.peak());
+        }
+        s
+    }
+
     /// (metric name, unit, value).
     pub fn fields(&self) -> Vec<(String, &'static str, f64)> {
         let mut v = vec![("cg_vertical_acceleration_rms".to_string(), "g", self.cg.rms()), ("cg_vertical_acceleration_peak".to_string(), "g", self.cg.peak())];

@@ -173,6 +173,11 @@ impl OwnFigures for TakeOffFigures {
         v
     }
     fn summary_lines(&self, _legs: &DropMetricSet) -> Vec<String> {
+        if let Some(s) = &self.stop {
+            let mut out = vec!["rejected take-off (accelerate–stop, from the release):".to_string()];
+            out.extend(s.summary_lines());
+            return out;
+        }
         let f = self.takeoff.fields();
         let get = |n: &str| f.iter().find(|x| x.0 == n).map_or(f64::NAN, |x| x.2);
         let mut out = vec![
@@ -181,10 +186,6 @@ impl OwnFigures for TakeOffFigures {
         ];
         if f.iter().any(|x| x.0 == "min_tail_clearance") {
             out.push(format!("least tail clearance {:.3} m", get("min_tail_clearance")));
-        }
-        if let Some(s) = &self.stop {
-            out = vec!["rejected take-off (accelerate–stop, from the release):".to_string()];
-            out.extend(s.summary_lines());
         }
         out
     }

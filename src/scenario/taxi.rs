@@ -166,9 +166,7 @@ impl OwnFigures for TaxiFigures {
                 l.peak_yaw_moment * 1e-3
             ));
         }
-        let f = self.ride.fields();
-        let line: Vec<String> = f.chunks(2).map(|p| format!("{} {:.3} g RMS, {:.3} g peak", p[0].0.trim_end_matches("_vertical_acceleration_rms"), p[0].2, p[1].2)).collect();
-        out.push(format!("vertical load factor about 1 g: {}", line.join("; ")));
+        out.push(self.ride.summary_line());
         if self.kicked {
             out.extend(self.shimmy.summary_lines(legs));
         }

@@ -239,12 +239,14 @@ impl RunwayParams {
         }
     }
 
-    /// Tabulates the measured profile (its CSV relative to `dir`, the runway file's folder)
-    /// and the random one. Errors are (field, value, rule).
-    pub fn prepare(&mut self, dir: &std::path::Path) -> Result<(), (String, String, String)> {
+    /// Tabulates the measured profile from its CSV's text (`csv`: the file's path and text,
+    /// which the configuration has read) and the random one. Errors are (field, value,
+    /// rule).
+    pub fn prepare(&mut self, csv: Option<(&std::path::Path, &str)>) -> Result<(), (String, String, String)> {
         self.tables.clear();
         if let Some(m) = &self.measured {
-            self.tables.push(Arc::new(m.load(dir)?));
+            let Some((path, text)) = csv else { return Err(("measured.file".into(), format!("\"{}\"", m.file), "cannot be read".into())) };
+            self.tables.push(Arc::new(m.parse(text, path)?));
         }
         if let Some(r) = &self.random {
             self.tables.push(profile::random_built(r));

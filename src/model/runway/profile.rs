@@ -258,11 +258,9 @@ pub fn inverse_fft(re: &mut [f64], im: &mut [f64]) {
 }
 
 impl MeasuredProfile {
-    /// Reads the CSV (relative to `dir`): errors name the file, the row or column and the
-    /// rule.
-    pub fn load(&self, dir: &Path) -> Result<BuiltProfile, (String, String, String)> {
-        let path = dir.join(&self.file);
-        let text = std::fs::read_to_string(&path).map_err(|e| ("measured.file".to_string(), format!("\"{}\"", self.file), format!("cannot be read ({}: {e})", path.display())))?;
+    /// Tabulates the CSV's `text` (read by the configuration from `path`, which the errors
+    /// name with the row or column and the rule).
+    pub fn parse(&self, text: &str, path: &Path) -> Result<BuiltProfile, (String, String, String)> {
         let at = |row: usize| format!("{} row {row}", path.display());
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
         let Some((_, header)) = lines.next() else { return Err(("measured.file".into(), path.display().to_string(), "has no header row".into())) };
@@ -408,23 +406,23 @@ mod tests {
 
     /// A measured CSV: exact at its points, interpolated between, level beyond; two tracks
     /// at ±3 m interpolate linearly across with the cross slope their difference; bad rows
-    /// are refused naming the row and the rule.
+    /// are refused naming the row and the rule, and two columns without their tracks'
+    /// positions are refused.
     #[test]
     fn measured_profile_reads_and_interpolates() {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::write(dir.path().join("p.csv"), "distance,left,right\n0,0,0\n1,0.01,0.03\n2,0.02,0.02\n3,0,0\n").unwrap();
+        let two = "distance,left,right\n0,0,0\n1,0.01,0.03\n2,0.02,0.02\n3,0,0\n";
+        let p = Path::new("p.csv");
         let m = MeasuredProfile { file: "p.csv".into(), tracks: vec![Track { column: "right".into(), y: 3.0 }, Track { column: "left".into(), y: -3.0 }] };
-        let b = m.load(dir.path()).unwrap();
+        let b = m.parse(two, p).unwrap();
         assert_eq!(b.eval(1.0, -3.0).0, 0.01);
         assert_eq!(b.eval(1.0, 3.0).0, 0.03);
         let (h, _, dy) = b.eval(1.0, 0.0);
         assert!((h - 0.02).abs() < 1e-15 && (dy - 0.02 / 6.0).abs() < 1e-15);
         assert_eq!(b.eval(-5.0, -9.0), (0.0, 0.0, 0.0));
         assert_eq!(b.eval(10.0, 9.0).0, 0.0);
-        std::fs::write(dir.path().join("bad.csv"), "distance,h\n0,0\n2,0.01\n1,0\n").unwrap();
-        let e = MeasuredProfile { file: "bad.csv".into(), tracks: vec![] }.load(dir.path()).unwrap_err();
-        assert!(e.0.ends_with("row 4") && e.2.contains("must increase"), "{e:?}");
-        let e = MeasuredProfile { file: "p.csv".into(), tracks: vec![] }.load(dir.path()).unwrap_err();
+        let e = MeasuredProfile { file: "bad.csv".into(), tracks: vec![] }.parse("distance,h\n0,0\n2,0.01\n1,0\n", Path::new("bad.csv")).unwrap_err();
+        assert!(e.0 == "bad.csv row 4" && e.2.contains("must increase"), "{e:?}");
+        let e = MeasuredProfile { file: "p.csv".into(), tracks: vec![] }.parse(two, p).unwrap_err();
         assert!(e.0 == "measured.tracks", "{e:?}");
     }
 }
