@@ -155,9 +155,10 @@ fn metrics_converge_with_tolerance_and_step() {
             }
         }
         // A whole-aircraft run lasts seconds, and its nose leg meets the runway after the
-        // derotation (or a taxi's legs settle from their start): its peaks are held to
-        // 0.5 %, the drops' to 0.01–0.1 %.
-        let loose: f64 = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_) | gearsim::scenario::ScenarioSpec::Taxi(_)) { 5e-3 } else { 0.0 };
+        // derotation (or a taxi's or take-off's legs settle from their start, and a bogie
+        // tilts back on its trimmer as the take-off lifts it): its peaks are held to 0.5 %,
+        // the drops' to 0.01–0.1 %.
+        let loose: f64 = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_) | gearsim::scenario::ScenarioSpec::Taxi(_) | gearsim::scenario::ScenarioSpec::Takeoff(_)) { 5e-3 } else { 0.0 };
         // A steady turn's lateral acceleration holds to 0.1 %.
         if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Taxi(_)) {
             for (a, b) in [(&shipped, &tight), (&coarse, &fine)] {

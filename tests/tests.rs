@@ -1,6 +1,7 @@
 //! Integration tests, one binary with modules by concern (ripgrep's layout).
 
 mod aircraft;
+mod bogie;
 mod braking;
 mod common;
 mod config_errors;

@@ -55,6 +55,7 @@ use crate::model::antiskid::autobrake::AutobrakeParams;
 use crate::model::antiskid::AntiSkidParams;
 use crate::model::brake::BrakeParams;
 use crate::model::steering::SteeringParams;
+use crate::model::bogie::BogieParams;
 use crate::model::hydraulics::HydraulicsParams;
 use crate::model::rigid_body::RigidBody;
 use crate::model::leg::LegParams;
@@ -215,10 +216,10 @@ pub struct Config {
 }
 
 /// Leg components a leg may go without.
-const OPTIONAL_LEG_COMPONENTS: [&str; 3] = ["brake", "brake_hydraulics", "steering"];
+const OPTIONAL_LEG_COMPONENTS: [&str; 4] = ["brake", "brake_hydraulics", "steering", "bogie"];
 
 /// Component keys of a leg that may name a file.
-const LEG_COMPONENTS: [&str; 7] = ["oleo", "structure", "tyre", "wheel", "brake", "brake_hydraulics", "steering"];
+const LEG_COMPONENTS: [&str; 8] = ["oleo", "structure", "tyre", "wheel", "brake", "brake_hydraulics", "steering", "bogie"];
 
 #[derive(Debug, Clone)]
 struct Loader {
@@ -758,6 +759,10 @@ struct LegTop {
     #[serde(default)]
     #[allow(dead_code)]
     steering: Option<Value>,
+    /// The bogie the wheels ride on, if the wheel group is a bogie.
+    #[serde(default)]
+    #[allow(dead_code)]
+    bogie: Option<Value>,
     #[serde(default = "one_usize")]
     wheel_count: usize,
     #[serde(default)]
@@ -864,7 +869,23 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
             None => Some(None),
             Some(v) => typed(v.clone(), &file(&format!("{prefix}.steering")), "", &mut errors).map(Some),
         };
+        let bogie: Option<Option<BogieParams>> = match lv.get("bogie") {
+            None => Some(None),
+            Some(v) => typed(v.clone(), &file(&format!("{prefix}.bogie")), "", &mut errors).map(Some),
+        };
         let mut c = Checks::default();
+        if let Some(Some(b)) = &bogie {
+            b.check(&mut c);
+        }
+        push_checks(std::mem::take(&mut c), &file(&format!("{prefix}.bogie")), "", &mut errors);
+        if let Some(Some(b)) = &bogie {
+            if b.wheels_per_axle(lt.wheel_count).is_none() {
+                errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("{prefix}.wheel_count"), value: lt.wheel_count.to_string(), rule: format!("the bogie's {} axles must share the wheels evenly", b.axles.len()) });
+            }
+            if lv.get("steering").is_some() {
+                errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("{prefix}.steering"), value: "a steering".into(), rule: "a bogie leg does not steer in gearsim: give the steering to a single-axle leg".into() });
+            }
+        }
         if let Some(Some(st)) = &steering {
             st.check(&mut c);
         }
@@ -940,8 +961,8 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
                 });
             }
         }
-        if let (Some(o), Some(s), Some(w), Some(brake), Some(hydraulics), Some(steering), true) = (oleo, structure, wheel, brake, hydraulics, steering, tyres.iter().all(|t| t.is_some())) {
-            legs.push(LegSpec { name: name.clone(), attachment: lt.attachment, structure: s, oleo: o, wheels: tyres.into_iter().map(|t| (t.expect("checked"), w.clone())).collect(), brake, hydraulics, steering });
+        if let (Some(o), Some(s), Some(w), Some(brake), Some(hydraulics), Some(steering), Some(bogie), true) = (oleo, structure, wheel, brake, hydraulics, steering, bogie, tyres.iter().all(|t| t.is_some())) {
+            legs.push(LegSpec { name: name.clone(), attachment: lt.attachment, structure: s, oleo: o, wheels: tyres.into_iter().map(|t| (t.expect("checked"), w.clone())).collect(), brake, hydraulics, steering, bogie });
         }
     }
     let scenario: Option<Scenario> = typed(get("scenario"), path, "scenario", &mut errors);
@@ -1193,6 +1214,7 @@ fn patch_leg(l: &mut LegSpec, path: &str, x: f64, tyre_at: bool) -> Option<()> {
         "brake" => *l.brake.as_mut()?.number_mut(field)? = x,
         "brake_hydraulics" => *l.hydraulics.as_mut()?.number_mut(field)? = x,
         "steering" => *l.steering.as_mut()?.number_mut(field)? = x,
+        "bogie" => *l.bogie.as_mut()?.number_mut(field)? = x,
         _ => return None,
     }
     Some(())
@@ -1219,6 +1241,12 @@ fn checks_pass(c: &Config) -> bool {
         }
         if let Some(st) = &l.steering {
             st.check(&mut k);
+        }
+        if let Some(b) = &l.bogie {
+            b.check(&mut k);
+            if b.wheels_per_axle(l.wheels.len()).is_none() {
+                return false;
+            }
         }
         if l.structure.length <= l.oleo.stroke() {
             return false;

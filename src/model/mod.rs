@@ -17,6 +17,7 @@ pub mod autothrottle;
 pub mod aircraft;
 pub mod airframe;
 pub mod axle;
+pub mod bogie;
 pub mod engine;
 pub mod flexible;
 pub mod leg;

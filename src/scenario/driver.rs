@@ -207,10 +207,8 @@ impl EventFunctions for Located {
             g[k] = kin.stroke;
             g[k + 1] = kin.stroke - leg.oleo.stroke;
             k += 2;
-            let r = kin.axle;
-            let (h, _, _) = m.runway.profile(r.x, r.y);
             for w in &leg.wheels {
-                g[k] = w.tyre.radius + r.z + h;
+                g[k] = m.tyre_deflection(leg, w, &body, &kin, x);
                 k += 1;
             }
         }

@@ -244,17 +244,17 @@ impl Scenario for DropTest {
                 }
                 targets.push(Target { name: format!("gear.{}.axle relative {name}̇", leg.name), terms });
             }
+            // A pitch trimmer holds its bogie at its extended stop; a damper's bogie has no
+            // spring and hangs where it is put.
+            if let Some(b) = leg.bogie.as_ref().filter(|b| b.params.pitch_trimmer.is_some()) {
+                free.push((b.offset, format!("gear.{}.bogie.pitch", leg.name)));
+                targets.push(Target { name: format!("gear.{} bogie β̈", leg.name), terms: vec![(b.offset + 1, 1.0)] });
+            }
         }
         let problem = TrimProblem { free, targets, typical: vec![], tolerance: 1e-8, max_iterations: 50 };
         let mut report = trim(sim, 0.0, &mut x, &problem)?;
         // Place the lowest tyre at the clearance above the platform (z = 0, down positive).
-        let mut lowest = f64::NEG_INFINITY;
-        for leg in &model.legs {
-            let z = x[leg.axle_offset + leg.axle.z_index()];
-            for w in &leg.wheels {
-                lowest = lowest.max(z + w.tyre.radius);
-            }
-        }
+        let lowest = model.lowest_tyre(&x);
         let dz = -self.initial_clearance - lowest;
         x[a + ac::Z] += dz;
         for leg in &model.legs {

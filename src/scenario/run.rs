@@ -168,7 +168,14 @@ fn case_of<S: Scenario, R: Recorder>(s: &S, cfg: &Config, writer: Option<R>, obs
     setup(&mut sim);
     let mut metrics = s.metrics(&model);
     let wanted = if cfg.output.channels.is_empty() {
-        s.default_channels(&model)
+        let mut v = s.default_channels(&model);
+        // Whatever the scenario, a bogie's attitude, restraint and axle loads.
+        for leg in model.legs.iter().filter(|l| l.bogie.is_some()) {
+            let p = format!("gear.{}.bogie", leg.name);
+            v.extend(["pitch", "pitch_rate", "actuator_force", "restraint_moment"].map(|q| format!("{p}.{q}")));
+            v.extend((0..leg.bogie.as_ref().map_or(0, |b| b.params.axles.len())).map(|k| format!("{p}.axle[{k}].vertical_load")));
+        }
+        v
     } else if cfg.output.channels.iter().any(|c| c == "all") {
         model.channels().iter().map(|c| c.name.clone()).collect()
     } else {

@@ -339,6 +339,20 @@ fn axle_unknowns(model: &Model) -> (&'static [&'static str], Vec<String>, Vec<St
     (dims, names, targets)
 }
 
+/// Adds the bogies' pitches to a trim's unknowns — every bogie's on the ground, in the air
+/// only those a pitch trimmer holds — and returns their state offsets.
+fn bogie_unknowns(model: &Model, on_ground: bool, names: &mut Vec<String>, targets: &mut Vec<String>) -> Vec<usize> {
+    let mut v = Vec::new();
+    for leg in &model.legs {
+        if let Some(b) = leg.bogie.as_ref().filter(|b| on_ground || b.params.pitch_trimmer.is_some()) {
+            names.push(format!("gear.{}.bogie.pitch", leg.name));
+            targets.push(format!("gear.{} bogie β̈", leg.name));
+            v.push(b.offset);
+        }
+    }
+    v
+}
+
 impl Touchdown {
     /// Writes the release attitude: the pitch, and on a 6-DOF aircraft the roll.
     fn set_attitude(&self, air: &Airframe, x: &mut [f64], pitch: f64) {
@@ -400,6 +414,9 @@ impl Touchdown {
         }
         v.extend([-lowest + closure, pitch]);
         v.extend(model.modes.iter().map(|_| 0.0));
+        // On the ground every bogie settles where its axles' loads balance about its pivot.
+        let bogies = bogie_unknowns(&model, true, &mut names, &mut targets);
+        v.extend(bogies.iter().map(|_| 0.0));
         let problem = TrimProblem {
             free: names.iter().cloned().enumerate().collect(),
             targets: targets.into_iter().enumerate().map(|(k, name)| Target { name, terms: vec![(k, 1.0)] }).collect(),
@@ -407,7 +424,7 @@ impl Touchdown {
             tolerance: 1e-6,
             max_iterations: 100,
         };
-        let mut t = ApproachTrim { sim: &mut *sim, base: x, d: vec![0.0; model.dim()], dims: dims.len(), roll_trim: false, airframe_var: Some(Var::Ground), inputs: vec![] };
+        let mut t = ApproachTrim { sim: &mut *sim, base: x, d: vec![0.0; model.dim()], dims: dims.len(), roll_trim: false, airframe_var: Some(Var::Ground), inputs: vec![], bogies };
         let report = trim(&mut t, 0.0, &mut v, &problem)?;
         let mut x = t.state(&v);
         for leg in &model.legs {
@@ -555,6 +572,9 @@ impl Scenario for Touchdown {
             names.push(format!("aircraft.mode.{}.eta", n.mode.name));
             trim_targets.push(format!("aircraft.mode.{} η̈", n.mode.name));
         }
+        // A pitch trimmer holds its bogie against its stop; a damper's bogie has no spring
+        // and hangs where it is put.
+        let bogies = bogie_unknowns(&model, false, &mut names, &mut trim_targets);
         let nv = dims.len() * model.legs.len();
         let mut v: Vec<f64> = vec![0.0; nv];
         match airframe_var {
@@ -567,6 +587,7 @@ impl Scenario for Touchdown {
         }
         v.extend(inputs.iter().map(|&(_, z)| if z == Zeroes::Forward { 0.3 } else { 0.0 }));
         v.extend(model.modes.iter().map(|_| 0.0));
+        v.extend(bogies.iter().map(|&o| x[o]));
         let problem = TrimProblem {
             free: names.iter().cloned().enumerate().collect(),
             targets: trim_targets.into_iter().enumerate().map(|(k, name)| Target { name, terms: vec![(k, 1.0)] }).collect(),
@@ -575,30 +596,24 @@ impl Scenario for Touchdown {
             max_iterations: 60,
         };
         let mut report = TrimReport { converged: true, iterations: 0, residual: 0.0, free_states: vec![] };
-        fn trim_system<'s>(sim: &'s mut Sim, base: Vec<f64>, dims: usize, airframe_var: Option<Var>, roll_trim: bool, inputs: &[(usize, Zeroes)]) -> ApproachTrim<'s> {
+        fn trim_system<'s>(sim: &'s mut Sim, base: Vec<f64>, dims: usize, airframe_var: Option<Var>, roll_trim: bool, inputs: &[(usize, Zeroes)], bogies: &[usize]) -> ApproachTrim<'s> {
             let n = base.len();
-            ApproachTrim { sim, base, d: vec![0.0; n], dims, airframe_var, roll_trim, inputs: inputs.to_vec() }
+            ApproachTrim { sim, base, d: vec![0.0; n], dims, airframe_var, roll_trim, inputs: inputs.to_vec(), bogies: bogies.to_vec() }
         }
         // Trim high, lower the aircraft to the release height, and trim again there (ground
         // effect) until the lowering has nothing left to move.
         for pass in 0..8 {
-            let mut t = trim_system(&mut *sim, x.clone(), dims.len(), airframe_var, roll_trim, &inputs);
+            let mut t = trim_system(&mut *sim, x.clone(), dims.len(), airframe_var, roll_trim, &inputs, &bogies);
             report = trim(&mut t, 0.0, &mut v, &problem)?;
             x = t.state(&v);
-            let mut lowest = f64::NEG_INFINITY;
-            for leg in &model.legs {
-                let z = x[leg.axle_offset + leg.axle.z_index()];
-                for wh in &leg.wheels {
-                    lowest = lowest.max(z + wh.tyre.radius);
-                }
-            }
+            let lowest = model.lowest_tyre(&x);
             let dz = -self.initial_clearance.max(TRIM_CLEARANCE) - lowest;
             x[a + ac::Z] += dz;
             if pass > 0 && dz.abs() < 1e-9 {
                 break;
             }
         }
-        x = trim_system(&mut *sim, x, dims.len(), airframe_var, roll_trim, &inputs).state(&v);
+        x = trim_system(&mut *sim, x, dims.len(), airframe_var, roll_trim, &inputs, &bogies).state(&v);
         let k0 = nv + airframe_var.map_or(0, Var::count) + roll_trim as usize;
         for (k, &(i, _)) in inputs.iter().enumerate() {
             sim.ws.inputs.set_initial(i, Signal::Constant(v[k0 + k]));
@@ -706,6 +721,9 @@ struct ApproachTrim<'a> {
     roll_trim: bool,
     /// Each trimmed input with the acceleration it zeroes.
     inputs: Vec<(usize, Zeroes)>,
+    /// The state offsets of the bogies whose pitch is trimmed (last), for zero pitch
+    /// acceleration of the beam.
+    bogies: Vec<usize>,
 }
 
 /// The acceleration a trimmed control zeroes: the throttle the forward one, the elevator
@@ -757,6 +775,11 @@ impl ApproachTrim<'_> {
         for (k, n) in model.modes.iter().enumerate() {
             x[n.offset] = v[k1 + k];
             x[n.offset + 1] = 0.0;
+        }
+        let k2 = k1 + model.modes.len();
+        for (k, &o) in self.bogies.iter().enumerate() {
+            x[o] = v[k2 + k];
+            x[o + 1] = 0.0;
         }
         let body = model.airframe.motion(&x[a..]);
         for (l, leg) in model.legs.iter().enumerate() {
@@ -828,6 +851,10 @@ impl crate::integrate::OdeSystem for ApproachTrim<'_> {
         }
         for n in &model.modes {
             out[k] = d[n.offset + 1];
+            k += 1;
+        }
+        for &o in &self.bogies {
+            out[k] = d[o + 1];
             k += 1;
         }
         self.d = d;

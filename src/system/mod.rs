@@ -39,6 +39,7 @@ use crate::model::flexible::{Mode, ModeEval};
 use crate::model::five_dof::{FiveDofModel, RollConstraint};
 use crate::model::rigid_body::RigidBodyModel;
 use crate::model::axle::{Axle, AxleEval};
+use crate::model::bogie::{BogieEval, BogieParams, MAX_AXLES};
 use crate::model::leg::{leg_coordinates, LegFrame, LegParams, StructureEval};
 use crate::model::oleo::{OleoModel, OleoParams, StrutForces};
 use crate::model::runway::RunwayParams;
@@ -75,6 +76,8 @@ pub struct LegSpec {
     pub hydraulics: Option<HydraulicsParams>,
     /// The swivel of the wheel group about the strut, with its steering, if it turns.
     pub steering: Option<SteeringParams>,
+    /// The bogie the wheels ride on, if the wheel group is a bogie rather than one axle.
+    pub bogie: Option<BogieParams>,
 }
 
 impl LegSpec {
@@ -85,6 +88,7 @@ impl LegSpec {
             "brake" => self.brake.is_some(),
             "brake_hydraulics" => self.hydraulics.is_some(),
             "steering" => self.steering.is_some(),
+            "bogie" => self.bogie.is_some(),
             _ => true,
         }
     }
@@ -169,6 +173,8 @@ pub struct WheelNode {
     pub offset: f64,
     /// State index of the tread's twist, where the tyre has a torsional stiffness.
     pub tread_twist: Option<usize>,
+    /// The bogie axle it rides on (0 on a single axle).
+    pub axle: usize,
     ledger: Slots,
 }
 
@@ -203,6 +209,15 @@ pub struct SteeringNode {
     ledger: Slots,
 }
 
+/// A leg's bogie beam.
+#[derive(Debug, Clone)]
+pub struct BogieNode {
+    pub params: BogieParams,
+    /// State offset of [β, β̇].
+    pub offset: usize,
+    ledger: Slots,
+}
+
 /// One airframe mode of a flexible aircraft.
 #[derive(Debug, Clone)]
 pub struct ModeNode {
@@ -231,6 +246,8 @@ pub struct LegNode {
     pub mode_shape: Vec<(usize, usize, f64)>,
     /// The wheel group's swivel, where the leg turns.
     pub steering: Option<SteeringNode>,
+    /// The bogie, where the wheel group is one.
+    pub bogie: Option<BogieNode>,
     oleo_ledger: Slots,
     structure_ledger: Slots,
 }
@@ -311,6 +328,7 @@ pub struct LegEval {
     /// Per wheel, its brake's evaluation (default where unbraked).
     pub brakes: Vec<BrakeEval>,
     pub steering: SteeringEval,
+    pub bogie: BogieEval,
 }
 
 /// Why a system cannot be assembled.
@@ -369,6 +387,9 @@ impl Model {
                 ledger: ledger.register::<SteeringModel>(),
             });
             let oleo_ledger = ledger.register::<OleoModel>();
+            let bogie = l.bogie.as_ref().map(|p| BogieNode { params: p.clone(), offset: layout.push_decls(&format!("{base}.bogie"), BogieParams::STATES), ledger: ledger.register::<BogieParams>() });
+            // Wheels across each axle (a bogie's, front axle first).
+            let per_axle = l.bogie.as_ref().and_then(|b| b.wheels_per_axle(l.wheels.len())).unwrap_or(l.wheels.len());
             let mut wheels = Vec::new();
             let brake_model = l.brake.as_ref().map(|b| Arc::new(BrakeModel::build(b)));
             for (i, (t, w)) in l.wheels.iter().enumerate() {
@@ -385,7 +406,7 @@ impl Model {
                 });
                 let lateral_slip = (t.lateral.is_some() && (airframe.lateral() || l.steering.is_some())).then(|| layout.push_decls(&path, &[crate::model::StateDecl { name: "lateral_slip", unit: "-" }]));
                 let tread_twist = (lateral_slip.is_some() && t.lateral.as_ref().is_some_and(|y| y.torsional_stiffness.is_some())).then(|| layout.push_decls(&path, &[crate::model::StateDecl { name: "tread_twist", unit: "rad" }]));
-                wheels.push(WheelNode { tyre: tyre(t), wheel: w.clone(), omega, slip, lateral_slip, brake, offset: l.structure.wheel_offset(i, l.wheels.len()), tread_twist, ledger: ledger.register::<TyreModel>() });
+                wheels.push(WheelNode { tyre: tyre(t), wheel: w.clone(), omega, slip, lateral_slip, brake, offset: l.structure.wheel_offset(i % per_axle, per_axle), tread_twist, axle: i / per_axle, ledger: ledger.register::<TyreModel>() });
             }
             let structure_ledger = ledger.register::<LegParams>();
             // Body axes have their origin at the CG.
@@ -398,6 +419,7 @@ impl Model {
                 canted: l.structure.cant != 0.0,
                 mode_shape: Vec::new(),
                 steering,
+                bogie,
                 oleo: oleo(&l.oleo),
                 axle,
                 axle_offset,
@@ -494,6 +516,12 @@ impl Model {
             if leg.steering.is_some() {
                 declare::<SteeringModel, _>(&mut c, &p, at(move |s: &Scratch| &s.legs[l].steering));
             }
+            if let Some(b) = &leg.bogie {
+                declare::<BogieParams, _>(&mut c, &format!("{p}bogie."), at(move |s: &Scratch| &s.legs[l].bogie));
+                for k in 0..b.params.axles.len() {
+                    c.push(Channel { name: format!("{p}bogie.axle[{k}].vertical_load"), unit: "N", source: Source::Probe(Arc::new(move |s: &Scratch| s.legs[l].bogie.axle_load[k])) });
+                }
+            }
             for (w, node) in leg.wheels.iter().enumerate() {
                 declare::<TyreModel, _>(&mut c, &format!("{p}wheel[{w}]."), at(move |s: &Scratch| &s.legs[l].tyres[w]));
                 if node.brake.is_some() {
@@ -544,9 +572,12 @@ impl Model {
     }
 
     /// A state vector of zeros, but for the states whose rest is not zero: each brake's
-    /// temperatures at their initial value. Scenarios build their initial state on it.
+    /// temperatures at their initial value, each bogie at its rest attitude. Scenarios build their initial state on it.
     pub fn rest_state(&self) -> Vec<f64> {
         let mut x = vec![0.0; self.dim()];
+        for b in self.legs.iter().filter_map(|l| l.bogie.as_ref()) {
+            x[b.offset] = b.params.rest_pitch();
+        }
         for w in self.legs.iter().flat_map(|l| &l.wheels) {
             if let Some(b) = &w.brake {
                 x[b.thermal..b.thermal + 2].copy_from_slice(&b.model.initial_state());
@@ -599,10 +630,15 @@ impl Model {
             if let Some(st) = &leg.steering {
                 e += st.model.energy(&x[st.offset..]);
             }
-            let (h, _, _) = self.runway.profile(r_axle.x, r_axle.y);
+            if let Some(b) = &leg.bogie {
+                let spin = x[b.offset + 1] + if body.rotates { body.rate.dot(&body.direction(&Vector3::y())) } else { 0.0 };
+                e += 0.5 * b.params.pitch_inertia * spin * spin + b.params.stored_energy(x[b.offset]);
+            }
             for w in &leg.wheels {
+                let (r, _) = self.wheel_centre(leg, w, &body, &k, x);
+                let (h, _, _) = self.runway.profile(r.x, r.y);
                 e += w.wheel.kinetic_energy(x[w.omega]);
-                e += w.tyre.elastic_energy(w.tyre.radius + r_axle.z + h);
+                e += w.tyre.elastic_energy(w.tyre.radius + r.z + h);
                 if let Some((s, o)) = w.brake.as_ref().and_then(|b| b.stator.as_ref()) {
                     e += s.energy(&x[*o..]);
                 }
@@ -621,12 +657,16 @@ impl Model {
         self.stored_energy(x) + self.ledger.net_loss(&x0[o..], &x[o..]) - self.stored_energy(x0)
     }
 
-    /// Kinetic energy of the airframe, the unsprung masses and the wheels (J).
+    /// Kinetic energy of the airframe, the unsprung masses, the bogie beams (their rotation
+    /// relative to the airframe) and the wheels (J).
     pub fn kinetic_energy(&self, x: &[f64]) -> f64 {
         let mut e = self.airframe.kinetic_energy(&x[self.airframe_offset..]);
         for leg in &self.legs {
             let (_, v) = leg.axle.motion(&x[leg.axle_offset..]);
             e += 0.5 * leg.axle.mass * v.norm_squared();
+            if let Some(b) = &leg.bogie {
+                e += 0.5 * b.params.pitch_inertia * x[b.offset + 1].powi(2);
+            }
             for w in &leg.wheels {
                 e += w.wheel.kinetic_energy(x[w.omega]);
             }
@@ -700,6 +740,43 @@ impl Model {
         LegKinematics { axle, axle_velocity, strut, fore, stroke, stroke_rate, deflection, deflection_rate, side, side_deflection, side_rate }
     }
 
+    /// The centre of wheel `w` of `leg` and its velocity (earth axes) at state x: the axle's,
+    /// or on a bogie its axle's on the pitching beam ([`crate::model::bogie`]).
+    #[inline]
+    pub fn wheel_centre(&self, leg: &LegNode, w: &WheelNode, body: &BodyMotion, kin: &LegKinematics, x: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+        match &leg.bogie {
+            None => (kin.axle, kin.axle_velocity),
+            Some(b) => {
+                let (r, dr) = b.params.axle_position(w.axle, x[b.offset]);
+                let rel = body.direction(&Vector3::new(r[0], 0.0, r[1]));
+                let dr = body.direction(&Vector3::new(dr[0], 0.0, dr[1]));
+                (kin.axle + rel, kin.axle_velocity + body.rate.cross(&rel) + dr * x[b.offset + 1])
+            }
+        }
+    }
+
+    /// The deflection of wheel `w`'s tyre on the runway under it at state x (m; negative:
+    /// the gap).
+    #[inline]
+    pub fn tyre_deflection(&self, leg: &LegNode, w: &WheelNode, body: &BodyMotion, kin: &LegKinematics, x: &[f64]) -> f64 {
+        let (r, _) = self.wheel_centre(leg, w, body, kin, x);
+        w.tyre.radius + r.z + self.runway.profile(r.x, r.y).0
+    }
+
+    /// The lowest tyre bottom of all legs (m, earth z, down positive) at state x, less the
+    /// runway's elevation under it: ≥ 0 where a tyre touches.
+    pub fn lowest_tyre(&self, x: &[f64]) -> f64 {
+        let body = self.airframe.motion(&x[self.airframe_offset..]);
+        let mut lowest = f64::NEG_INFINITY;
+        for leg in &self.legs {
+            let kin = self.leg_kinematics(leg, &body, x);
+            for w in &leg.wheels {
+                lowest = lowest.max(self.tyre_deflection(leg, w, &body, &kin, x));
+            }
+        }
+        lowest
+    }
+
     /// What the given triggers read at (t, x): the legs' contacts and the pitch only if one
     /// of them needs them (`deflection` and `stroke` are the per-leg buffers they fill).
     pub fn trigger_state<'a, 't>(&self, t: f64, x: &[f64], x_start: f64, triggers: impl Iterator<Item = &'t Trigger>, deflection: &'a mut [f64], stroke: &'a mut [f64]) -> TriggerState<'a> {
@@ -722,8 +799,7 @@ impl Model {
         let body = self.airframe.motion(&x[self.airframe_offset..]);
         for (k, leg) in self.legs.iter().enumerate() {
             let kin = self.leg_kinematics(leg, &body, x);
-            let (h, _, _) = self.runway.profile(kin.axle.x, kin.axle.y);
-            deflection[k] = leg.wheels.iter().map(|w| w.tyre.radius + kin.axle.z + h).fold(f64::NEG_INFINITY, f64::max);
+            deflection[k] = leg.wheels.iter().map(|w| self.tyre_deflection(leg, w, &body, &kin, x)).fold(f64::NEG_INFINITY, f64::max);
             stroke[k] = kin.stroke;
         }
     }
@@ -742,6 +818,23 @@ impl Model {
         }
         None
     }
+}
+
+/// Where a wheel meets the runway: its centre's position and velocity (earth axes), the
+/// profile and friction under it, its forward and lateral speeds and, on a bogie, its axle's
+/// place on the beam (from the pivot) and that place's rate of change with the pitch.
+#[derive(Debug, Clone, Copy, Default)]
+struct ContactPoint {
+    r: Vector3<f64>,
+    v: Vector3<f64>,
+    h: f64,
+    dh: f64,
+    dhy: f64,
+    lambda: f64,
+    v_fwd: f64,
+    v_lat: f64,
+    rel: Vector3<f64>,
+    dr: Vector3<f64>,
 }
 
 /// One case's mutable part.
@@ -893,14 +986,36 @@ impl Sim {
                 trail = st.model.trail;
             }
             let (v_fwd, v_lat) = if leg.axle.planar && leg.steering.is_none() { (v_axle.x, 0.0) } else { (v_axle.x * e_f.x + v_axle.y * e_f.y, v_axle.x * e_l.x + v_axle.y * e_l.y - trail * yaw_rate) };
+            let at_axle = ContactPoint { r: r_axle, v: v_axle, h, dh, dhy, lambda, v_fwd, v_lat, ..Default::default() };
+            // A bogie's axles, each where the beam's pitch puts it, on the runway under it.
+            let mut on_beam = [ContactPoint::default(); MAX_AXLES];
+            if let Some(b) = &leg.bogie {
+                let (beta, rate) = (x[b.offset], x[b.offset + 1]);
+                for (k, pt) in on_beam.iter_mut().enumerate().take(b.params.axles.len()) {
+                    let (r, dr) = b.params.axle_position(k, beta);
+                    let rel = body.direction(&Vector3::new(r[0], 0.0, r[1]));
+                    let dr = body.direction(&Vector3::new(dr[0], 0.0, dr[1]));
+                    let (r, v) = (r_axle + rel, v_axle + body.rate.cross(&rel) + dr * rate);
+                    let (h, dh, dhy) = if flat { (0.0, 0.0, 0.0) } else { m.runway.profile(r.x, r.y) };
+                    let lambda = if dry { friction_input * m.runway.friction(r.x) } else { 0.0 };
+                    let (v_fwd, v_lat) = if leg.axle.planar { (v.x, 0.0) } else { (v.dot(&e_f), v.dot(&e_l)) };
+                    *pt = ContactPoint { r, v, h, dh, dhy, lambda, v_fwd, v_lat, rel, dr };
+                }
+            }
+            // The ground's moment on the beam (generalised, about its pivot), its couple on
+            // the strut, and each axle's load.
+            let (mut beam_moment, mut couple, mut axle_load) = (0.0, Vector3::zeros(), [0.0; MAX_AXLES]);
             let mut tyre_torque = 0.0;
             for ((w, c_out), b_out) in leg.wheels.iter().zip(ev.tyres.iter_mut()).zip(ev.brakes.iter_mut()) {
-                let delta = w.tyre.radius + r_axle.z + h;
-                let delta_rate = v_axle.z + dh * v_axle.x + dhy * v_axle.y;
+                let pt = if leg.bogie.is_some() { &on_beam[w.axle] } else { &at_axle };
+                let (dh, dhy) = (pt.dh, pt.dhy);
+                let delta = w.tyre.radius + pt.r.z + pt.h;
+                let delta_rate = pt.v.z + dh * pt.v.x + dhy * pt.v.y;
                 let omega = x[w.omega];
                 // A wheel off the axle's centre rolls at its own speed while the group yaws.
-                let v_fwd = v_fwd - w.offset * yaw_rate;
-                let lambda = if dry { lambda } else { friction_input * m.runway.friction_for(r_axle.x, v_fwd, w.tyre.peak_friction(), &w.tyre.wet) };
+                let v_fwd = pt.v_fwd - w.offset * yaw_rate;
+                let v_lat = pt.v_lat;
+                let lambda = if dry { pt.lambda } else { friction_input * m.runway.friction_for(pt.r.x, v_fwd, w.tyre.peak_friction(), &w.tyre.wet) };
                 let mut c = w.tyre.contact(delta, delta_rate, v_fwd, omega, x[w.slip], lambda, m.fixed_step);
                 if let Some(ls) = w.lateral_slip {
                     w.tyre.side(&mut c, v_fwd, v_lat, yaw_rate, x[ls], lambda, m.fixed_step);
@@ -930,6 +1045,9 @@ impl Sim {
                         };
                         let tyre_torque = c.drag * c.loaded_radius - c.rolling_moment;
                         let locked = ws.inputs.value(b.lock_input, t) > 0.5;
+                        // On a bogie without brake rods the stators turn with the beam.
+                        let beam = leg.bogie.as_ref().filter(|g| !g.params.brake_rods);
+                        let carried = carried + beam.map_or(0.0, |g| x[g.offset + 1]);
                         // The brake acts on the wheel's speed relative to its axle (or to its
                         // stators, which twist on the torque tube).
                         let iw = w.wheel.inertia;
@@ -947,7 +1065,11 @@ impl Sim {
                                 e
                             }
                         };
-                        brake_reaction += e.reaction;
+                        if beam.is_some() {
+                            beam_moment -= e.reaction;
+                        } else {
+                            brake_reaction += e.reaction;
+                        }
                         feed::<BrakeModel>(&b.ledger, &e, &mut d[lo..]);
                         *b_out = e;
                         e.torque
@@ -965,7 +1087,28 @@ impl Sim {
                 // horizontal part −F_z·h′ (the surface is fixed and does no work).
                 slope += c.vertical * dh;
                 slope_y += c.vertical * dhy;
+                if leg.bogie.is_some() {
+                    let f = -e_f * c.drag + e_l * c.side_force - Vector3::new(c.vertical * dh, c.vertical * dhy, c.vertical);
+                    beam_moment += f.dot(&pt.dr);
+                    couple += pt.rel.cross(&f);
+                    axle_load[w.axle] += c.vertical;
+                }
                 *c_out = c;
+            }
+            // The beam: the ground's and the brakes' moments, its restraint's and stops'
+            // (which react on the strut, as does the ground's couple about the other axes).
+            let mut bogie_reaction = Vector3::zeros();
+            if let Some(b) = &leg.bogie {
+                let mut e = b.params.evaluate(x[b.offset], x[b.offset + 1]);
+                e.ground_moment = beam_moment;
+                e.axle_load = axle_load;
+                let restraint = e.restraint_moment + e.stop_moment;
+                d[b.offset] = x[b.offset + 1];
+                // Less the airframe's pitch acceleration, once the airframe has it (below).
+                d[b.offset + 1] = (beam_moment + restraint) / b.params.pitch_inertia;
+                feed::<BogieParams>(&b.ledger, &e, &mut d[lo..]);
+                bogie_reaction = couple - axle_axis * (axle_axis.dot(&couple) + restraint);
+                ev.bogie = e;
             }
             // Forces up: bending and strut between axle and airframe.
             let planar = leg.axle.planar;
@@ -1007,7 +1150,7 @@ impl Sim {
                 // The leg is a massless link to its unsprung mass: its force acts on the
                 // airframe with the moment it has at the axle, and its brakes' torque
                 // reacts on the airframe (the couple of the ground drag below the axle).
-                m_air += (r_axle - body.position).cross(&f_leg) - axle_axis * brake_reaction + es * steer_reaction + Vector3::z() * tyre_yaw;
+                m_air += (r_axle - body.position).cross(&f_leg) - axle_axis * brake_reaction + es * steer_reaction + Vector3::z() * tyre_yaw + bogie_reaction;
                 brake_reaction = 0.0;
             }
             let rates = &mut d[lo..];
@@ -1028,6 +1171,15 @@ impl Sim {
             Airframe::FiveDof(_) => feed::<FiveDofModel>(&m.airframe_ledger, ae, &mut d[lo..]),
         }
         ws.scratch.t = t;
+        if ROTATES {
+            // A bogie's pitch is relative to the strut, which turns with the airframe.
+            if let Some(q) = m.airframe.pitch_rate_index() {
+                let qdot = d[m.airframe_offset + q];
+                for b in m.legs.iter().filter_map(|l| l.bogie.as_ref()) {
+                    d[b.offset + 1] -= qdot;
+                }
+            }
+        }
         if ROTATES && !m.modes.is_empty() {
             let mut flex = 0.0;
             for (k, n) in m.modes.iter().enumerate() {
