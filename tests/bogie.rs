@@ -103,3 +103,42 @@ fn wide_body_takes_off_on_its_bogies() {
     let mass = weight / G;
     assert!(carried > weight && ((carried - weight - mass * climb) / weight).abs() < 1e-2, "L + T·sin θ = {carried} N against the weight {weight} N and m·a = {} N", mass * climb);
 }
+
+/// The damper bogie braked on the forward-moving drop (sunk at 1 m/s with no lift so the
+/// tyres stay loaded; 12 MPa on the four brakes from 0.3 s): without brake rods the beam
+/// takes the brakes' reaction torque ΣT, and its moment balance about the pivot loads the
+/// front axle more than the aft by ΣT/a (a = 0.99 m, each axle's arm) — within 2 % in
+/// the mean over the braked second, the beam's dynamics apart (0.1 % seen); with brake
+/// rods the strut takes it and the axles stay level to within 2 % of that (0.2 % seen). Both close the ledger.
+#[test]
+fn brake_torque_pitches_a_bogie_without_brake_rods() {
+    let src = std::fs::read_to_string(crate::common::example(DAMPER)).unwrap();
+    let components = crate::common::root().join("studies/components").display().to_string();
+    let text = src.replace("../components", &components).replace("wheel_count = 4", &format!("wheel_count = 4\nbrake = \"{components}/brake/single_aisle_carbon.toml\""))
+        + "\n[[events]]\ninput = \"brake_command\"\nwhen = { time = 0.3 }\nramp_to = 12.0e6\nramp_time = 0.05\n";
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("braked.toml");
+    std::fs::write(&p, text).unwrap();
+    let mut ratios = Vec::new();
+    for rods in [false, true] {
+        let o: Vec<String> = ["scenario.lift_factor=0", "scenario.sink_rate=1.0", "scenario.duration=1.6", "output.every=1", "output.channels=[\"all\"]", &format!("gear.main.bogie.brake_rods={rods}")].iter().map(|s| s.to_string()).collect();
+        let cfg = gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"));
+        let r = run(&cfg);
+        assert!(r.energy_balance_error < 1e-6, "rods {rods}: {:e}", r.energy_balance_error);
+        let t = column(&r, "time");
+        let (f, a) = (column(&r, "gear.main.bogie.axle[0].vertical_load"), column(&r, "gear.main.bogie.axle[1].vertical_load"));
+        let torque: Vec<&[f64]> = (0..4).map(|i| column(&r, &format!("gear.main.wheel[{i}].brake.reaction_torque"))).collect();
+        let (mut diff, mut total, mut n) = (0.0, 0.0, 0.0);
+        for k in 0..t.len() {
+            if t[k] > 0.6 && t[k] < 1.6 {
+                diff += (f[k] - a[k]) * 0.9905;
+                total += torque.iter().map(|c| c[k]).sum::<f64>();
+                n += 1.0;
+            }
+        }
+        assert!(total / n > 4.0e4, "rods {rods}: brakes hold {} N·m", total / n);
+        ratios.push(diff / total);
+    }
+    assert!((ratios[0] - 1.0).abs() < 0.02, "without rods: (F_front − F_aft)·a / ΣT = {}", ratios[0]);
+    assert!(ratios[1].abs() < 0.02, "with rods: (F_front − F_aft)·a / ΣT = {}", ratios[1]);
+}
