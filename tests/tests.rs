@@ -9,5 +9,6 @@ mod end_to_end;
 mod optimise;
 mod physics;
 mod regression;
+mod shaker;
 mod shimmy;
 mod study;

@@ -29,8 +29,8 @@
 //! [[events]]                                  # inputs changed during the run
 //! input = "lift_factor"                       # or "friction_scale"
 //! when = { time = 0.3 }                       # or distance = m, speed_below / speed_above = m/s
-//! ramp_to = 0.0                               # or set = value
-//! ramp_time = 0.5
+//! ramp_to = 0.0                               # or set = value, or
+//! ramp_time = 0.5                             # sine = { amplitude, frequency }
 //! ```
 //!
 //! Component references are paths relative to the file that names them; a component may
@@ -144,6 +144,25 @@ pub struct EventSpec {
     /// ...over this time (s).
     #[serde(default)]
     pub ramp_time: Option<f64>,
+    /// Or oscillate it about its present value (a shaker's excitation): `{ amplitude,
+    /// frequency }` in Hz, with `to_frequency` and `sweep_time` a linear sweep.
+    #[serde(default)]
+    pub sine: Option<SineSpec>,
+}
+
+/// A sine or a linear frequency sweep of an input.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SineSpec {
+    pub amplitude: f64,
+    /// Frequency (Hz), or the sweep's start.
+    pub frequency: f64,
+    /// The sweep's end frequency (Hz); the sine stays at `frequency` without it.
+    #[serde(default)]
+    pub to_frequency: Option<f64>,
+    /// The sweep's duration (s).
+    #[serde(default)]
+    pub sweep_time: Option<f64>,
 }
 
 /// An event trigger: exactly one of its fields.
@@ -185,11 +204,28 @@ impl EventSpec {
         let [trigger] = triggers[..] else {
             return Err(("when".into(), format!("{} triggers", triggers.len()), "give exactly one of time, distance, speed_below, speed_above, touchdown, weight_on_wheels".into()));
         };
+        if let Some(sn) = &self.sine {
+            if self.set.is_some() || self.ramp_to.is_some() || self.ramp_by.is_some() || self.ramp_time.is_some() {
+                return Err(("sine".into(), "a sine with a set or a ramp".into(), "give one action: `set`, a ramp or `sine`".into()));
+            }
+            if !(sn.amplitude.is_finite()) {
+                return Err(("sine.amplitude".into(), sn.amplitude.to_string(), "must be a finite number".into()));
+            }
+            if !(sn.frequency > 0.0 && sn.frequency <= 1000.0) {
+                return Err(("sine.frequency".into(), sn.frequency.to_string(), "must lie in (0, 1000] Hz".into()));
+            }
+            let action = match (sn.to_frequency, sn.sweep_time) {
+                (None, None) => Action::Sine { amplitude: sn.amplitude, frequency: sn.frequency, to_frequency: sn.frequency, sweep_time: 0.0 },
+                (Some(f1), Some(t)) if f1 > 0.0 && f1 <= 1000.0 && t > 0.0 && t.is_finite() => Action::Sine { amplitude: sn.amplitude, frequency: sn.frequency, to_frequency: f1, sweep_time: t },
+                _ => return Err(("sine.to_frequency".into(), format!("{:?} over {:?} s", sn.to_frequency, sn.sweep_time), "a sweep gives both `to_frequency` in (0, 1000] Hz and `sweep_time` > 0 s".into())),
+            };
+            return Ok((self.input.clone(), trigger, action));
+        }
         let action = match (self.set, self.ramp_to, self.ramp_by, self.ramp_time) {
             (Some(v), None, None, None) => Action::Set(v),
             (None, Some(to), None, Some(d)) if d > 0.0 => Action::Ramp { to, duration: d },
             (None, None, Some(by), Some(d)) if d > 0.0 => Action::RampBy { by, duration: d },
-            _ => return Err(("set".into(), "-".into(), "give either `set`, or `ramp_to` or `ramp_by` with a `ramp_time` > 0".into())),
+            _ => return Err(("set".into(), "-".into(), "give either `set`, or `ramp_to` or `ramp_by` with a `ramp_time` > 0, or `sine`".into())),
         };
         Ok((self.input.clone(), trigger, action))
     }

@@ -28,6 +28,7 @@ pub mod five_dof;
 pub mod brake;
 pub mod hydraulics;
 pub mod runway;
+pub mod shaker;
 pub mod steering;
 pub mod tyre;
 pub mod wheel;

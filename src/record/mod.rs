@@ -5,6 +5,7 @@
 
 mod braking;
 mod drop_metrics;
+mod harmonic;
 mod peak;
 mod reducers;
 mod ride;
@@ -14,6 +15,7 @@ mod turn;
 
 pub use braking::{BrakeMetrics, BrakeSummary, StopMetrics, StopSummary};
 pub use drop_metrics::{DropMetrics, DropSummary};
+pub use harmonic::{Excitation, HarmonicFit, Response};
 pub use peak::Peak;
 pub use reducers::{ChannelReducers, Reduce};
 pub use ride::RideMetrics;

@@ -126,6 +126,46 @@ pub fn linearise(sim: &mut Sim, t: f64, x: &[f64], outputs: &[Channel]) -> Linea
     Linearisation { time: t, states, inputs: input_names, outputs: outputs.iter().map(|c| c.name.clone()).collect(), a, b, c, d: dd, modes }
 }
 
+impl Linearisation {
+    /// The frequency response at ω (rad/s) of every output to the inputs combined with
+    /// complex weights `u` ((input index, weight)): y = (C·(iωI − A)⁻¹·B + D)·u. A
+    /// displacement e^{iωt} of a shaker's ground is the weights 1 on its elevation input and
+    /// iω on its velocity input ([`crate::model::shaker`]). None where iωI − A is singular.
+    pub fn frequency_response(&self, omega: f64, u: &[(usize, Complex<f64>)]) -> Option<Vec<Complex<f64>>> {
+        let n = self.a.nrows();
+        let mut m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| Complex::new(-self.a[(i, j)], 0.0));
+        for i in 0..n {
+            m[(i, i)] += Complex::new(0.0, omega);
+        }
+        let mut bu = DVector::<Complex<f64>>::zeros(n);
+        for &(j, w) in u {
+            for i in 0..n {
+                bu[i] += w * self.b[(i, j)];
+            }
+        }
+        let x = m.lu().solve(&bu)?;
+        Some(
+            (0..self.c.nrows())
+                .map(|k| {
+                    let mut y = Complex::new(0.0, 0.0);
+                    for i in 0..n {
+                        y += x[i] * self.c[(k, i)];
+                    }
+                    for &(j, w) in u {
+                        y += w * self.d[(k, j)];
+                    }
+                    y
+                })
+                .collect(),
+        )
+    }
+
+    /// Index of a named input.
+    pub fn input(&self, name: &str) -> Option<usize> {
+        self.inputs.iter().position(|n| n == name)
+    }
+}
+
 /// Most QR sweeps per state the Schur decomposition may take.
 const SCHUR_SWEEPS: usize = 200;
 

@@ -16,6 +16,7 @@ pub mod driver;
 pub mod drop_test;
 pub mod linearise;
 pub mod run;
+pub mod shaker;
 pub mod steering_rig;
 pub mod takeoff;
 pub mod taxi;
@@ -190,6 +191,8 @@ pub enum ScenarioSpec {
     Braking(braking::Braking),
     /// A steered leg on a road at speed, kicked in yaw: the shimmy rig.
     SteeringRig(steering_rig::SteeringRig),
+    /// A leg at rest on a platform, shaken by the platform or by a force on its axle.
+    Shaker(shaker::ShakerRig),
     /// A whole aircraft rolling at a held speed, steered into a turn to a steady state.
     Taxi(taxi::Taxi),
     /// A whole aircraft's take-off: ground roll at take-off thrust, rotation, lift-off.
@@ -207,6 +210,7 @@ macro_rules! with_scenario {
             $crate::scenario::ScenarioSpec::DropTest($s) => $body,
             $crate::scenario::ScenarioSpec::Braking($s) => $body,
             $crate::scenario::ScenarioSpec::SteeringRig($s) => $body,
+            $crate::scenario::ScenarioSpec::Shaker($s) => $body,
             $crate::scenario::ScenarioSpec::Taxi($s) => $body,
             $crate::scenario::ScenarioSpec::Takeoff($s) => $body,
             $crate::scenario::ScenarioSpec::Touchdown($s) | $crate::scenario::ScenarioSpec::Rollout($s) => $body,
@@ -230,7 +234,7 @@ impl ScenarioSpec {
     /// The airframe kinds (`kind` of the aircraft file) the scenario runs on.
     pub fn airframes(&self) -> &'static [&'static str] {
         match self {
-            ScenarioSpec::DropTest(_) | ScenarioSpec::Braking(_) | ScenarioSpec::SteeringRig(_) => &["drop_mass"],
+            ScenarioSpec::DropTest(_) | ScenarioSpec::Braking(_) | ScenarioSpec::SteeringRig(_) | ScenarioSpec::Shaker(_) => &["drop_mass"],
             ScenarioSpec::Touchdown(_) | ScenarioSpec::Rollout(_) | ScenarioSpec::Takeoff(_) => &["longitudinal", "five_dof", "rigid_body"],
             ScenarioSpec::Taxi(_) => &["five_dof", "rigid_body"],
         }
@@ -238,7 +242,7 @@ impl ScenarioSpec {
     /// The release roll angle (deg) and side velocity (m/s) of a whole-aircraft case.
     pub fn lateral_release(&self) -> Option<(f64, f64)> {
         match self {
-            ScenarioSpec::DropTest(_) | ScenarioSpec::Braking(_) | ScenarioSpec::SteeringRig(_) | ScenarioSpec::Taxi(_) | ScenarioSpec::Takeoff(_) => None,
+            ScenarioSpec::DropTest(_) | ScenarioSpec::Braking(_) | ScenarioSpec::SteeringRig(_) | ScenarioSpec::Shaker(_) | ScenarioSpec::Taxi(_) | ScenarioSpec::Takeoff(_) => None,
             ScenarioSpec::Touchdown(t) | ScenarioSpec::Rollout(t) => Some((t.roll.unwrap_or(0.0), t.side_velocity)),
         }
     }

@@ -228,7 +228,8 @@ fn case_of<S: Scenario, R: Recorder>(s: &S, cfg: &Config, writer: Option<R>, obs
         }
     };
     let history = history.inner;
-    let residual = model.energy_residual(&x0, &outcome.final_state);
+    let ground = |t: f64| model.ground_elevations(&sim.ws.inputs, t);
+    let residual = model.energy_residual(&x0, &ground(0.0), &outcome.final_state, &ground(outcome.final_time));
     // The energy scale of the case: kinetic energy at release plus the work of the weight
     // over the gear's travel.
     let to_absorb = metrics.energy_scale(&model, &x0).unwrap_or_else(|| model.kinetic_energy(&x0) + model.drop_weight() * metrics.travel());

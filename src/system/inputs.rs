@@ -18,6 +18,10 @@ pub enum Signal {
     Ramp { t0: f64, v0: f64, t1: f64, v1: f64 },
     /// A table against time since `t0`.
     Table { t0: f64, table: Table1 },
+    /// A sine about `mean` from `t0`: amplitude a, frequency f₀ (Hz), swept linearly to f₁
+    /// over `sweep` seconds (f₀ throughout when f₁ = f₀), then held at f₁. The phase is
+    /// φ(τ) = 2π(f₀τ + (f₁ − f₀)τ²/(2T)) for τ ≤ T, continued at f₁ after.
+    Sine { t0: f64, mean: f64, amplitude: f64, f0: f64, f1: f64, sweep: f64 },
 }
 
 impl Signal {
@@ -35,7 +39,59 @@ impl Signal {
                 }
             }
             Signal::Table { t0, table } => table.eval(t - t0),
+            Signal::Sine { t0, mean, amplitude, .. } => {
+                if t <= *t0 {
+                    *mean
+                } else {
+                    mean + amplitude * self.phase(t).0.sin()
+                }
+            }
         }
+    }
+
+    /// The signal's rate of change at t (1/s of its unit): what a moving surface's
+    /// velocity follows.
+    #[inline]
+    pub fn rate(&self, t: f64) -> f64 {
+        match self {
+            Signal::Constant(_) => 0.0,
+            Signal::Ramp { t0, v0, t1, v1 } => {
+                if t <= *t0 || t >= *t1 {
+                    0.0
+                } else {
+                    (v1 - v0) / (t1 - t0)
+                }
+            }
+            Signal::Table { t0, table } => {
+                // Held at its ends beyond the table.
+                let (x, tau) = (table.x(), t - t0);
+                if tau <= x[0] || tau >= x[x.len() - 1] {
+                    0.0
+                } else {
+                    table.slope_at(tau)
+                }
+            }
+            Signal::Sine { t0, amplitude, .. } => {
+                if t <= *t0 {
+                    0.0
+                } else {
+                    let (phi, omega) = self.phase(t);
+                    amplitude * omega * phi.cos()
+                }
+            }
+        }
+    }
+
+    /// A sine's phase φ and its rate ω = 2π·f(τ) at t (zero for other signals).
+    #[inline]
+    fn phase(&self, t: f64) -> (f64, f64) {
+        let Signal::Sine { t0, f0, f1, sweep, .. } = *self else { return (0.0, 0.0) };
+        let tau = t - t0;
+        let tau_s = tau.min(sweep);
+        let k = if sweep > 0.0 { (f1 - f0) / sweep } else { 0.0 };
+        let phi = std::f64::consts::TAU * (f0 * tau_s + 0.5 * k * tau_s * tau_s + f1 * (tau - tau_s));
+        let f = if tau < sweep { f0 + k * tau } else { f1 };
+        (phi, std::f64::consts::TAU * f)
     }
 }
 
@@ -110,6 +166,9 @@ pub enum Action {
     RampBy { by: f64, duration: f64 },
     /// Play a table against time since the event.
     Table(Table1),
+    /// Oscillate about the value in force: amplitude, frequency (Hz), swept linearly to
+    /// `to_frequency` over `sweep_time` (s).
+    Sine { amplitude: f64, frequency: f64, to_frequency: f64, sweep_time: f64 },
 }
 
 /// A scheduled event.
@@ -192,6 +251,12 @@ impl Inputs {
         self.signals[i].value(t)
     }
 
+    /// The rate of change of input i at time t.
+    #[inline]
+    pub fn rate(&self, i: usize, t: f64) -> f64 {
+        self.signals[i].rate(t)
+    }
+
     /// Fires every pending event whose trigger is met at time t with the given distance and
     /// forward speed. Returns how many fired.
     pub fn apply_events(&mut self, s: &TriggerState) -> usize {
@@ -218,6 +283,7 @@ impl Inputs {
                 Action::Ramp { to, duration } => Signal::Ramp { t0: t, v0: now, t1: t + duration.max(1e-12), v1: *to },
                 Action::RampBy { by, duration } => Signal::Ramp { t0: t, v0: now, t1: t + duration.max(1e-12), v1: now + by },
                 Action::Table(table) => Signal::Table { t0: t, table: table.clone() },
+                Action::Sine { amplitude, frequency, to_frequency, sweep_time } => Signal::Sine { t0: t, mean: now, amplitude: *amplitude, f0: *frequency, f1: *to_frequency, sweep: *sweep_time },
             };
             self.events[k].fired_at = Some(t);
             n += 1;
@@ -250,5 +316,28 @@ mod tests {
         inp.reset();
         assert_eq!(inp.value(0, 2.0), 1.0);
         assert!(inp.events.iter().all(|e| e.fired_at.is_none()));
+    }
+    /// A sine and a linear sweep: each signal's rate is the central difference of its
+    /// value (the sweep's included, through its end and into the held frequency), a sine
+    /// repeats after a period, and a sweep from 1 to 3 Hz over 2 s has turned through
+    /// 2π·(1·2 + 2·2/2) = 2π·4 at its end; a ramp's and a table's rates are their slopes
+    /// inside and zero beyond.
+    #[test]
+    fn signals_rates_are_their_derivatives() {
+        let sine = Signal::Sine { t0: 1.0, mean: 0.5, amplitude: 0.01, f0: 2.0, f1: 2.0, sweep: 0.0 };
+        let sweep = Signal::Sine { t0: 1.0, mean: 0.0, amplitude: 1.0, f0: 1.0, f1: 3.0, sweep: 2.0 };
+        let ramp = Signal::Ramp { t0: 1.0, v0: 0.0, t1: 3.0, v1: 4.0 };
+        let table = Signal::Table { t0: 1.0, table: Table1::new(vec![0.0, 1.0, 2.0], vec![0.0, 1.0, 3.0]).unwrap() };
+        let h = 1e-6;
+        for s in [&sine, &sweep, &ramp, &table] {
+            for t in [1.3, 1.77, 2.5, 2.999, 3.2, 3.7, 4.5] {
+                let fd = (s.value(t + h) - s.value(t - h)) / (2.0 * h);
+                assert!((s.rate(t) - fd).abs() < 1e-5 * s.rate(t).abs().max(1.0), "{s:?} at {t}: {} vs {fd}", s.rate(t));
+            }
+        }
+        assert!((sine.value(1.3) - sine.value(1.8)).abs() < 1e-12 && sine.value(0.5) == 0.5);
+        assert!(sweep.value(3.0).abs() < 1e-9 && (sweep.rate(3.0) - std::f64::consts::TAU * 3.0).abs() < 1e-9);
+        assert_eq!((ramp.rate(0.5), ramp.rate(2.0), ramp.rate(3.5)), (0.0, 2.0, 0.0));
+        assert_eq!((table.rate(1.5), table.rate(2.5), table.rate(3.5)), (1.0, 2.0, 0.0));
     }
 }

@@ -50,6 +50,7 @@ use crate::model::antiskid::{AntiSkidController, AntiSkidParams};
 use crate::model::brake::{BrakeEval, BrakeModel, BrakeParams};
 use crate::model::hydraulics::{HydraulicsParams, ValveModel};
 use crate::model::steering::{SteeringEval, SteeringModel, SteeringParams};
+use crate::model::shaker::{Shaker, ShakerEval};
 use crate::model::{InputDecl, Subsystem};
 pub use cache::ComponentCache;
 pub use channels::{Channel, Source};
@@ -109,7 +110,8 @@ pub struct SystemSpec {
 /// each kind's shared inputs once (the airframe's, the runway's, the brakes' pressure
 /// command), then the per-instance ones — every braked wheel's pressure limit
 /// `gear.<leg>.wheel[<i>].brake_limit`, which an anti-skid law sets, and its lock
-/// `gear.<leg>.wheel[<i>].brake_lock`.
+/// `gear.<leg>.wheel[<i>].brake_lock`; every leg's shaker inputs
+/// ([`crate::model::shaker`]).
 pub fn input_decls(airframe: &AirframeParams, legs: &[LegSpec]) -> Vec<(String, &'static str, f64)> {
     let mut v: Vec<(String, &'static str, f64)> = Vec::new();
     let braked = legs.iter().any(|l| l.brake.is_some());
@@ -134,6 +136,11 @@ pub fn input_decls(airframe: &AirframeParams, legs: &[LegSpec]) -> Vec<(String, 
     }
     for l in legs.iter().filter(|l| l.steering.is_some()) {
         for (name, unit) in crate::model::steering::input_names(&l.name) {
+            v.push((name, unit, 0.0));
+        }
+    }
+    for l in legs {
+        for (name, unit) in crate::model::shaker::input_names(&l.name) {
             v.push((name, unit, 0.0));
         }
     }
@@ -248,6 +255,9 @@ pub struct LegNode {
     pub steering: Option<SteeringNode>,
     /// The bogie, where the wheel group is one.
     pub bogie: Option<BogieNode>,
+    /// Indices of the leg's shaker inputs: ground elevation, ground velocity, axle force.
+    pub shaker: [usize; 3],
+    shaker_ledger: Slots,
     oleo_ledger: Slots,
     structure_ledger: Slots,
 }
@@ -329,6 +339,7 @@ pub struct LegEval {
     pub brakes: Vec<BrakeEval>,
     pub steering: SteeringEval,
     pub bogie: BogieEval,
+    pub shaker: ShakerEval,
 }
 
 /// Why a system cannot be assembled.
@@ -420,6 +431,8 @@ impl Model {
                 mode_shape: Vec::new(),
                 steering,
                 bogie,
+                shaker: [usize::MAX; 3],
+                shaker_ledger: ledger.register::<Shaker>(),
                 oleo: oleo(&l.oleo),
                 axle,
                 axle_offset,
@@ -444,6 +457,7 @@ impl Model {
             inputs.events.push(Event { trigger: *trigger, input, action: action.clone(), fired_at: None });
         }
         for leg in &mut legs {
+            leg.shaker = crate::model::shaker::input_names(&leg.name).map(|(n, _)| inputs.index(&n).expect("declared"));
             if let Some(st) = &mut leg.steering {
                 let [(command, _), (torque, _)] = crate::model::steering::input_names(&leg.name);
                 st.command_input = inputs.index(&command).expect("declared");
@@ -616,14 +630,16 @@ impl Model {
     }
 
     /// Stored and mechanical energy at state x (J): kinetic, potential (datum z = 0),
-    /// gas spring, end stops, tyre elastic and leg bending.
-    pub fn stored_energy(&self, x: &[f64]) -> f64 {
+    /// gas spring, end stops, tyre elastic and leg bending; `ground` is each leg's shaker
+    /// ground elevation at that instant (empty: none).
+    pub fn stored_energy(&self, x: &[f64], ground: &[f64]) -> f64 {
         let ac = &x[self.airframe_offset..];
         let body = self.airframe.motion(ac);
         let mut e = self.airframe.mechanical_energy(ac);
-        for leg in &self.legs {
+        for (l, leg) in self.legs.iter().enumerate() {
             let k = self.leg_kinematics(leg, &body, x);
             let r_axle = k.axle;
+            let raised = ground.get(l).copied().unwrap_or(0.0);
             e += leg.axle.mechanical_energy(&r_axle, &k.axle_velocity);
             e += leg.oleo.stored_energy(k.stroke);
             e += leg.structure.stored_energy(k.deflection, k.side_deflection);
@@ -638,7 +654,7 @@ impl Model {
                 let (r, _) = self.wheel_centre(leg, w, &body, &k, x);
                 let (h, _, _) = self.runway.profile(r.x, r.y);
                 e += w.wheel.kinetic_energy(x[w.omega]);
-                e += w.tyre.elastic_energy(w.tyre.radius + r.z + h);
+                e += w.tyre.elastic_energy(w.tyre.radius + r.z + h + raised);
                 if let Some((s, o)) = w.brake.as_ref().and_then(|b| b.stator.as_ref()) {
                     e += s.energy(&x[*o..]);
                 }
@@ -650,11 +666,17 @@ impl Model {
         e
     }
 
-    /// Energy balance residual (J): stored(x) + dissipated − external work − stored(x0).
+    /// Energy balance residual (J): stored(x) + dissipated − external work − stored(x0),
+    /// with each leg's shaker ground elevation at the two instants (`ground0`, `ground`).
     /// Zero for exact integration.
-    pub fn energy_residual(&self, x0: &[f64], x: &[f64]) -> f64 {
+    pub fn energy_residual(&self, x0: &[f64], ground0: &[f64], x: &[f64], ground: &[f64]) -> f64 {
         let o = self.ledger_offset;
-        self.stored_energy(x) + self.ledger.net_loss(&x0[o..], &x[o..]) - self.stored_energy(x0)
+        self.stored_energy(x, ground) + self.ledger.net_loss(&x0[o..], &x[o..]) - self.stored_energy(x0, ground0)
+    }
+
+    /// Each leg's shaker ground elevation (m) under `inputs` at time t.
+    pub fn ground_elevations(&self, inputs: &Inputs, t: f64) -> Vec<f64> {
+        self.legs.iter().map(|l| inputs.value(l.shaker[0], t)).collect()
     }
 
     /// Kinetic energy of the airframe, the unsprung masses, the bogie beams (their rotation
@@ -961,7 +983,11 @@ impl Sim {
         for (leg, ev) in m.legs.iter().zip(ws.scratch.legs.iter_mut()) {
             // Kinematics down: airframe → attachment → leg frame → axle → tyre contact.
             let LegKinematics { axle: r_axle, axle_velocity: v_axle, strut: es, fore: ep, stroke, stroke_rate, deflection: defl, deflection_rate: defl_rate, side: el, side_deflection, side_rate } = m.leg_kinematics_of::<ROTATES>(leg, &body, x);
+            // The shaker's raised ground and its rate under the whole leg, and its force.
+            let [ie, iv, iff] = leg.shaker;
+            let (raised, raise_rate, axle_force) = (ws.inputs.value(ie, t), ws.inputs.value(iv, t) + ws.inputs.rate(ie, t), ws.inputs.value(iff, t));
             let (h, dh, dhy) = if flat { (0.0, 0.0, 0.0) } else { m.runway.profile(r_axle.x, r_axle.y) };
+            let h = h + raised;
             let dry = m.runway_dry;
             let lambda = if dry { friction_input * m.runway.friction(r_axle.x) } else { 0.0 };
             let (mut fz, mut drag, mut slope, mut slope_y, mut side) = (0.0, 0.0, 0.0, 0.0, 0.0);
@@ -997,6 +1023,7 @@ impl Sim {
                     let dr = body.direction(&Vector3::new(dr[0], 0.0, dr[1]));
                     let (r, v) = (r_axle + rel, v_axle + body.rate.cross(&rel) + dr * rate);
                     let (h, dh, dhy) = if flat { (0.0, 0.0, 0.0) } else { m.runway.profile(r.x, r.y) };
+                    let h = h + raised;
                     let lambda = if dry { friction_input * m.runway.friction(r.x) } else { 0.0 };
                     let (v_fwd, v_lat) = if leg.axle.planar { (v.x, 0.0) } else { (v.dot(&e_f), v.dot(&e_l)) };
                     *pt = ContactPoint { r, v, h, dh, dhy, lambda, v_fwd, v_lat, rel, dr };
@@ -1010,7 +1037,7 @@ impl Sim {
                 let pt = if leg.bogie.is_some() { &on_beam[w.axle] } else { &at_axle };
                 let (dh, dhy) = (pt.dh, pt.dhy);
                 let delta = w.tyre.radius + pt.r.z + pt.h;
-                let delta_rate = pt.v.z + dh * pt.v.x + dhy * pt.v.y;
+                let delta_rate = pt.v.z + dh * pt.v.x + dhy * pt.v.y + raise_rate;
                 let omega = x[w.omega];
                 // A wheel off the axle's centre rolls at its own speed while the group yaws.
                 let v_fwd = pt.v_fwd - w.offset * yaw_rate;
@@ -1130,7 +1157,10 @@ impl Sim {
                 feed::<SteeringModel>(&st.ledger, &e, &mut d[lo..]);
                 ev.steering = e;
             }
-            let mut f_axle = ground + es * strut.total - ep * st.bending;
+            let mut f_axle = ground + es * strut.total - ep * st.bending - Vector3::new(0.0, 0.0, axle_force);
+            let sh = ShakerEval::new(raised, raise_rate, axle_force, v_axle.z, fz);
+            feed::<Shaker>(&leg.shaker_ledger, &sh, &mut d[lo..]);
+            ev.shaker = sh;
             if !planar {
                 f_axle -= el * st.side_force;
             }
