@@ -1,6 +1,8 @@
-//! The axle shaker rig (`scenario/shaker.rs`) against the linearised model: the simulated
-//! steady response to a small sine is the state-space frequency response, and a sweep
-//! peaks where the linearisation puts the gear's heave mode.
+//! The simulation against its linearisation: the axle shaker rig's (`scenario/shaker.rs`)
+//! steady response to a small sine is the state-space frequency response and its sweep
+//! peaks where that response does; the whole aircraft's response to a sinusoidal runway
+//! is the frequency response to every leg's runway at once; and a 1-cosine bump crossed
+//! at a range of speeds gives its largest response where the linear model does.
 
 use gearsim::scenario::linearise::linearise_case;
 use nalgebra::Complex;
@@ -144,4 +146,78 @@ fn fit_sine(t: &[f64], y: &[f64], w: f64, from: f64) -> (f64, f64) {
     }
     let c = m.lu().solve(&r).unwrap();
     (c[1].hypot(c[2]), c[1].atan2(c[2]).to_degrees())
+}
+
+/// A small 1-cosine bump (0.1 mm high, λ = 20 m long) crossed by the whole aircraft at
+/// speeds from 10 to 50 m/s — around V = λ·f for its heave and pitch on the gear, about
+/// 1.5 Hz — once its roll has settled (20 s on): the CG's largest heave excursion against
+/// speed, from the simulation (the bump run less the same run on a flat runway), is the
+/// linearised model's time response to the bump under each leg in turn (RK4 on the
+/// state-space model about that roll), within 5 % at every speed (0.1 % seen), and both
+/// put the largest response at the same speed of the grid (30 m/s = λ·1.5 Hz; the
+/// quasi-static 0.1 mm at 10 m/s, 20 % more at 30 m/s, less again at 50 m/s).
+#[test]
+fn bump_response_peaks_where_the_linearisation_puts_it() {
+    let (a, lambda) = (1e-4, 20.0);
+    let dir = tempfile::tempdir().unwrap();
+    let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
+    let line = src.lines().find(|l| l.starts_with("runway = ")).unwrap().to_string();
+    let components = crate::common::root().join("studies/components").display().to_string();
+    let case = |name: &str, runway: &str, speed: f64, duration: f64| {
+        let rw = dir.path().join(format!("{name}_runway.toml"));
+        std::fs::write(&rw, runway).unwrap();
+        let text = src.replace(&line, &format!("runway = \"{}\"", rw.display())).replace("../components", &components);
+        let p = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&p, text).unwrap();
+        let o: Vec<String> = [format!("scenario.speed={speed}"), format!("scenario.duration={duration}"), "scenario.window=1".into(), "solver.rtol=1e-8".into(), "output.every=1".into(), "output.channels=[\"aircraft.z\"]".into()].to_vec();
+        gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let out = "aircraft.z".to_string();
+    let (mut sim_peaks, mut lin_peaks) = (Vec::new(), Vec::new());
+    let speeds = [10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0];
+    for &v in &speeds {
+        let start = 20.0 * v + 40.0;
+        let duration = (start + lambda + 20.0) / v + 3.0;
+        let flat = case("flat", "friction_scale = 1.0\n", v, duration);
+        let bump = case("bump", &format!("friction_scale = 1.0\n[[bumps]]\nstart = {start}\nlength = {lambda}\nheight = {a}\n"), v, duration);
+        let (rf, rb) = (run(&flat), run(&bump));
+        let (tf, yf) = (crate::common::column(&rf, "time"), crate::common::column(&rf, &out));
+        let (tb, yb) = (crate::common::column(&rb, "time"), crate::common::column(&rb, &out));
+        // The flat run read at the bump run's instants (both dense: every step kept).
+        let at = |t: f64| {
+            let k = tf.partition_point(|&x| x < t).clamp(1, tf.len() - 1);
+            let s = (t - tf[k - 1]) / (tf[k] - tf[k - 1]);
+            yf[k - 1] + s * (yf[k] - yf[k - 1])
+        };
+        sim_peaks.push(tb.iter().zip(yb).map(|(&t, &y)| (y - at(t)).abs()).fold(0.0, f64::max));
+        // The linear model: each leg meets the bump as its x does.
+        let lin = linearise_case(&flat, Some(20.0), std::slice::from_ref(&out)).unwrap();
+        let m = &rf.model;
+        let legs: Vec<(usize, usize, f64)> = m
+            .legs
+            .iter()
+            .map(|l| (lin.input(&format!("gear.{}.ground_elevation", l.name)).unwrap(), lin.input(&format!("gear.{}.ground_velocity", l.name)).unwrap(), l.axle.motion(&rf.initial_state[l.axle_offset..]).0.x))
+            .collect();
+        let lead = legs.iter().map(|l| l.2).fold(f64::NEG_INFINITY, f64::max);
+        let k = std::f64::consts::TAU / lambda;
+        let dt = 1e-3;
+        let steps = (((lambda + 20.0) / v + 3.0) / dt) as usize;
+        let rows = lin.time_response(dt, steps, &mut |t, u| {
+            u.fill(0.0);
+            for &(e, vel, x0) in &legs {
+                // Distance onto the bump: the lead leg 1 m short of it at t = 0.
+                let r = x0 - lead - 1.0 + v * t;
+                if r > 0.0 && r < lambda {
+                    u[e] = 0.5 * a * (1.0 - (k * r).cos());
+                    u[vel] = 0.5 * a * k * v * (k * r).sin();
+                }
+            }
+        });
+        lin_peaks.push(rows.iter().map(|y| y[0].abs()).fold(0.0, f64::max));
+    }
+    for (i, v) in speeds.iter().enumerate() {
+        assert!((sim_peaks[i] / lin_peaks[i] - 1.0).abs() < 0.05, "at {v} m/s: simulated {} N, linearised {} N", sim_peaks[i], lin_peaks[i]);
+    }
+    let argmax = |p: &[f64]| p.iter().enumerate().fold((0, 0.0), |b, (i, &x)| if x > b.1 { (i, x) } else { b }).0;
+    assert_eq!(argmax(&sim_peaks), argmax(&lin_peaks), "simulated {sim_peaks:?}, linearised {lin_peaks:?} at {speeds:?} m/s");
 }

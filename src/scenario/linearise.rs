@@ -160,6 +160,33 @@ impl Linearisation {
         )
     }
 
+    /// The linear model's time response from rest (δx = 0) to input deviations `u(t, δu)`
+    /// (it fills δu, one per input), by classical RK4 at step `dt` for `steps` steps: the
+    /// outputs' deviations y = C·δx + D·δu at each step's end, a row per step.
+    pub fn time_response(&self, dt: f64, steps: usize, u: &mut dyn FnMut(f64, &mut [f64])) -> Vec<Vec<f64>> {
+        let (n, nu) = (self.a.nrows(), self.b.ncols());
+        let mut x = DVector::<f64>::zeros(n);
+        let mut du = vec![0.0; nu];
+        let mut f = |t: f64, x: &DVector<f64>, du: &mut Vec<f64>| -> DVector<f64> {
+            u(t, du);
+            &self.a * x + &self.b * DVector::from_column_slice(du)
+        };
+        let mut rows = Vec::with_capacity(steps);
+        for k in 0..steps {
+            let t = k as f64 * dt;
+            let k1 = f(t, &x, &mut du);
+            let k2 = f(t + 0.5 * dt, &(&x + &k1 * (0.5 * dt)), &mut du);
+            let k3 = f(t + 0.5 * dt, &(&x + &k2 * (0.5 * dt)), &mut du);
+            let k4 = f(t + dt, &(&x + &k3 * dt), &mut du);
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
+            // The inputs at the step's end, for the direct term.
+            f(t + dt, &x, &mut du);
+            let y = &self.c * &x + &self.d * DVector::from_column_slice(&du);
+            rows.push(y.iter().copied().collect());
+        }
+        rows
+    }
+
     /// Index of a named input.
     pub fn input(&self, name: &str) -> Option<usize> {
         self.inputs.iter().position(|n| n == name)
@@ -234,6 +261,31 @@ fn shape_of(a: &DMatrix<f64>, l: Complex<f64>, scale: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The time response of an oscillator ẍ + 2ζωẋ + ω²x = ω²u to a unit step is the closed
+    /// form 1 − e^{−ζωt}(cos ω_d t + ζω/ω_d·sin ω_d t), to 1e-9 at a 1 ms RK4 step; and its
+    /// frequency response at ω is 1/(2iζ), amplitude 1/(2ζ) and phase −90°.
+    #[test]
+    fn oscillator_step_and_frequency_responses() {
+        let (w, z) = (std::f64::consts::TAU * 2.0, 0.1);
+        let lin = Linearisation {
+            time: 0.0,
+            states: vec!["x".into(), "v".into()],
+            inputs: vec!["u".into()],
+            outputs: vec!["x".into()],
+            a: DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -w * w, -2.0 * z * w]),
+            b: DMatrix::from_row_slice(2, 1, &[0.0, w * w]),
+            c: DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+            d: DMatrix::zeros(1, 1),
+            modes: vec![],
+        };
+        let rows = lin.time_response(1e-3, 1000, &mut |_, u| u[0] = 1.0);
+        let wd = w * (1.0 - z * z).sqrt();
+        let exact = 1.0 - (-z * w).exp() * (wd.cos() + z * w / wd * wd.sin());
+        assert!((rows[999][0] - exact).abs() < 1e-9, "{} vs {exact}", rows[999][0]);
+        let h = lin.frequency_response(w, &[(0, Complex::new(1.0, 0.0))]).unwrap()[0];
+        assert!((h.norm() - 1.0 / (2.0 * z)).abs() < 1e-9 && (h.arg().to_degrees() + 90.0).abs() < 1e-9, "{h}");
+    }
 
     /// A damped oscillator ẍ + 2ζω ẋ + ω² x = 0 (ω = 2π·3 rad/s, ζ = 0.05) and a decoupled
     /// first-order lag (time constant 0.1 s): the modes are 3 Hz at ζ = 0.05 with its
