@@ -891,3 +891,41 @@ fn measured_profile_file_errors_name_the_file_and_row() {
     let e = try_runway("friction_scale = 1.0\n[measured]\nfile = \"bad.csv\"\n");
     assert!(e.contains("bad.csv row 4") && e.contains("must increase"), "{e}");
 }
+
+/// The rejected take-off with the pilot's recognition time: 1 s between V₁ and the
+/// throttles, spoilers and brakes lengthens the accelerate–stop distance by more than
+/// the distance rolled in that second, V₁·1 s = 65 m, and by less than 1.6 times it: the
+/// aircraft still accelerates on its live engine and brakes from the higher speed (83 m
+/// seen); reverse thrust on the live engine then shortens it again (by 84 m).
+#[test]
+fn rejected_takeoff_pays_for_the_pilot_delay_and_reverse_helps() {
+    let base = run(&load("single_aisle_rto", &[]));
+    let late = run(&load("single_aisle_rto", &["scenario.pilot_delay=1.0"]));
+    let reversed = run(&load("single_aisle_rto", &["scenario.pilot_delay=1.0", "scenario.reverse=1.0"]));
+    let (d0, d1, d2) = (base.metric("stopping_distance"), late.metric("stopping_distance"), reversed.metric("stopping_distance"));
+    let extra = d1 - d0;
+    assert!((65.0..1.6 * 65.0).contains(&extra), "the delay added {extra} m ({d0} → {d1})");
+    assert!(d2 < d1 - 5.0, "reverse: {d2} m against {d1} m");
+    assert!(reversed.energy_balance_error < 1e-5, "{:e}", reversed.energy_balance_error);
+}
+
+/// VMCG (CS 25.149(e)) on the 6-DOF single-aisle aircraft: the left engine failing at
+/// V_EF with the pilot on the rudder after 1 s. The largest lateral deviation falls as
+/// V_EF rises (the rudder's moment grows with V² while the engine's yaw does not) and is
+/// within the rule's 30 ft at the shipped 55 m/s; with the rudder jammed (travel
+/// 0.0001 rad) the aircraft leaves the runway; the nose-wheel steering, where allowed,
+/// takes some of the deviation off; the ledger closes.
+#[test]
+fn vmcg_deviation_falls_with_speed_and_needs_the_rudder() {
+    let dev = |o: &[&str]| {
+        let r = run(&load("single_aisle_vmcg", o));
+        assert!(r.energy_balance_error < 1e-5, "{o:?}: {:e}", r.energy_balance_error);
+        r.metric("max_lateral_deviation")
+    };
+    let (d42, d55, d65) = (dev(&["scenario.engine_failure_speed=42"]), dev(&[]), dev(&["scenario.engine_failure_speed=65"]));
+    assert!(d42 > d55 && d55 > d65 && d55 < gearsim::record::VMCG_DEVIATION_LIMIT, "{d42} m at 42 m/s, {d55} at 55, {d65} at 65");
+    let jammed = dev(&["scenario.directional.rudder_limit=0.0001"]);
+    assert!(jammed > 5.0 * gearsim::record::VMCG_DEVIATION_LIMIT, "rudder jammed: {jammed} m");
+    let steered = dev(&["scenario.engine_failure_speed=42", "scenario.directional.nosewheel_steering=true"]);
+    assert!(steered < d42, "steering: {steered} m against {d42} m");
+}

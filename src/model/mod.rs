@@ -23,6 +23,7 @@ pub mod flexible;
 pub mod leg;
 pub mod longitudinal;
 pub mod oleo;
+pub mod pilot;
 pub mod rigid_body;
 pub mod five_dof;
 pub mod brake;

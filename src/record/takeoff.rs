@@ -81,9 +81,71 @@ impl Recorder for TakeOffMetrics {
     }
 }
 
+/// CS 25.149(e)'s limit on the lateral deviation after an engine failure on the ground:
+/// 30 ft (m).
+pub const VMCG_DEVIATION_LIMIT: f64 = 9.144;
+
+/// The lateral deviation after an engine failure (VMCG): from the first row with the
+/// failure input up, the largest |y − y_f| from the line y_f the aircraft held at the
+/// failure, when it came (s after the failure), and its margin to 30 ft.
+#[derive(Debug, Clone, Default)]
+pub struct VmcgMetrics {
+    /// Row indices of y and of the failure input.
+    idx: [usize; 2],
+    failed: Option<(f64, f64)>,
+    max: f64,
+    when: f64,
+}
+
+impl VmcgMetrics {
+    pub fn required_channels(&self) -> Vec<String> {
+        vec!["aircraft.y".to_string(), "input.failed_engine".to_string()]
+    }
+    /// (metric name, unit, value): NaN when the engine never failed.
+    pub fn fields(&self) -> Vec<(String, &'static str, f64)> {
+        let (m, w) = if self.failed.is_some() { (self.max, self.when) } else { (f64::NAN, f64::NAN) };
+        vec![("max_lateral_deviation".to_string(), "m", m), ("time_of_max_lateral_deviation".to_string(), "s", w), ("lateral_deviation_margin".to_string(), "m", VMCG_DEVIATION_LIMIT - m)]
+    }
+}
+
+impl Recorder for VmcgMetrics {
+    fn begin(&mut self, c: &[Channel]) {
+        let find = |n: &str| c.iter().position(|ch| ch.name == n).unwrap_or_else(|| panic!("VmcgMetrics needs channel {n} in the row"));
+        self.idx = [find("aircraft.y"), find("input.failed_engine")];
+    }
+    #[inline]
+    fn record(&mut self, t: f64, row: &[f64]) {
+        let y = row[self.idx[0]];
+        if self.failed.is_none() && row[self.idx[1]] > 0.5 {
+            self.failed = Some((t, y));
+        }
+        if let Some((t0, y0)) = self.failed {
+            let d = (y - y0).abs();
+            if d > self.max {
+                (self.max, self.when) = (d, t - t0);
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The engine fails at 2 s with the aircraft 0.3 m right of the line; it drifts to
+    /// 0.3 − 4 sin(π(t − 2)/6) and back: the largest deviation is 4 m, 3 s after the
+    /// failure, a margin of 5.144 m.
+    #[test]
+    fn deviation_from_the_failure_on() {
+        let mut m = VmcgMetrics { idx: [0, 1], ..Default::default() };
+        for k in 0..=1000 {
+            let t = k as f64 * 0.01;
+            let y = if t < 2.0 { 0.3 } else { 0.3 - 4.0 * (std::f64::consts::PI * (t - 2.0) / 6.0).sin() };
+            m.record(t, &[y, if t >= 2.0 { 1.0 } else { 0.0 }]);
+        }
+        let f = m.fields();
+        assert!((f[0].2 - 4.0).abs() < 1e-9 && (f[1].2 - 3.0).abs() < 1e-9 && (f[2].2 - 5.144).abs() < 1e-9, "{f:?}");
+    }
 
     /// A scripted climb: on the ground (z = −3 m, loaded) to t = 10 s, then airborne and
     /// climbing at 2 m/s, pitched 10°: lift-off at 10 s and the distance rolled, the screen

@@ -17,8 +17,15 @@
 //! `failed_engine` (1 for the aircraft file's first; 0: none) fails, the others' thrust
 //! goes to idle over `reaction_time`, the ground spoilers deploy over the same time
 //! and the brakes are commanded `brake_pressure` (the anti-skid and the brake line, where
-//! configured, act on it), and the run ends when the aircraft has stopped (below
-//! 0.25 m/s). Metrics add the stop's ([`crate::record::StopMetrics`]): the
+//! configured, act on it) — all `pilot_delay` seconds after V₁, with `reverse` thrust if
+//! selected — and the run ends when the aircraft has stopped (below 0.25 m/s).
+//!
+//! VMCG (CS 25.149(e)): with `engine_failure_speed` (V_EF) engine `failed_engine` fails
+//! and the take-off goes on; a `[scenario.directional]` pilot ([`crate::model::pilot`])
+//! takes the rudder (and, if allowed, the nose-wheel steering) `pilot_delay` seconds
+//! later to hold the line. Metrics add the largest lateral deviation after the failure and
+//! its margin to the rule's 30 ft (9.14 m). A directional pilot without a failure holds
+//! the line from the start. Metrics add the stop's ([`crate::record::StopMetrics`]): the
 //! accelerate–stop distance and time from the release, and every brake's energy, torque
 //! and temperatures.
 
@@ -29,8 +36,9 @@ use super::touchdown::Touchdown;
 use super::trim::{TrimError, TrimReport};
 use super::with_legs::{OwnFigures, WithLegs};
 use super::{Figure, PanelSpec, Scenario, SeriesSpec};
+use crate::model::pilot::{DirectionalLaw, DirectionalPilot};
 use crate::model::Checks;
-use crate::record::{Recorder, StopMetrics, TakeOffMetrics};
+use crate::record::{Recorder, StopMetrics, TakeOffMetrics, VmcgMetrics};
 use crate::system::{Action, Channel, Event, Model, Sim, Trigger};
 
 /// Take-off settings in a configuration's `[scenario]`.
@@ -67,9 +75,28 @@ pub struct TakeOff {
     pub reaction_time: f64,
     #[serde(default = "brake_pressure")]
     pub brake_pressure: f64,
-    /// The engine that fails at V₁ (1 for the aircraft file's first; 0: none).
+    /// The engine that fails at V₁ or at `engine_failure_speed` (1 for the aircraft file's
+    /// first; 0: none).
     #[serde(default = "first")]
     pub failed_engine: u32,
+    /// The pilot's recognition time (s): a rejection's thrust, spoilers, brakes and reverse
+    /// come this long after V₁ (the engine fails at V₁ itself), and the directional
+    /// control this long after an engine failure.
+    #[serde(default)]
+    pub pilot_delay: f64,
+    /// Reverse thrust a rejection selects (0–1), with its thrust to idle.
+    #[serde(default)]
+    pub reverse: f64,
+    /// V_EF (ground speed, m/s): engine `failed_engine` fails and the take-off goes on — a
+    /// VMCG case on a 5- or 6-DOF aircraft, whose lateral deviation after the failure is
+    /// judged against CS 25.149(e)'s 30 ft.
+    #[serde(default)]
+    pub engine_failure_speed: Option<f64>,
+    /// The pilot's directional control ([`crate::model::pilot`]): the rudder and, if
+    /// allowed, the nose wheel hold the line — from the start, or after an engine failure
+    /// and the pilot delay.
+    #[serde(default)]
+    pub directional: Option<DirectionalLaw>,
 }
 
 fn first() -> u32 {
@@ -118,6 +145,13 @@ impl crate::model::NumberFields for TakeOff {
             "reject_speed" => self.reject_speed.as_mut()?,
             "reaction_time" => &mut self.reaction_time,
             "brake_pressure" => &mut self.brake_pressure,
+            "pilot_delay" => &mut self.pilot_delay,
+            "reverse" => &mut self.reverse,
+            "engine_failure_speed" => self.engine_failure_speed.as_mut()?,
+            "directional.heading_gain" => &mut self.directional.as_mut()?.heading_gain,
+            "directional.rate_gain" => &mut self.directional.as_mut()?.rate_gain,
+            "directional.deviation_gain" => &mut self.directional.as_mut()?.deviation_gain,
+            "directional.rudder_limit" => &mut self.directional.as_mut()?.rudder_limit,
             _ => return None,
         })
     }
@@ -134,6 +168,8 @@ pub struct TakeOffFigures {
     pub takeoff: TakeOffMetrics,
     /// The stop of a rejected take-off.
     pub stop: Option<StopMetrics>,
+    /// The lateral deviation after an engine failure (VMCG).
+    pub vmcg: Option<VmcgMetrics>,
     /// V_R (m/s), for the energy balance's scale.
     pub rotate_speed: f64,
 }
@@ -144,12 +180,18 @@ impl Recorder for TakeOffFigures {
         if let Some(s) = &mut self.stop {
             s.begin(c);
         }
+        if let Some(v) = &mut self.vmcg {
+            v.begin(c);
+        }
     }
     #[inline]
     fn record(&mut self, t: f64, row: &[f64]) {
         self.takeoff.record(t, row);
         if let Some(s) = &mut self.stop {
             s.record(t, row);
+        }
+        if let Some(v) = &mut self.vmcg {
+            v.record(t, row);
         }
     }
 }
@@ -163,12 +205,18 @@ impl OwnFigures for TakeOffFigures {
         if let Some(s) = &self.stop {
             v.extend(s.required_channels().into_iter().filter(|c| c != "time"));
         }
+        if let Some(m) = &self.vmcg {
+            v.extend(m.required_channels());
+        }
         v
     }
     fn fields(&self) -> Vec<(String, &'static str, f64)> {
         let mut v = self.takeoff.fields();
         if let Some(s) = &self.stop {
             v.extend(s.fields());
+        }
+        if let Some(m) = &self.vmcg {
+            v.extend(m.fields());
         }
         v
     }
@@ -180,12 +228,22 @@ impl OwnFigures for TakeOffFigures {
         }
         let f = self.takeoff.fields();
         let get = |n: &str| f.iter().find(|x| x.0 == n).map_or(f64::NAN, |x| x.2);
-        let mut out = vec![
-            format!("lift-off: {:.1} s, {:.0} m from the release at {:.1} m/s", get("liftoff_time"), get("liftoff_distance"), get("liftoff_speed")),
-            format!("screen:   {:.1} s, {:.0} m at {:.1} m/s", get("screen_time"), get("screen_distance"), get("screen_speed")),
-        ];
+        let mut out = Vec::new();
+        if get("liftoff_time").is_nan() {
+            out.push("no lift-off within the run".to_string());
+        } else {
+            out.push(format!("lift-off: {:.1} s, {:.0} m from the release at {:.1} m/s", get("liftoff_time"), get("liftoff_distance"), get("liftoff_speed")));
+            out.push(format!("screen:   {:.1} s, {:.0} m at {:.1} m/s", get("screen_time"), get("screen_distance"), get("screen_speed")));
+        }
         if f.iter().any(|x| x.0 == "min_tail_clearance") {
             out.push(format!("least tail clearance {:.3} m", get("min_tail_clearance")));
+        }
+        if let Some(m) = self.vmcg.as_ref().filter(|m| !m.fields()[0].2.is_nan()) {
+            let g = m.fields();
+            let verdict = if g[2].2 >= 0.0 { "within" } else { "beyond" };
+            out.push(format!("engine failure: largest lateral deviation {:.2} m, {:.1} s after it — {verdict} CS 25.149(e)'s 9.14 m (margin {:.2} m)", g[0].2, g[1].2, g[2].2));
+        } else if self.vmcg.is_some() {
+            out.push("engine failure: its speed was not reached within the run".to_string());
         }
         out
     }
@@ -219,6 +277,16 @@ impl Scenario for TakeOff {
         }
         c.positive("reaction_time", self.reaction_time);
         c.non_negative("brake_pressure", self.brake_pressure);
+        c.in_range("pilot_delay", self.pilot_delay, 0.0, 10.0);
+        c.in_range("reverse", self.reverse, 0.0, 1.0);
+        if let Some(v) = self.engine_failure_speed {
+            c.rule(v > self.start_speed && v <= 150.0, "engine_failure_speed", v, "must lie in (start_speed, 150] m/s");
+            c.rule(self.reject_speed.is_none(), "engine_failure_speed", v, "a take-off either goes on after an engine failure or is rejected at reject_speed: give one");
+            c.rule(self.failed_engine > 0, "failed_engine", self.failed_engine, "an engine failure needs the engine: 1 for the aircraft file's first");
+        }
+        if let Some(d) = &self.directional {
+            d.check("directional", c);
+        }
         if let Some([x, z]) = self.tail_arm {
             c.finite("tail_arm[0]", x);
             c.finite("tail_arm[1]", z);
@@ -249,13 +317,35 @@ impl Scenario for TakeOff {
             None => schedule("elevator", Trigger::SpeedAbove(self.rotate_speed), Action::RampBy { by: self.rotation_elevator, duration: self.rotation_time }),
             Some(v1) => {
                 let at = Trigger::SpeedAbove(v1);
-                schedule("throttle", at, Action::Ramp { to: 0.0, duration: self.reaction_time });
-                schedule("spoiler", at, Action::Ramp { to: 1.0, duration: self.reaction_time });
-                schedule("brake_command", at, Action::Set(self.brake_pressure));
+                // After the pilot's delay: each action as a table from V₁, held first.
+                let (d, r) = (self.pilot_delay, self.reaction_time);
+                let later = |from: f64, to: f64, ramp: f64| match d > 0.0 {
+                    false if ramp > 0.0 => Action::Ramp { to, duration: ramp },
+                    false => Action::Set(to),
+                    true => Action::Table(crate::table::Table1::new(vec![0.0, d, d + ramp.max(1e-3)], vec![from, from, to]).expect("increasing")),
+                };
+                schedule("throttle", at, later(self.throttle, 0.0, r));
+                schedule("spoiler", at, later(0.0, 1.0, r));
+                schedule("brake_command", at, later(0.0, self.brake_pressure, 0.0));
+                if self.reverse > 0.0 {
+                    schedule("reverse", at, later(0.0, self.reverse, r));
+                }
                 if self.failed_engine > 0 {
                     schedule("failed_engine", at, Action::Set(self.failed_engine as f64));
                 }
             }
+        }
+        if let (Some(vef), None) = (self.engine_failure_speed, self.reject_speed) {
+            schedule("failed_engine", Trigger::SpeedAbove(vef), Action::Set(self.failed_engine as f64));
+        }
+        // The pilot holds the line it starts on, with the rudder (and the nose wheel).
+        if let (Some(law), true, Some(rudder)) = (self.directional, model.airframe.lateral(), model.input_index("rudder")) {
+            let a = model.airframe_offset;
+            let y0 = model.airframe.motion(&x[a..]).position.y;
+            let failed = model.input_index("failed_engine").filter(|_| self.engine_failure_speed.is_some()).map(|i| (i, self.pilot_delay));
+            let steer = model.legs.iter().find(|l| l.steering.is_some()).map(|l| l.steering.as_ref().expect("found").command_input);
+            let sign = model.airframe.aero_params().map_or(-1.0, |p| if p.yaw_rudder > 0.0 { 1.0 } else { -1.0 });
+            sim.ws.controllers.add(Box::new(DirectionalPilot::new(law, model.airframe.clone(), a, y0, failed, sign, rudder, steer)), 0.0);
         }
         if self.reject_speed.is_some() {
             sim.ws.stop = Some(Trigger::SpeedBelow(STOPPED));
@@ -264,7 +354,7 @@ impl Scenario for TakeOff {
     }
 
     fn default_channels(&self, model: &Model) -> Vec<String> {
-        let mut v: Vec<String> = ["aircraft.x", "aircraft.z", "aircraft.u", "aircraft.pitch", "aircraft.lift", "input.elevator", "input.throttle"].map(String::from).to_vec();
+        let mut v: Vec<String> = ["aircraft.x", "aircraft.z", "aircraft.u", "aircraft.pitch", "aircraft.lift", "input.elevator", "input.throttle", "aircraft.y", "aircraft.heading", "input.rudder", "input.failed_engine", "input.reverse"].map(String::from).to_vec();
         for leg in &model.legs {
             v.push(format!("gear.{}.vertical_load", leg.name));
             v.push(format!("gear.{}.oleo.stroke", leg.name));
@@ -276,7 +366,8 @@ impl Scenario for TakeOff {
     fn metrics(&self, model: &Model) -> TakeOffMetricSet {
         let legs: Vec<String> = model.legs.iter().map(|l| l.name.clone()).collect();
         let stop = self.reject_speed.map(|_| StopMetrics::new(model));
-        WithLegs::new(TakeOffFigures { takeoff: TakeOffMetrics::new(&legs, self.screen_height, self.tail_arm), stop, rotate_speed: self.rotate_speed }, model)
+        let vmcg = (self.engine_failure_speed.is_some() && model.airframe.lateral()).then(VmcgMetrics::default);
+        WithLegs::new(TakeOffFigures { takeoff: TakeOffMetrics::new(&legs, self.screen_height, self.tail_arm), stop, vmcg, rotate_speed: self.rotate_speed }, model)
     }
 
     fn figures(&self, model: &Model, _metrics: &TakeOffMetricSet) -> Vec<Figure> {
@@ -285,6 +376,12 @@ impl Scenario for TakeOff {
         let speed = PanelSpec { y_label: "ground speed (m/s)".into(), series: vec![s("u".into(), "aircraft.x", "aircraft.u".into(), 1.0)] };
         let pitch = PanelSpec { y_label: "pitch (deg)".into(), series: vec![s("pitch".into(), "aircraft.x", "aircraft.pitch".into(), 1.0)] };
         let loads = PanelSpec { y_label: "vertical load (kN)".into(), series: model.legs.iter().map(|l| s(l.name.clone(), "aircraft.x", format!("gear.{}.vertical_load", l.name), 1e-3)).collect() };
-        vec![Figure { stem: "takeoff".into(), title: format!("Take-off, rotation at {} m/s", self.rotate_speed), x_label: "distance (m)".into(), size: (1000, 1100), panels: vec![speed, pitch, height, loads], shade: None }]
+        let mut panels = vec![speed, pitch, height, loads];
+        if model.airframe.lateral() {
+            panels.push(PanelSpec { y_label: "lateral position (m, right)".into(), series: vec![s("CG".into(), "aircraft.x", "aircraft.y".into(), 1.0)] });
+            panels.push(PanelSpec { y_label: "rudder (deg)".into(), series: vec![s("rudder".into(), "aircraft.x", "input.rudder".into(), 1f64.to_degrees())] });
+        }
+        let h = 300 * panels.len() as u32;
+        vec![Figure { stem: "takeoff".into(), title: format!("Take-off, rotation at {} m/s", self.rotate_speed), x_label: "distance (m)".into(), size: (1000, h), panels, shade: None }]
     }
 }
