@@ -929,3 +929,36 @@ fn vmcg_deviation_falls_with_speed_and_needs_the_rudder() {
     let steered = dev(&["scenario.engine_failure_speed=42", "scenario.directional.nosewheel_steering=true"]);
     assert!(steered < d42, "steering: {steered} m against {d42} m");
 }
+
+/// Tip-up at the release of the single-aisle take-off (thrust at idle, so only the weight
+/// loads the gear): moving the CG aft unloads the nose gear by the lever rule — its share
+/// (x_cg − x_m)/(x_n − x_m) of the load, with x_n, x_m the nose and main axles' x, within
+/// 1 % of the weight — and shrinks the tip-back angle atan((x_cg − x_m)/h_cg) toward zero;
+/// with the CG behind the main gear there is no standing attitude, and the case is refused
+/// by its trim rather than run.
+#[test]
+fn aft_cg_unloads_the_nose_until_the_aircraft_tips() {
+    let mut last = (f64::INFINITY, f64::INFINITY);
+    for dx in [0.0, -0.4, -0.7] {
+        let cg = format!("aircraft.cg=[{}, 0.0, 0.907]", -16.680 + dx);
+        let r = run(&load("single_aisle_takeoff", &[&cg, "scenario.throttle=0.0", "scenario.duration=1.0"]));
+        let (share, angle) = (r.metric("release_nose_load_fraction"), r.metric("tip_back_angle"));
+        let m = &r.model;
+        let x = &r.initial_state;
+        let ax = |name: &str| {
+            let l = m.legs.iter().find(|l| l.name == name).unwrap();
+            l.axle.motion(&x[l.axle_offset..]).0
+        };
+        let (n, mn) = (ax("nose"), ax("left_main"));
+        let body = m.airframe.motion(&x[m.airframe_offset..]);
+        let lever = (body.position.x - mn.x) / (n.x - mn.x);
+        assert!((share - lever).abs() < 0.01, "CG {dx:+} m: nose share {share} against the lever rule {lever}");
+        let tip = ((body.position.x - mn.x) / -body.position.z).atan().to_degrees();
+        assert!((angle - tip).abs() < 1e-9 && angle > 0.0, "CG {dx:+} m: tip-back angle {angle}° against {tip}°");
+        assert!(share < last.0 && angle < last.1, "CG {dx:+} m: {share}, {angle}° after {last:?}");
+        last = (share, angle);
+    }
+    let cfg = load("single_aisle_takeoff", &["aircraft.cg=[-17.8, 0.0, 0.907]", "scenario.throttle=0.0", "scenario.duration=1.0"]);
+    let e = gearsim::scenario::run_case(&cfg, None::<&mut gearsim::record::History>, &mut Quiet).err().expect("a CG behind the mains has no standing trim");
+    assert!(e.to_string().contains("trim"), "{e}");
+}

@@ -3,6 +3,13 @@
 //! `screen_height` above its height standing: time, distance, speed) and the least tail
 //! clearance on the way, for a tail point `tail_arm` = (Δx, Δz) from the CG in body axes
 //! (z down): clearance = −z_cg + Δx·sin θ − Δz·cos θ above a flat runway, θ the pitch.
+//!
+//! Tip-up, at the release (the first row, the aircraft on its gear at its start thrust):
+//! the foremost leg's share of the gear's vertical load — zero when an aft CG, or the
+//! thrust's moment, lifts the nose — and the tip-back angle atan((x_cg − x_a)/h_cg)
+//! between the vertical through the aftmost axle x_a and the line to the CG (h_cg its
+//! height above a flat runway): the pitch at which the aircraft would tip onto its tail,
+//! negative once the CG is behind the main gear.
 
 use super::Recorder;
 use crate::system::Channel;
@@ -16,6 +23,10 @@ pub struct TakeOffMetrics {
     /// Row indices of x, u, z, pitch (deg) and each leg's vertical load.
     idx: [usize; 4],
     loads: Vec<usize>,
+    /// Row indices of each leg's axle x.
+    axles: Vec<usize>,
+    /// At the release: the foremost leg's share of the gear's load, and the tip-back angle.
+    tip: Option<(f64, f64)>,
     start: Option<(f64, f64)>,
     on_ground: bool,
     liftoff: Option<[f64; 3]>,
@@ -25,12 +36,13 @@ pub struct TakeOffMetrics {
 
 impl TakeOffMetrics {
     pub fn new(legs: &[String], screen_height: f64, tail_arm: Option<[f64; 2]>) -> Self {
-        Self { legs: legs.to_vec(), screen_height, tail_arm, idx: [0; 4], loads: Vec::new(), start: None, on_ground: false, liftoff: None, screen: None, min_tail: f64::INFINITY }
+        Self { legs: legs.to_vec(), screen_height, tail_arm, idx: [0; 4], loads: Vec::new(), axles: Vec::new(), tip: None, start: None, on_ground: false, liftoff: None, screen: None, min_tail: f64::INFINITY }
     }
 
     pub fn required_channels(&self) -> Vec<String> {
         let mut v: Vec<String> = ["aircraft.x", "aircraft.u", "aircraft.z", "aircraft.pitch"].map(String::from).to_vec();
         v.extend(self.legs.iter().map(|l| format!("gear.{l}.vertical_load")));
+        v.extend(self.legs.iter().map(|l| format!("gear.{l}.axle.x")));
         v
     }
 
@@ -45,6 +57,8 @@ impl TakeOffMetrics {
             ("screen_time".to_string(), "s", s[0]),
             ("screen_distance".to_string(), "m", s[1]),
             ("screen_speed".to_string(), "m/s", s[2]),
+            ("release_nose_load_fraction".to_string(), "-", self.tip.map_or(n, |t| t.0)),
+            ("tip_back_angle".to_string(), "deg", self.tip.map_or(n, |t| t.1)),
         ];
         if self.tail_arm.is_some() {
             v.push(("min_tail_clearance".to_string(), "m", if self.min_tail.is_finite() { self.min_tail } else { n }));
@@ -58,12 +72,23 @@ impl Recorder for TakeOffMetrics {
         let find = |n: &str| c.iter().position(|ch| ch.name == n).unwrap_or_else(|| panic!("TakeOffMetrics needs channel {n} in the row"));
         self.idx = [find("aircraft.x"), find("aircraft.u"), find("aircraft.z"), find("aircraft.pitch")];
         self.loads = self.legs.iter().map(|l| find(&format!("gear.{l}.vertical_load"))).collect();
+        self.axles = self.legs.iter().map(|l| find(&format!("gear.{l}.axle.x"))).collect();
     }
 
     #[inline]
     fn record(&mut self, t: f64, row: &[f64]) {
         let (x, u, z, pitch) = (row[self.idx[0]], row[self.idx[1]], row[self.idx[2]], row[self.idx[3]].to_radians());
         let (x0, z0) = *self.start.get_or_insert((x, z));
+        if self.tip.is_none() && !self.axles.is_empty() {
+            // At the release, on the gear: the foremost leg's share of the load, and the
+            // angle at the aftmost axle between the vertical and the line to the CG.
+            let ax: Vec<f64> = self.axles.iter().map(|&i| row[i]).collect();
+            let fore = (0..ax.len()).fold(0, |b, k| if ax[k] > ax[b] { k } else { b });
+            let aft = ax.iter().copied().fold(f64::INFINITY, f64::min);
+            let total: f64 = self.loads.iter().map(|&i| row[i]).sum();
+            let share = if self.axles.len() > 1 && total > 0.0 { row[self.loads[fore]] / total } else { f64::NAN };
+            self.tip = Some((share, ((x - aft) / -z).atan().to_degrees()));
+        }
         let loaded = self.loads.iter().any(|&i| row[i] > 0.0);
         if loaded {
             self.on_ground = true;
