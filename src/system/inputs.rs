@@ -25,8 +25,19 @@ pub enum Signal {
 }
 
 impl Signal {
+    /// The value at t. A constant — the derivative's common case, read for every input at
+    /// every evaluation — inline; the others out of line, so their arms do not swell the
+    /// derivative's loop.
     #[inline]
     pub fn value(&self, t: f64) -> f64 {
+        match self {
+            Signal::Constant(v) => *v,
+            _ => self.varying_value(t),
+        }
+    }
+
+    #[inline(never)]
+    fn varying_value(&self, t: f64) -> f64 {
         match self {
             Signal::Constant(v) => *v,
             Signal::Ramp { t0, v0, t1, v1 } => {
@@ -53,6 +64,14 @@ impl Signal {
     /// velocity follows.
     #[inline]
     pub fn rate(&self, t: f64) -> f64 {
+        match self {
+            Signal::Constant(_) => 0.0,
+            _ => self.varying_rate(t),
+        }
+    }
+
+    #[inline(never)]
+    fn varying_rate(&self, t: f64) -> f64 {
         match self {
             Signal::Constant(_) => 0.0,
             Signal::Ramp { t0, v0, t1, v1 } => {

@@ -1014,8 +1014,8 @@ impl Sim {
             let (v_fwd, v_lat) = if leg.axle.planar && leg.steering.is_none() { (v_axle.x, 0.0) } else { (v_axle.x * e_f.x + v_axle.y * e_f.y, v_axle.x * e_l.x + v_axle.y * e_l.y - trail * yaw_rate) };
             let at_axle = ContactPoint { r: r_axle, v: v_axle, h, dh, dhy, lambda, v_fwd, v_lat, ..Default::default() };
             // A bogie's axles, each where the beam's pitch puts it, on the runway under it.
-            let mut on_beam = [ContactPoint::default(); MAX_AXLES];
-            if let Some(b) = &leg.bogie {
+            let on_beam = leg.bogie.as_ref().map(|b| {
+                let mut on_beam = [ContactPoint::default(); MAX_AXLES];
                 let (beta, rate) = (x[b.offset], x[b.offset + 1]);
                 for (k, pt) in on_beam.iter_mut().enumerate().take(b.params.axles.len()) {
                     let (r, dr) = b.params.axle_position(k, beta);
@@ -1028,13 +1028,17 @@ impl Sim {
                     let (v_fwd, v_lat) = if leg.axle.planar { (v.x, 0.0) } else { (v.dot(&e_f), v.dot(&e_l)) };
                     *pt = ContactPoint { r, v, h, dh, dhy, lambda, v_fwd, v_lat, rel, dr };
                 }
-            }
+                on_beam
+            });
             // The ground's moment on the beam (generalised, about its pivot), its couple on
             // the strut, and each axle's load.
             let (mut beam_moment, mut couple, mut axle_load) = (0.0, Vector3::zeros(), [0.0; MAX_AXLES]);
             let mut tyre_torque = 0.0;
             for ((w, c_out), b_out) in leg.wheels.iter().zip(ev.tyres.iter_mut()).zip(ev.brakes.iter_mut()) {
-                let pt = if leg.bogie.is_some() { &on_beam[w.axle] } else { &at_axle };
+                let pt = match &on_beam {
+                    Some(beam) => &beam[w.axle],
+                    None => &at_axle,
+                };
                 let (dh, dhy) = (pt.dh, pt.dhy);
                 let delta = w.tyre.radius + pt.r.z + pt.h;
                 let delta_rate = pt.v.z + dh * pt.v.x + dhy * pt.v.y + raise_rate;

@@ -1,0 +1,40 @@
+//! Ground-roll benchmarks against the budgets of the rough-runway and take-off cases:
+//!
+//! - `takeoff_wide_body_case`: the shipped wide-body take-off (two four-wheel bogie mains
+//!   with pitch trimmers and a twin nose gear, 60 s from brake release through lift-off to
+//!   the climb), a whole case as a study runs it: assembly, the ground trim, integration
+//!   and online metrics. Budget: 50 ms on one core.
+//! - `rough_runway_2km_case`: the shipped 6-DOF single-aisle aircraft over 2 km of the ISO
+//!   8608 class A random runway at 70 m/s (28.6 s). Budget: 60 ms.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use gearsim::scenario::run_metrics;
+
+fn config(name: &str, overrides: &[&str]) -> gearsim::config::Config {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("studies/configs/{name}.toml"));
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    gearsim::config::load(&p, &o).expect("example loads")
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("ground_roll");
+    g.sample_size(10);
+    let wide = config("wide_body_takeoff", &[]);
+    g.bench_function("takeoff_wide_body_case", |b| {
+        b.iter(|| {
+            let model = gearsim::scenario::run::assemble(&wide).unwrap();
+            black_box(run_metrics(&wide, &model, &[]).unwrap().1[0])
+        })
+    });
+    let rough = config("single_aisle_rough_runway", &["scenario.speed=70", "scenario.duration=28.571", "scenario.window=26"]);
+    g.bench_function("rough_runway_2km_case", |b| {
+        b.iter(|| {
+            let model = gearsim::scenario::run::assemble(&rough).unwrap();
+            black_box(run_metrics(&rough, &model, &[]).unwrap().1[0])
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
