@@ -47,7 +47,9 @@ enum Command {
     /// writes what it has and exits with code 5; Ctrl-C stops it (code 130).
     Run {
         /// Configuration file, e.g. studies/configs/main_gear_drop_3p05_spinup.toml or
-        /// studies/configs/single_aisle_touchdown_3p05.toml
+        /// studies/configs/single_aisle_touchdown_3p05.toml. Its [scenario] kind is one of
+        /// drop_test, braking, steering_rig, shaker, touchdown, rollout, taxi, takeoff (with
+        /// reject_speed a rejected take-off, with engine_failure_speed a VMCG case)
         config: PathBuf,
         /// Results folder (default: results/<configuration name>).
         #[arg(long)]
