@@ -142,3 +142,19 @@ fn brake_torque_pitches_a_bogie_without_brake_rods() {
     assert!((ratios[0] - 1.0).abs() < 0.02, "without rods: (F_front − F_aft)·a / ΣT = {}", ratios[0]);
     assert!(ratios[1].abs() < 0.02, "with rods: (F_front − F_aft)·a / ΣT = {}", ratios[1]);
 }
+
+/// The damper bogie stood on the shaker platform: the rig's static trim frees the beam's
+/// pitch (it has no spring: only the axles' loads set it) and finds it level with the two
+/// axles loaded alike (0.1 %) and carrying the whole weight; shaken by 1 mm at 2 Hz it
+/// closes its ledger with the platform's work.
+#[test]
+fn bogie_on_the_shaker_trims_level_and_closes_its_ledger() {
+    let cfg = load(DAMPER, &["scenario={kind=\"shaker\", amplitude=1e-3, frequency=2.0, duration=3.0}", "output.every=1", "output.channels=[\"all\"]"]);
+    let r = run(&cfg);
+    assert!(r.trim.converged);
+    let (f, a) = (column(&r, "gear.main.bogie.axle[0].vertical_load")[0], column(&r, "gear.main.bogie.axle[1].vertical_load")[0]);
+    assert!((f / a - 1.0).abs() < 1e-3 && ((f + a) / r.model.drop_weight() - 1.0).abs() < 1e-3, "front {f} N, aft {a} N");
+    assert!(column(&r, "gear.main.bogie.pitch")[0].abs() < 0.01);
+    assert!(r.energy_balance_error < 1e-6, "{:e}", r.energy_balance_error);
+    assert!(column(&r, "energy.shaker_work").iter().any(|w| w.abs() > 1.0));
+}

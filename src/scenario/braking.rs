@@ -187,7 +187,8 @@ impl Scenario for Braking {
 
 /// A rig's carriage rolling freely at `speed` on its one leg, the tyre pressed by the
 /// carriage's weight or by `vertical_load` (N) through the lift factor, trimmed statically
-/// (strut, tyre, wheel speeds and slips steady); the inputs as set, reset.
+/// (strut, tyre, bogie, wheel speeds and slips steady; at speed 0 the wheels stand still);
+/// the inputs as set, reset.
 pub(crate) fn rolling_trim(sim: &mut Sim, speed: f64, vertical_load: Option<f64>) -> Result<(Vec<f64>, TrimReport), TrimError> {
     let model = sim.model.clone();
     let a = model.airframe_offset;
@@ -222,13 +223,20 @@ pub(crate) fn rolling_trim(sim: &mut Sim, speed: f64, vertical_load: Option<f64>
             }
             targets.push(Target { name: format!("gear.{}.axle relative {name}̇", leg.name), terms });
         }
-        for (i, w) in leg.wheels.iter().enumerate() {
+        // At rest (a shaker rig) the wheels do not roll, and their slips have no dynamics.
+        for (i, w) in leg.wheels.iter().enumerate().filter(|_| speed > 0.0) {
             x[w.omega] = speed / w.tyre.radius;
             free.push((w.omega, format!("gear.{}.wheel[{i}].omega", leg.name)));
             targets.push(Target { name: format!("gear.{}.wheel[{i}] ω̇", leg.name), terms: vec![(w.omega, 1.0)] });
             free.push((w.slip, format!("gear.{}.wheel[{i}].slip", leg.name)));
             targets.push(Target { name: format!("gear.{}.wheel[{i}] κ̇", leg.name), terms: vec![(w.slip, 1.0)] });
         }
+    }
+    for (o, name, target) in super::trim::bogie_unknowns(&model, true) {
+        // From level: both axles on the ground.
+        x[o] = 0.0;
+        free.push((o, name));
+        targets.push(Target { name: target, terms: vec![(o + 1, 1.0)] });
     }
     free.push((a + ac::Z, "aircraft.z".into()));
     targets.push(Target { name: "aircraft ẇ".into(), terms: vec![(a + ac::W, 1.0)] });

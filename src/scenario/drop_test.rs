@@ -244,12 +244,10 @@ impl Scenario for DropTest {
                 }
                 targets.push(Target { name: format!("gear.{}.axle relative {name}̇", leg.name), terms });
             }
-            // A pitch trimmer holds its bogie at its extended stop; a damper's bogie has no
-            // spring and hangs where it is put.
-            if let Some(b) = leg.bogie.as_ref().filter(|b| b.params.pitch_trimmer.is_some()) {
-                free.push((b.offset, format!("gear.{}.bogie.pitch", leg.name)));
-                targets.push(Target { name: format!("gear.{} bogie β̈", leg.name), terms: vec![(b.offset + 1, 1.0)] });
-            }
+        }
+        for (o, name, target) in super::trim::bogie_unknowns(&model, false) {
+            free.push((o, name));
+            targets.push(Target { name: target, terms: vec![(o + 1, 1.0)] });
         }
         let problem = TrimProblem { free, targets, typical: vec![], tolerance: 1e-8, max_iterations: 50 };
         let mut report = trim(sim, 0.0, &mut x, &problem)?;

@@ -343,12 +343,10 @@ fn axle_unknowns(model: &Model) -> (&'static [&'static str], Vec<String>, Vec<St
 /// only those a pitch trimmer holds — and returns their state offsets.
 fn bogie_unknowns(model: &Model, on_ground: bool, names: &mut Vec<String>, targets: &mut Vec<String>) -> Vec<usize> {
     let mut v = Vec::new();
-    for leg in &model.legs {
-        if let Some(b) = leg.bogie.as_ref().filter(|b| on_ground || b.params.pitch_trimmer.is_some()) {
-            names.push(format!("gear.{}.bogie.pitch", leg.name));
-            targets.push(format!("gear.{} bogie β̈", leg.name));
-            v.push(b.offset);
-        }
+    for (offset, name, target) in super::trim::bogie_unknowns(model, on_ground) {
+        names.push(name);
+        targets.push(target);
+        v.push(offset);
     }
     v
 }

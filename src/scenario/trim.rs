@@ -61,6 +61,21 @@ fn residuals<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &[f64], p: &TrimProb
 }
 
 /// Solves the trim problem in place on `x` at time t.
+/// The bogie pitches a trim frees, as (state offset of β, its name, its target's name —
+/// zero pitch acceleration of the beam, the state after β): on the ground every bogie's,
+/// where its axles' loads balance about its pivot; in the air only those a pitch trimmer
+/// holds against its stop (a damper's beam has no spring and hangs where it is put).
+pub fn bogie_unknowns(model: &crate::system::Model, on_ground: bool) -> Vec<(usize, String, String)> {
+    model
+        .legs
+        .iter()
+        .filter_map(|leg| {
+            let b = leg.bogie.as_ref().filter(|b| on_ground || b.params.pitch_trimmer.is_some())?;
+            Some((b.offset, format!("gear.{}.bogie.pitch", leg.name), format!("gear.{} bogie β̈", leg.name)))
+        })
+        .collect()
+}
+
 pub fn trim<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &mut [f64], p: &TrimProblem) -> Result<TrimReport, TrimError> {
     let n = p.free.len();
     if n != p.targets.len() {
