@@ -4,8 +4,9 @@
 //! Stepped sine: over the fit window — the last whole cycles of the run — each channel is
 //! fitted as y ≈ c₀ + a·cos ωτ + b·sin ωτ (τ from the excitation's start, samples as the
 //! output rows fall: the fit is exact for a sine whatever their spacing). Against the
-//! excitation U·sin ωτ its response is the phasor Y = (b + i·a)/U: amplitude |Y|·U and
-//! phase arg Y (deg, positive: leading).
+//! excitation sin ωτ its response is the phasor Y = b + i·a: amplitude |Y| (the channel's
+//! unit; divide by the excitation's amplitude for a transfer function) and phase arg Y (deg,
+//! positive: leading).
 //!
 //! Sweep: the instantaneous frequency f(τ) = f₀ + (f₁ − f₀)·τ/T at the largest excursion
 //! of each channel from its value before the excitation: the frequency of the peak
@@ -17,9 +18,8 @@ use crate::system::Channel;
 /// What the shaker does, for its recorder.
 #[derive(Debug, Clone, Copy)]
 pub struct Excitation {
-    /// Start (s), amplitude, start and end frequency (Hz), sweep time (s; 0: a sine).
+    /// Start (s), start and end frequency (Hz), sweep time (s; 0: a sine).
     pub start: f64,
-    pub amplitude: f64,
     pub f0: f64,
     pub f1: f64,
     pub sweep: f64,
@@ -63,7 +63,8 @@ impl HarmonicFit {
         &self.names
     }
 
-    fn is_sweep(&self) -> bool {
+    /// Whether the excitation is a sweep (else a sine).
+    pub fn is_sweep(&self) -> bool {
         self.ex.sweep > 0.0
     }
 
@@ -152,7 +153,7 @@ mod tests {
     /// a sweep from 1 to 5 Hz over 4 s whose channel peaks at τ = 3 s reports 4 Hz there.
     #[test]
     fn sine_fit_and_sweep_peak() {
-        let ex = Excitation { start: 1.0, amplitude: 1.0, f0: 3.0, f1: 3.0, sweep: 0.0, fit_from: 2.0 };
+        let ex = Excitation { start: 1.0, f0: 3.0, f1: 3.0, sweep: 0.0, fit_from: 2.0 };
         let mut h = HarmonicFit::new(ex, vec!["y".into()]);
         h.idx = vec![0];
         let mut t = 0.0;
@@ -165,7 +166,7 @@ mod tests {
         }
         let r = h.response(0);
         assert!((r.amplitude - 2.0).abs() < 1e-9 && (r.phase - 30.0).abs() < 1e-7, "{r:?}");
-        let ex = Excitation { start: 0.0, amplitude: 1.0, f0: 1.0, f1: 5.0, sweep: 4.0, fit_from: 0.0 };
+        let ex = Excitation { start: 0.0, f0: 1.0, f1: 5.0, sweep: 4.0, fit_from: 0.0 };
         let mut s = HarmonicFit::new(ex, vec!["y".into()]);
         s.idx = vec![0];
         for i in 0..=4000 {

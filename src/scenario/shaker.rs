@@ -93,7 +93,7 @@ impl ShakerRig {
     pub fn excitation(&self) -> Excitation {
         let sweep = if self.to_frequency.is_some() { self.duration - self.settle } else { 0.0 };
         let fit_from = (self.duration - self.fit_cycles / self.frequency).max(self.settle);
-        Excitation { start: self.settle, amplitude: self.amplitude, f0: self.frequency, f1: self.to_frequency.unwrap_or(self.frequency), sweep, fit_from }
+        Excitation { start: self.settle, f0: self.frequency, f1: self.to_frequency.unwrap_or(self.frequency), sweep, fit_from }
     }
 
     /// The input the shaker drives, for the rig's one leg.
@@ -118,7 +118,6 @@ fn responses(model: &Model) -> Vec<(String, String, &'static str)> {
 pub struct ShakerMetrics {
     fit: HarmonicFit,
     stems: Vec<(String, &'static str)>,
-    sweep: bool,
 }
 
 impl Recorder for ShakerMetrics {
@@ -152,7 +151,7 @@ impl OwnFigures for ShakerMetrics {
             .enumerate()
             .map(|(k, (stem, unit))| {
                 let r = self.fit.response(k);
-                if self.sweep {
+                if self.fit.is_sweep() {
                     format!("{stem}: largest excursion {:.5e} {unit} at {:.3} Hz", r.peak, r.peak_frequency)
                 } else {
                     format!("{stem}: amplitude {:.5e} {unit}, phase {:.2}°", r.amplitude, r.phase)
@@ -240,7 +239,7 @@ impl Scenario for ShakerRig {
         let r = responses(model);
         let fit = HarmonicFit::new(self.excitation(), r.iter().map(|x| x.0.clone()).collect());
         let stems = r.into_iter().map(|x| (x.1, x.2)).collect();
-        WithLegs::new(ShakerMetrics { fit, stems, sweep: self.to_frequency.is_some() }, model)
+        WithLegs::new(ShakerMetrics { fit, stems }, model)
     }
 
     fn figures(&self, model: &Model, _metrics: &ShakerMetricSet) -> Vec<Figure> {
