@@ -16,6 +16,7 @@ pub mod model;
 pub mod optimise;
 pub mod output;
 pub mod record;
+pub mod report;
 pub mod scenario;
 pub mod study;
 pub mod system;

@@ -121,6 +121,24 @@ enum Command {
         /// No per-iteration progress or summary.
         #[arg(long, short)]
         quiet: bool,
+        /// Also write the results folder's HTML report (report.html; see `gearsim report`).
+        #[arg(long)]
+        report: bool,
+    },
+    /// Write a self-contained HTML report of a results folder — a study's (its design and
+    /// provenance, the envelope with each critical case and its time histories, grouped
+    /// envelopes, a histogram of every metric and scatter plots against every parameter,
+    /// Sobol' indices, failed cases), an optimisation's (convergence, baseline against
+    /// optimum, constraint margins) or a single run's (summary and figures). One HTML
+    /// file with inline SVG plots and no network fetches: it opens offline and can be
+    /// attached to a report. Large studies are binned and sampled, never drawn point by
+    /// point.
+    Report {
+        /// A results folder: results/<study>, results/<problem> or results/<configuration>.
+        dir: PathBuf,
+        /// The HTML file to write (default: DIR/report.html).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -160,6 +178,9 @@ enum StudyCommand {
         /// No progress bar or summary.
         #[arg(long, short)]
         quiet: bool,
+        /// Also write the results folder's HTML report (report.html; see `gearsim report`).
+        #[arg(long)]
+        report: bool,
     },
     /// Check that every case of the plan is in the dataset exactly once (after sharded runs).
     Verify { dir: PathBuf },
@@ -317,7 +338,8 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Study(sc) => study(sc),
-        Command::Optimize { problem, out, threads, check, quiet } => optimize(problem, out, threads, check, quiet),
+        Command::Optimize { problem, out, threads, check, quiet, report } => optimize(problem, out, threads, check, quiet, report),
+        Command::Report { dir, out } => write_report(&dir, out.as_deref(), false).map(|_| ExitCode::SUCCESS),
         Command::Run { config, out, overrides, quiet } => {
             let cfg = match load(&config, &overrides) {
                 Ok(c) => c,
@@ -443,7 +465,7 @@ fn study(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
             print_post(&pp, &dir);
             Ok(ExitCode::SUCCESS)
         }
-        StudyCommand::Run { study, out, threads, shard, shard_count, resume, fail_on_case_error, quiet } => {
+        StudyCommand::Run { study, out, threads, shard, shard_count, resume, fail_on_case_error, quiet, report: html_report } => {
             let s = match load_study(&study) {
                 Ok(s) => s,
                 Err(c) => return Ok(c),
@@ -507,6 +529,9 @@ fn study(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
                 if !quiet {
                     print_post(&pp, &dir);
                 }
+                if html_report {
+                    write_report(&dir, None, quiet)?;
+                }
             } else if !quiet {
                 say!("shard done; when every shard is in: gearsim study verify {0} && gearsim study envelope {1} --out {0}", dir.display(), study.display());
             }
@@ -533,7 +558,7 @@ fn print_summary(cfg: &gearsim::config::Config, w: &gearsim::output::Written) {
     say!("  wrote {}/", w.dir.display());
 }
 
-fn optimize(path: PathBuf, out: Option<PathBuf>, threads: Option<usize>, check: bool, quiet: bool) -> anyhow::Result<ExitCode> {
+fn optimize(path: PathBuf, out: Option<PathBuf>, threads: Option<usize>, check: bool, quiet: bool, html_report: bool) -> anyhow::Result<ExitCode> {
     let problem = match gearsim::optimise::DesignProblem::load(&path) {
         Ok(p) => p,
         Err(e) => {
@@ -576,5 +601,18 @@ fn optimize(path: PathBuf, out: Option<PathBuf>, threads: Option<usize>, check: 
         }
         say!("results in {}", dir.display());
     }
+    if html_report {
+        write_report(&dir, None, quiet)?;
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Writes the HTML report of results folder `dir`.
+fn write_report(dir: &std::path::Path, out: Option<&std::path::Path>, quiet: bool) -> anyhow::Result<()> {
+    let t0 = std::time::Instant::now();
+    let w = gearsim::report::write(dir, out)?;
+    if !quiet {
+        say!("report of the {} in {}: {} ({:.0} kB, {} charts, {:.1} s)", w.kind, dir.display(), w.path.display(), w.bytes as f64 / 1e3, w.charts, t0.elapsed().as_secs_f64());
+    }
+    Ok(())
 }

@@ -9,6 +9,7 @@ mod end_to_end;
 mod optimise;
 mod physics;
 mod regression;
+mod report;
 mod shaker;
 mod shimmy;
 mod study;

@@ -35,6 +35,8 @@ pub struct Manifest<'a> {
     /// Energy balance residual over the run as a fraction of the energy to absorb.
     pub energy_balance_error: f64,
     pub outputs: Vec<String>,
+    /// The figures drawn from the time history (what `gearsim report` redraws).
+    pub figures: &'a [crate::scenario::Figure],
 }
 
 impl Manifest<'_> {

@@ -78,6 +78,7 @@ pub fn run_to_folder(cfg: &Config, dir: &Path, observer: &mut dyn Observer) -> R
         derivative_evaluations: result.outcome.evaluations,
         energy_balance_error: result.energy_balance_error,
         outputs: files.iter().map(|p| p.file_name().unwrap_or_default().to_string_lossy().into_owned()).collect(),
+        figures: &result.figures,
     };
     manifest.write(&mp)?;
     Ok(Written { dir: dir.to_path_buf(), files, result })

@@ -98,7 +98,7 @@ impl Default for Solver {
 
 /// A figure a scenario asks for: panels of series, each a y channel against an x channel,
 /// scaled for display. `output/` renders it from the case's history.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Figure {
     /// File stem in the results folder (`time_history` → `time_history.png/.svg`).
     pub stem: String,
@@ -113,7 +113,7 @@ pub struct Figure {
 }
 
 /// Shade the figure where channel `channel` lies in any of `ranges`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct ShadeSpec {
     pub channel: String,
     pub ranges: Vec<(f64, f64)>,
@@ -121,14 +121,14 @@ pub struct ShadeSpec {
 }
 
 /// One panel of a figure.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct PanelSpec {
     pub y_label: String,
     pub series: Vec<SeriesSpec>,
 }
 
 /// One curve: channel `y` × `scale` against channel `x`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SeriesSpec {
     pub label: String,
     pub x: String,

@@ -297,6 +297,8 @@ struct ShardManifest<'a> {
     seed: u64,
     cases: u64,
     design: Vec<String>,
+    /// `gearsim study plan`'s lines: each block's rows and parameters, and the total.
+    plan: Vec<String>,
     shard: Shard,
     batch_size: usize,
     threads: usize,
@@ -392,6 +394,7 @@ pub fn run(study: &Study, opts: &RunOptions, observer: &dyn StudyObserver) -> Re
         seed: study.file.seed,
         cases: total,
         design: study.design.blocks.iter().map(|b| format!("{:?} over {:?}", b.kind_name(), b.params.iter().map(|&i| study.params[i].name.as_str()).collect::<Vec<_>>())).collect(),
+        plan: super::describe_plan(study),
         shard: opts.shard,
         batch_size: study.file.batch_size,
         threads,
