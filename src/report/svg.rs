@@ -43,10 +43,16 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     }
     let raw = (hi - lo) / n.max(1) as f64;
     let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|&s| s >= raw).unwrap_or(10.0 * mag);
+    // Of 1, 2 and 5 × 10ⁿ, the step whose tick count is nearest to n.
+    let count = |s: f64| ((hi / s).floor() - (lo / s).ceil() + 1.0).max(0.0);
+    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).min_by(|a, b| (count(*a) - n as f64).abs().total_cmp(&(count(*b) - n as f64).abs())).unwrap_or(mag);
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
-    (first..=last).map(|k| k as f64 * step).map(|t| if t.abs() < 1e-12 * step { 0.0 } else { t }).collect()
+    // k·m / 10^-e rather than k·(m·10^e): 3 × 0.2 is 0.6, not 0.6000000000000001.
+    let e = raw.log10().floor() as i32;
+    let m = (step / mag).round();
+    let at = |k: i64| if e < 0 { k as f64 * m / 10f64.powi(-e) } else { k as f64 * m * 10f64.powi(e) };
+    (first..=last).map(at).collect()
 }
 
 /// Finite range of values, padded by 4 %; a flat set gets a band around its value.
@@ -208,7 +214,9 @@ pub struct Bar {
 /// Grouped bars with interval whiskers: one group per `labels` entry, one bar per series
 /// (`series[k].0` its name, `series[k].1` one bar per label).
 pub fn bars(title: &str, labels: &[String], series: &[(&str, Vec<Bar>)], y_label: &str) -> String {
-    let (w, h) = ((120.0 + 70.0 * labels.len() as f64).max(360.0), 230.0);
+    // Each group wide enough for its label at about 6.6 px a character.
+    let group_w = labels.iter().map(|l| 6.6 * l.chars().count() as f64 + 14.0).fold(70.0, f64::max);
+    let (w, h) = ((MARGIN.0 + MARGIN.1 + group_w * labels.len() as f64).max(360.0), 230.0);
     let mut s = String::new();
     open(&mut s, w, h, title);
     let all = series.iter().flat_map(|(_, b)| b.iter().flat_map(|b| [b.value, b.low, b.high]));
