@@ -662,3 +662,37 @@ fn fast_path_checks_brakes_and_steering_too() {
     assert!(rig.patched(&bad("gear.nose.steering.shimmy_damper.linear")).is_none(), "a negative damper took the fast path");
     assert!(rig.patched(&[("p".to_string(), "gear.nose.steering.shimmy_damper.linear".to_string(), toml::Value::Float(80.0))]).is_some(), "a valid damper takes the fast path");
 }
+
+/// A parameter with `also` sets every path it names to the case's value: the rough-runway
+/// study's main tyre pressure reaches both main legs' tyres (the right one a `mirror_of`
+/// twin), in the checked typed configuration the model is built from; and naming a path twice is
+/// refused with the field.
+#[test]
+fn a_parameter_sets_every_path_it_names() {
+    let s = gearsim::study::Study::load(&root().join("studies/rough_runway.toml")).unwrap();
+    assert_eq!(s.cases(), 36);
+    let k = s.params.iter().position(|p| p.name == "main_tyre_pressure").unwrap();
+    let mut seen = Vec::new();
+    for case in 0..2 {
+        let cfg = s.case_config(case).unwrap();
+        let want = match s.case_values(case)[k] {
+            gearsim::study::spec::ParamValue::Number(x) => x,
+            _ => unreachable!(),
+        };
+        let legs = &cfg.system.legs;
+        for leg in ["left_main", "right_main"] {
+            let l = legs.iter().find(|l| l.name == leg).unwrap();
+            assert!(l.wheels.iter().all(|w| w.0.inflation_pressure == want), "case {case}: {leg}");
+        }
+        let nose = legs.iter().find(|l| l.name == "nose").unwrap();
+        assert!(nose.wheels.iter().all(|w| w.0.inflation_pressure != want), "the nose tyre is not a main tyre");
+        seen.push(want);
+    }
+    assert_ne!(seen[0], seen[1], "the pressure varies between the first two cases");
+    let d = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("studies/rough_runway.toml")).unwrap().replace("also = [\"gear.right_main.tyre.inflation_pressure\"]", "also = [\"gear.left_main.tyre.inflation_pressure\"]").replace("configs/", &format!("{}/studies/configs/", root().display())).replace("\"components/", &format!("\"{}/studies/components/", root().display()));
+    let bad = d.path().join("bad.toml");
+    std::fs::write(&bad, text).unwrap();
+    let e = gearsim::study::Study::load(&bad).unwrap_err().to_string();
+    assert!(e.contains("parameters[3].also[0]") && e.contains("already sets"), "{e}");
+}

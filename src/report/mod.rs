@@ -294,7 +294,8 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
                 } else {
                     "from the design rows".into()
                 };
-                vec![Td::Text(p.name.clone()), Td::Text(p.path.clone()), Td::Text(unit_of(&p.name)), Td::Text(how)]
+                let paths = std::iter::once(&p.path).chain(&p.also).cloned().collect::<Vec<_>>().join(", ");
+                vec![Td::Text(p.name.clone()), Td::Text(paths), Td::Text(unit_of(&p.name)), Td::Text(how)]
             })
             .collect();
         b.push_str(&table("data", &["parameter".into(), "configuration path".into(), "unit".into(), "values or distribution".into()], &rows));

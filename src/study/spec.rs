@@ -22,6 +22,12 @@
 //! path = "tyre"               # a component file as a parameter (burst, low pressure…)
 //! files = ["components/tyre/46x17R20.toml", "components/tyre/46x17R20_low.toml"]
 //!
+//! [[parameters]]
+//! name = "main_tyre_pressure"
+//! path = "gear.left_main.tyre.inflation_pressure"
+//! also = ["gear.right_main.tyre.inflation_pressure"]  # more paths set to the same value
+//! values = [1.45e6, 1.53e6]   #   (a leg and its mirror_of twin, say)
+//!
 //! [[design]]                  # blocks are crossed, the last varying fastest
 //! kind = "grid"               # grid | list | monte_carlo | latin_hypercube | sobol | saltelli
 //! parameters = ["mass", "tyre"]
@@ -152,6 +158,9 @@ fn default_batch() -> usize {
 pub struct ParameterSpec {
     pub name: String,
     pub path: String,
+    /// Further paths set to the same value in every case (both legs of a mirrored pair).
+    #[serde(default)]
+    pub also: Vec<String>,
     #[serde(default)]
     pub values: Vec<f64>,
     #[serde(default)]
@@ -271,6 +280,8 @@ pub enum ParamKind {
 pub struct Param {
     pub name: String,
     pub path: String,
+    /// Further paths that take the same value.
+    pub also: Vec<String>,
     pub unit: String,
     pub kind: ParamKind,
     /// How its overrides are named in messages: "study parameter <name> (<path>)".
@@ -418,7 +429,12 @@ impl Study {
                 }
                 ParamKind::Number { values: p.values.clone(), distribution: p.distribution.clone() }
             };
-            params.push(Param { name: p.name.clone(), path: p.path.clone(), unit: p.unit.clone().unwrap_or_default(), kind, label: format!("study parameter {} ({})", p.name, p.path) });
+            for (k, a) in p.also.iter().enumerate() {
+                if *a == p.path || p.also[..k].contains(a) {
+                    errs.push(inv(format!("parameters[{i}].also[{k}]"), format!("\"{a}\""), "names a path this parameter already sets".into()));
+                }
+            }
+            params.push(Param { name: p.name.clone(), path: p.path.clone(), also: p.also.clone(), unit: p.unit.clone().unwrap_or_default(), kind, label: format!("study parameter {} ({})", p.name, p.path) });
         }
         // Design blocks.
         let mut blocks = Vec::new();
@@ -709,6 +725,9 @@ impl Study {
                 (ParamKind::File { tables, .. }, ParamValue::File(i)) => tables[i].clone(),
                 (ParamKind::Number { .. }, ParamValue::File(_)) => unreachable!("numbers have no files"),
             };
+            for a in &p.also {
+                o.push((format!("study parameter {} ({a})", p.name), a.clone(), value.clone()));
+            }
             o.push((p.label.clone(), p.path.clone(), value));
         }
         o
