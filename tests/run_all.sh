@@ -2,7 +2,7 @@
 # Every test: the Rust suite (`cargo test`) and the Python package's (pytest), after
 # installing what they need — pyarrow (an independent Parquet reader), headless Chromium
 # and tidy (the HTML report is loaded in a real browser and validated), and the Python
-# package itself with pytest, polars, DuckDB and matplotlib. Run from anywhere:
+# package itself with pytest, polars, DuckDB, matplotlib and pandas. Run from anywhere:
 #     bash tests/run_all.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,6 +21,6 @@ cargo test
 
 # The Python package, built by maturin in the same target folder (the optimised dev
 # profile, so it reuses the build above), and its tests.
-pip pytest polars duckdb matplotlib
+pip pytest polars duckdb matplotlib pandas
 pip ./python
 python3 -m pytest -q python/tests

@@ -82,6 +82,23 @@ class Run:
     def __iter__(self) -> Iterator[Any]:
         return iter((self.history, self.summary))
 
+    def to_arrow(self) -> Any:
+        """The history as a pyarrow Table (its buffers shared, not copied)."""
+        import pyarrow as pa
+
+        return pa.table(self.history)
+
+    def to_polars(self) -> Any:
+        """The history as a polars DataFrame. (``pl.DataFrame(history)`` does the same;
+        ``pl.from_arrow(history)`` gives one struct Series for a bare Arrow stream.)"""
+        import polars as pl
+
+        return pl.DataFrame(self.history)
+
+    def to_pandas(self) -> Any:
+        """The history as a pandas DataFrame (through pyarrow)."""
+        return self.to_arrow().to_pandas()
+
     def __arrow_c_stream__(self, requested_schema: Any = None) -> Any:
         return self.history.__arrow_c_stream__(requested_schema)
 

@@ -92,8 +92,10 @@ def test_run_history_is_arrow_without_a_copy():
     assert r.metrics["main_peak_vertical_load"] == peak
     got = duckdb.sql('select max("gear.main.vertical_load") as p from history').fetchall()[0][0]
     assert got == df["gear.main.vertical_load"].max()
-    # The Run itself is Arrow data too.
+    # The Run itself is Arrow data too, with conversions.
     assert pl.DataFrame(r).height == df.height
+    assert r.to_polars().equals(df) and r.to_arrow().equals(t1)
+    assert r.to_pandas()["gear.main.vertical_load"].max() == df["gear.main.vertical_load"].max()
 
 
 def test_overrides_change_the_physics():
