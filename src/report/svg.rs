@@ -103,7 +103,11 @@ impl Frame {
             let _ = write!(s, r#"<path class="grid" d="M{l:.1} {y:.1}h{w:.1}"/><text class="tick" x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#, l - 4.0, y + 3.5, num(v));
         }
         if x_ticks {
-            for v in ticks(self.x.0, self.x.1, 5) {
+            // As many ticks as the widest label leaves room for (about 6.5 px a character),
+            // two to six.
+            let chars = [self.x.0, self.x.1, 0.5 * (self.x.0 + self.x.1)].iter().map(|&v| num(v).chars().count()).max().unwrap_or(4) as f64;
+            let n = ((w / (6.5 * chars + 16.0)) as usize).clamp(2, 6);
+            for v in ticks(self.x.0, self.x.1, n) {
                 let x = self.px(v);
                 let _ = write!(s, r#"<path class="grid" d="M{x:.1} {t:.1}v{h:.1}"/><text class="tick" x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"#, t + h + 13.0, num(v));
             }
