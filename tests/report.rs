@@ -174,8 +174,8 @@ fn every_shipped_study_report_opens_in_a_browser() {
 
 /// A 100 000-case study (short drops, so it runs in about half a minute): its report bins
 /// and samples, so it stays under 5 MB and its scatter plots draw a fixed number of points
-/// whatever the case count; it still opens in the browser. (The time it takes is printed;
-/// benches/report.rs measures it.)
+/// whatever the case count; it still opens in the browser. (The time it takes is printed,
+/// not asserted; benches/report.rs times the 600-case envelope study's report.)
 #[test]
 fn report_of_a_100k_case_study_stays_small() {
     let d = tempfile::tempdir().unwrap();

@@ -276,6 +276,9 @@ fn study_run(py: Python<'_>, path: PathBuf, out: PathBuf, threads: Option<usize>
         py,
         &stop,
         || {
+            // The runner makes its own pool for the cases; this one bounds the
+            // post-processing (the critical histories run on the current pool) to
+            // `threads` too.
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build().map_err(|e| StudyError::Io { file: out.clone(), message: e.to_string() })?;
             pool.install(|| {
                 let r = runner::run(&s, &opts, &counts)?;

@@ -227,7 +227,8 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
     if crate::study::dataset::parts(dir).is_empty() {
         return Err(ReportError::NotResults { dir: dir.to_path_buf(), reason: format!("{} holds no Parquet parts yet", cases_dir.display()) });
     }
-    let df = crate::study::envelope::scan(dir).and_then(|l| l.sort(["case_id"], SortMultipleOptions::default()).collect().map_err(|e| crate::study::envelope::EnvelopeError::Polars { file: cases_dir.clone(), source: e })).map_err(|e| ReportError::Read { file: cases_dir.clone(), message: e.to_string() })?;
+    let lazy = crate::study::envelope::scan(dir).map_err(|e| ReportError::Read { file: cases_dir.clone(), message: e.to_string() })?;
+    let df = lazy.sort(["case_id"], SortMultipleOptions::default()).collect().map_err(read_err(&cases_dir))?;
     let n = df.height();
     let ids: Vec<u64> = floats(&df, "case_id").into_iter().map(|v| v as u64).collect();
     let status = texts(&df, "status");
@@ -380,7 +381,8 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
     // Distributions and scatter plots.
     {
         let varying: Vec<&Param> = params.iter().filter(|p| p.categories.as_ref().map_or_else(|| is_varying(&p.numbers, &ok), |c| c.1.len() > 1)).collect();
-        let plotted: Vec<&String> = metric_names.iter().filter(|m| is_varying(&floats(&df, m), &ok)).collect();
+        // Each metric column read once; the constant ones are named, not drawn.
+        let plotted: Vec<(&String, Vec<f64>)> = metric_names.iter().map(|m| (m, floats(&df, m))).filter(|(_, v)| is_varying(v, &ok)).collect();
         let pairs = (plotted.len() * varying.len()).max(1);
         let per = (120_000 / pairs).clamp(60, SCATTER_POINTS);
         let sample: Vec<usize> = if ok.len() <= per { ok.clone() } else { (0..per).map(|k| ok[k * ok.len() / per]).collect() };
@@ -388,10 +390,9 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
             "<p>Histograms bin all {} completed cases; scatter plots show {} of them, evenly spread over the case ids, with the critical cases in red. {}</p>",
             ok.len(),
             sample.len(),
-            if plotted.len() < metric_names.len() { format!("Metrics that are the same in every case are left out: {}.", metric_names.iter().filter(|m| !plotted.contains(m)).map(|s| s.as_str()).collect::<Vec<_>>().join(", ")) } else { String::new() }
+            if plotted.len() < metric_names.len() { format!("Metrics that are the same in every case are left out: {}.", metric_names.iter().filter(|m| !plotted.iter().any(|(p, _)| p == m)).map(|s| s.as_str()).collect::<Vec<_>>().join(", ")) } else { String::new() }
         );
-        for (k, mname) in plotted.iter().enumerate() {
-            let y = floats(&df, mname);
+        for (k, (mname, y)) in plotted.iter().enumerate() {
             let unit = unit_of(mname);
             let label = with_unit(mname, &unit);
             let crit: Vec<(usize, String)> = marks.get(*mname).map(|v| v.iter().filter_map(|(id, st)| row_of.get(id).map(|&r| (r, format!("{st}: case {id}")))).collect()).unwrap_or_default();
