@@ -3,7 +3,11 @@
 //! - `takeoff_wide_body_case`: the shipped wide-body take-off (two four-wheel bogie mains
 //!   with pitch trimmers and a twin nose gear, 60 s from brake release through lift-off to
 //!   the climb), a whole case as a study runs it: assembly, the ground trim, integration
-//!   and online metrics. Budget: 50 ms on one core.
+//!   and online metrics, with the shipped Rosenbrock–W integrator. Budget: 50 ms on one
+//!   core.
+//! - `takeoff_wide_body_dopri5_case`: the same with Dormand–Prince at its default
+//!   tolerance, which the wheel-hop modes hold to 3 ms steps (the ratio to the first is
+//!   what the stiff integrator buys).
 //! - `rough_runway_2km_case`: the shipped 6-DOF single-aisle aircraft over 2 km of the ISO
 //!   8608 class A random runway at 70 m/s (28.6 s). Budget: 60 ms.
 
@@ -24,6 +28,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let model = gearsim::scenario::run::assemble(&wide).unwrap();
             black_box(run_metrics(&wide, &model, &[]).unwrap().1[0])
+        })
+    });
+    let explicit = config("wide_body_takeoff", &["solver={method=\"dopri5\", rtol=1e-5}"]);
+    g.bench_function("takeoff_wide_body_dopri5_case", |b| {
+        b.iter(|| {
+            let model = gearsim::scenario::run::assemble(&explicit).unwrap();
+            black_box(run_metrics(&explicit, &model, &[]).unwrap().1[0])
         })
     });
     let rough = config("single_aisle_rough_runway", &["scenario.speed=70", "scenario.duration=28.571", "scenario.window=26"]);

@@ -126,7 +126,8 @@ fn stop_converges(name: &str, cfg: &gearsim::config::Config, runs: [&crate::comm
     true
 }
 
-/// The shipped default — Dormand–Prince at rtol 1e-5 — converged on every shipped drop: a
+/// The shipped default — Dormand–Prince at rtol 1e-5 (the Rosenbrock–W method at rtol 1e-5,
+/// atol 1e-4 on the take-off rolls) — converged on every shipped drop: a
 /// tenfold tighter tolerance moves the peak vertical load by less than 0.01 % and the
 /// other metrics by less than 0.1 %. And fixed-step RK4 converges too: halving its 0.4 ms
 /// step (0.4 ms; 0.2 ms for the pre-spun drop) moves the peak by less than 0.1 % and the
@@ -137,9 +138,11 @@ fn metrics_converge_with_tolerance_and_step() {
     for e in std::fs::read_dir(crate::common::root().join("studies/configs")).unwrap() {
         let name = e.unwrap().path().file_stem().unwrap().to_string_lossy().into_owned();
         let cfg = load(&name, &[]);
-        assert!(matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5), "{name} ships the default solver");
+        let takeoff = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Takeoff(_));
+        let stiff = matches!(cfg.solver, gearsim::scenario::Solver::Rosenbrock { rtol, atol, .. } if rtol == 1e-5 && atol == 1e-4);
+        assert!(matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5) || (takeoff && stiff), "{name} ships the default solver");
         let shipped = run(&cfg);
-        let tight = run(&load(&name, &["solver.rtol=1e-6"]));
+        let tight = run(&load(&name, if stiff { &["solver.rtol=1e-6", "solver.atol=1e-5"] } else { &["solver.rtol=1e-6"] }));
         let h = rk4_step(&name);
         let coarse = run(&load(&name, &[&format!("solver={{method=\"rk4\", step={h}}}")]));
         let fine = run(&load(&name, &[&format!("solver={{method=\"rk4\", step={}}}", h / 2.0)]));
@@ -185,6 +188,35 @@ fn metrics_converge_with_tolerance_and_step() {
                 assert!((a - b).abs() <= 5e-3 * b.abs() + 1e-6, "{name} RK4 {m}: {a} vs {b}");
             }
         }
+    }
+}
+
+/// The take-off rolls ship the Rosenbrock–W method (rtol 1e-5, atol 1e-4), because the
+/// unsprung masses' overdamped modes hold Dormand–Prince to 3 ms steps through the whole
+/// roll. It must give what a tight Dormand–Prince run (rtol 1e-8, atol 1e-10) gives — the
+/// wide-body's lift-off distance, speed and time, its least tail clearance and every leg's
+/// peak vertical load; the RTO's stopping distance and time and each brake's energy —
+/// within 0.5 % (0.2 % seen on all shipped rolls), in at most a third of the steps of
+/// Dormand–Prince at its default tolerance.
+#[test]
+fn rosenbrock_take_off_rolls_match_tight_dormand_prince() {
+    for (name, mut metrics) in [
+        ("wide_body_takeoff", vec!["liftoff_distance", "liftoff_speed", "liftoff_time", "min_tail_clearance"]),
+        ("single_aisle_rto", vec!["stopping_distance", "stopping_time", "left_main_brake_energy", "right_main_brake_energy"]),
+    ] {
+        let cfg = load(name, &[]);
+        assert!(matches!(cfg.solver, gearsim::scenario::Solver::Rosenbrock { .. }), "{name}");
+        let peaks: Vec<String> = cfg.system.legs.iter().map(|l| format!("{}_peak_vertical_load", l.name)).collect();
+        metrics.extend(peaks.iter().map(String::as_str));
+        let shipped = run(&cfg);
+        let tight = run(&load(name, &["solver={method=\"dopri5\", rtol=1e-8, atol=1e-10}"]));
+        let explicit = run(&load(name, &["solver={method=\"dopri5\", rtol=1e-5}"]));
+        for m in &metrics {
+            let (a, b) = (shipped.metric(m), tight.metric(m));
+            assert!(a.is_finite() && (a - b).abs() <= 5e-3 * b.abs(), "{name} {m}: {a} vs {b}");
+        }
+        let (s, e) = (shipped.outcome.steps, explicit.outcome.steps);
+        assert!(3 * s <= e, "{name}: {s} Rosenbrock steps against {e} of Dormand–Prince");
     }
 }
 

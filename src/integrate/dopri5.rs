@@ -9,7 +9,8 @@
 //! requested direction is located on the dense output by the Illinois variant of regula
 //! falsi to `event_tolerance` in time, and the integrator stops exactly there.
 
-use super::{EventFunctions, IntegrateError, OdeSystem, StepOutcome};
+use super::locate::{initial_step, EventTracker};
+use super::{AdaptiveOptions, EventFunctions, IntegrateError, OdeSystem, StepOutcome};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -48,29 +49,6 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Tolerances and limits of [`Dopri5`].
-#[derive(Debug, Clone, Copy)]
-pub struct Dopri5Options {
-    /// Relative tolerance on each state.
-    pub rtol: f64,
-    /// Absolute tolerance on each state (in the state's own unit).
-    pub atol: f64,
-    /// Largest step (s); 0 means the whole interval.
-    pub h_max: f64,
-    /// First step (s); 0 lets Hairer's estimate choose it.
-    pub h_init: f64,
-    /// Step limit before [`IntegrateError::TooManySteps`].
-    pub max_steps: usize,
-    /// Time tolerance (s) to which event crossings are located.
-    pub event_tolerance: f64,
-}
-
-impl Default for Dopri5Options {
-    fn default() -> Self {
-        Self { rtol: 1e-6, atol: 1e-9, h_max: 0.0, h_init: 0.0, max_steps: 1_000_000, event_tolerance: 1e-10 }
-    }
-}
-
 /// Work counters, pinned in tests so a change to the controller shows.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Dopri5Stats {
@@ -81,7 +59,7 @@ pub struct Dopri5Stats {
 
 /// The adaptive Dormand–Prince integrator; it owns the current time and state.
 pub struct Dopri5 {
-    opts: Dopri5Options,
+    opts: AdaptiveOptions,
     n: usize,
     t: f64,
     t_end: f64,
@@ -101,14 +79,12 @@ pub struct Dopri5 {
     /// Whether the system's last evaluation was at (t, x): after an accepted step its
     /// last stage is there (first same as last).
     current: bool,
-    g_old: Vec<f64>,
-    g_new: Vec<f64>,
-    g_probe: Vec<f64>,
+    tracker: EventTracker,
     stats: Dopri5Stats,
 }
 
 impl Dopri5 {
-    pub fn new(dim: usize, opts: Dopri5Options) -> Self {
+    pub fn new(dim: usize, opts: AdaptiveOptions) -> Self {
         let v = || vec![0.0; dim];
         Self {
             opts,
@@ -127,9 +103,7 @@ impl Dopri5 {
             fac_old: 1e-4,
             k1_valid: false,
             current: false,
-            g_old: Vec::new(),
-            g_new: Vec::new(),
-            g_probe: Vec::new(),
+            tracker: EventTracker::default(),
             stats: Dopri5Stats::default(),
         }
     }
@@ -167,12 +141,14 @@ impl Dopri5 {
         self.h = match h {
             Some(h) => h.min(self.h_max()),
             None if self.opts.h_init > 0.0 => self.opts.h_init,
-            None => self.initial_step(sys),
+            None => {
+                let h_max = self.h_max();
+                let (k0, rest) = self.k.split_at_mut(1);
+                self.stats.evaluations += 1;
+                initial_step(sys, &self.opts, 5, h_max, t0, &self.x, &k0[0], &mut self.tmp, &mut rest[0])
+            }
         };
-        self.g_old.resize(events.len(), 0.0);
-        self.g_new.resize(events.len(), 0.0);
-        self.g_probe.resize(events.len(), 0.0);
-        events.eval(t0, &self.x, &mut self.g_old);
+        self.tracker.start(events, t0, &self.x);
         self.fac_old = 1e-4;
         // A fresh initial-step estimate evaluated the system away from (t0, x0).
         self.current = h.is_some() || self.opts.h_init > 0.0;
@@ -215,37 +191,6 @@ impl Dopri5 {
         }
     }
 
-    fn scale(&self, a: f64, b: f64) -> f64 {
-        self.opts.atol + self.opts.rtol * a.abs().max(b.abs())
-    }
-
-    /// Hairer's `hinit`: a step whose explicit-Euler error is about the tolerance.
-    fn initial_step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) -> f64 {
-        let n = self.n;
-        let (mut dnf, mut dny) = (0.0, 0.0);
-        for i in 0..n {
-            let sk = self.scale(self.x[i], self.x[i]);
-            dnf += (self.k[0][i] / sk).powi(2);
-            dny += (self.x[i] / sk).powi(2);
-        }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { (dny / dnf).sqrt() * 0.01 };
-        h = h.min(self.h_max());
-        for i in 0..n {
-            self.tmp[i] = self.x[i] + h * self.k[0][i];
-        }
-        let (k0, rest) = self.k.split_at_mut(1);
-        sys.rhs(self.t + h, &self.tmp, &mut rest[0]);
-        self.stats.evaluations += 1;
-        let mut der2 = 0.0;
-        for i in 0..n {
-            let sk = self.opts.atol + self.opts.rtol * self.x[i].abs();
-            der2 += ((rest[0][i] - k0[0][i]) / sk).powi(2);
-        }
-        let der2 = der2.sqrt() / h;
-        let der12 = der2.max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 { (1e-6f64).max(h.abs() * 1e-3) } else { (0.01 / der12).powf(0.2) };
-        (100.0 * h).min(h1).min(self.h_max())
-    }
 
     /// The dense-output state at time `t` inside the last accepted step (call before the
     /// next step).
@@ -282,12 +227,7 @@ impl Dopri5 {
 
     fn dense_at(&self, t: f64, out: &mut [f64]) {
         debug_assert!(self.dense_ready);
-        let theta = (t - self.t_old) / self.h_old;
-        let th1 = 1.0 - theta;
-        for i in 0..self.n {
-            out[i] = self.cont[0][i]
-                + theta * (self.cont[1][i] + th1 * (self.cont[2][i] + theta * (self.cont[3][i] + th1 * self.cont[4][i])));
-        }
+        dense_eval(&self.cont, self.t_old, self.h_old, t, out);
     }
 
     /// One accepted step (retrying rejected ones), or the located event, or the end.
@@ -399,20 +339,18 @@ impl Dopri5 {
                 self.t = if last { self.t_end } else { t + h };
                 self.current = true;
                 self.h = h / fac;
-                if !events.is_empty() {
-                    if let Some((te, index)) = self.locate_event(events) {
-                        let mut xe = std::mem::take(&mut self.tmp);
-                        self.dense_at(te, &mut xe);
-                        self.x.copy_from_slice(&xe);
-                        self.tmp = xe;
-                        self.t = te;
-                        self.k1_valid = false;
-                        self.current = false;
-                        events.eval(te, &self.x, &mut self.g_old);
-                        // Step past the root so the same crossing is not found again.
-                        self.g_old[index] = 0.0;
-                        return Ok(StepOutcome::Event { t: te, index });
-                    }
+                if !events.is_empty() && self.tracker.crossed(events, t + h, &self.x) {
+                    self.build_dense();
+                    let (te, index) = self.tracker.locate(events, t, t + h, self.opts.event_tolerance, |tc, out| dense_eval(&self.cont, self.t_old, self.h_old, tc, out));
+                    let mut xe = std::mem::take(&mut self.tmp);
+                    self.dense_at(te, &mut xe);
+                    self.x.copy_from_slice(&xe);
+                    self.tmp = xe;
+                    self.t = te;
+                    self.k1_valid = false;
+                    self.current = false;
+                    self.tracker.restart_past(events, te, &self.x, index);
+                    return Ok(StepOutcome::Event { t: te, index });
                 }
                 return Ok(if last { StepOutcome::Finished } else { StepOutcome::Step });
             }
@@ -421,76 +359,13 @@ impl Dopri5 {
         }
     }
 
-    /// The earliest event crossing in the last step, located on the dense output.
-    fn locate_event<E: EventFunctions + ?Sized>(&mut self, events: &mut E) -> Option<(f64, usize)> {
-        let t1 = self.t_old + self.h_old;
-        events.eval(t1, &self.x, &mut self.g_new);
-        let mut best: Option<(f64, usize)> = None;
-        let mut xs = std::mem::take(&mut self.tmp);
-        let mut g = std::mem::take(&mut self.g_probe);
-        for i in 0..events.len() {
-            let (g0, g1) = (self.g_old[i], self.g_new[i]);
-            if !events.direction(i).matches(g0, g1) {
-                continue;
-            }
-            self.build_dense();
-            // Illinois regula falsi on [a, b] with g(a)·g(b) ≤ 0.
-            let (mut a, mut b, mut ga, mut gb) = (self.t_old, t1, g0, g1);
-            let mut side = 0i8;
-            let mut tc = b;
-            for _ in 0..200 {
-                if (b - a).abs() <= self.opts.event_tolerance {
-                    break;
-                }
-                tc = if gb != ga { b - gb * (b - a) / (gb - ga) } else { 0.5 * (a + b) };
-                if !(tc > a && tc < b) {
-                    tc = 0.5 * (a + b);
-                }
-                self.dense_at(tc, &mut xs);
-                events.eval(tc, &xs, &mut g);
-                let gc = g[i];
-                if gc == 0.0 {
-                    b = tc;
-                    break;
-                }
-                if (gc < 0.0) == (gb < 0.0) {
-                    b = tc;
-                    gb = gc;
-                    if side == 1 {
-                        ga *= 0.5;
-                    }
-                    side = 1;
-                } else {
-                    a = tc;
-                    ga = gc;
-                    if side == -1 {
-                        gb *= 0.5;
-                    }
-                    side = -1;
-                }
-            }
-            let _ = tc;
-            // Report the end of the bracket past the crossing, so the state is on the far side.
-            let te = b;
-            if best.map_or(true, |(tb, _)| te < tb) {
-                best = Some((te, i));
-            }
-        }
-        self.tmp = xs;
-        self.g_probe = g;
-        if best.is_none() {
-            self.g_old.copy_from_slice(&self.g_new);
-        }
-        best
-    }
-
     /// Integrates to t_end without events; returns the final state in `x`.
     pub fn solve<S: OdeSystem + ?Sized>(
         sys: &mut S,
         t0: f64,
         x: &mut [f64],
         t_end: f64,
-        opts: Dopri5Options,
+        opts: AdaptiveOptions,
     ) -> Result<Dopri5Stats, IntegrateError> {
         let mut d = Dopri5::new(x.len(), opts);
         let mut none = super::NoEvents;
@@ -501,10 +376,19 @@ impl Dopri5 {
     }
 }
 
+/// The continuous extension of the step [t_old, t_old + h_old] at t.
+fn dense_eval(cont: &[Vec<f64>; 5], t_old: f64, h_old: f64, t: f64, out: &mut [f64]) {
+    let theta = (t - t_old) / h_old;
+    let th1 = 1.0 - theta;
+    for i in 0..out.len() {
+        out[i] = cont[0][i] + theta * (cont[1][i] + th1 * (cont[2][i] + theta * (cont[3][i] + th1 * cont[4][i])));
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::super::rk4::tests::{BurdenFaires, Oscillator};
-    use super::super::{Direction, EventFunctions, OdeSystem};
+    use super::super::rk4::tests::{cosine_crossings, BurdenFaires, Oscillator};
+    use super::super::OdeSystem;
     use super::*;
 
     /// The Arenstorf orbit (Hairer I, II.0): a restricted three-body problem whose
@@ -534,14 +418,14 @@ mod tests {
     /// change to the controller or the coefficients shows here first.
     #[test]
     fn arenstorf_orbit_closes_with_pinned_step_counts() {
-        let opts = Dopri5Options { rtol: 1e-7, atol: 1e-7, ..Default::default() };
+        let opts = AdaptiveOptions { rtol: 1e-7, atol: 1e-7, ..Default::default() };
         let mut y = ARENSTORF_Y0;
         let stats = Dopri5::solve(&mut Arenstorf, 0.0, &mut y, ARENSTORF_T, opts).unwrap();
         let err = ((y[0] - ARENSTORF_Y0[0]).powi(2) + y[1].powi(2)).sqrt();
         assert!(err < 2e-3, "closure error {err}");
         assert_eq!(stats, PINNED_ARENSTORF, "step counts changed: {stats:?}");
         let mut y = ARENSTORF_Y0;
-        let tight = Dopri5Options { rtol: 1e-10, atol: 1e-10, ..Default::default() };
+        let tight = AdaptiveOptions { rtol: 1e-10, atol: 1e-10, ..Default::default() };
         Dopri5::solve(&mut Arenstorf, 0.0, &mut y, ARENSTORF_T, tight).unwrap();
         let err_tight = ((y[0] - ARENSTORF_Y0[0]).powi(2) + y[1].powi(2)).sqrt();
         assert!(err_tight < err / 50.0, "{err_tight} vs {err}");
@@ -554,7 +438,7 @@ mod tests {
     fn observed_order_is_five() {
         let err = |n: usize| {
             let h = 2.0 / n as f64;
-            let opts = Dopri5Options { rtol: 1e10, atol: 1e10, h_max: h, h_init: h, ..Default::default() };
+            let opts = AdaptiveOptions { rtol: 1e10, atol: 1e10, h_max: h, h_init: h, ..Default::default() };
             let mut x = [0.5];
             Dopri5::solve(&mut BurdenFaires, 0.0, &mut x, 2.0, opts).unwrap();
             (x[0] - (9.0 - 0.5 * 2f64.exp())).abs()
@@ -568,7 +452,7 @@ mod tests {
     #[test]
     fn dense_output_tracks_exact_solution() {
         let mut sys = Oscillator { omega: 1.0 };
-        let opts = Dopri5Options { rtol: 1e-9, atol: 1e-9, ..Default::default() };
+        let opts = AdaptiveOptions { rtol: 1e-9, atol: 1e-9, ..Default::default() };
         let mut d = Dopri5::new(2, opts);
         let mut none = super::super::NoEvents;
         d.init(&mut sys, &mut none, 0.0, &[1.0, 0.0], 10.0);
@@ -584,41 +468,12 @@ mod tests {
         assert!(worst < 1e-7, "dense error {worst}");
     }
 
-    struct CosineZero;
-    impl EventFunctions for CosineZero {
-        fn len(&self) -> usize {
-            2
-        }
-        fn direction(&self, i: usize) -> Direction {
-            if i == 0 {
-                Direction::Falling
-            } else {
-                Direction::Rising
-            }
-        }
-        fn eval(&mut self, _t: f64, x: &[f64], g: &mut [f64]) {
-            g[0] = x[0];
-            g[1] = x[0];
-        }
-    }
-
     /// x = cos t falls through zero at π/2 and rises through it at 3π/2; both are located
     /// to 1e-8 with the right direction and index.
     #[test]
     fn locates_zero_crossings_with_direction() {
-        let mut sys = Oscillator { omega: 1.0 };
-        let opts = Dopri5Options { rtol: 1e-10, atol: 1e-12, event_tolerance: 1e-12, ..Default::default() };
-        let mut d = Dopri5::new(2, opts);
-        let mut ev = CosineZero;
-        d.init(&mut sys, &mut ev, 0.0, &[1.0, 0.0], 5.0);
-        let mut found = Vec::new();
-        loop {
-            match d.step(&mut sys, &mut ev).unwrap() {
-                StepOutcome::Event { t, index } => found.push((t, index)),
-                StepOutcome::Finished => break,
-                StepOutcome::Step => {}
-            }
-        }
+        let opts = AdaptiveOptions { rtol: 1e-10, atol: 1e-12, event_tolerance: 1e-12, ..Default::default() };
+        let found = cosine_crossings(Dopri5::new(2, opts));
         assert_eq!(found.len(), 2, "{found:?}");
         assert!((found[0].0 - std::f64::consts::FRAC_PI_2).abs() < 1e-8 && found[0].1 == 0);
         assert!((found[1].0 - 1.5 * std::f64::consts::PI).abs() < 1e-8 && found[1].1 == 1);

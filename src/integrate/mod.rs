@@ -7,16 +7,45 @@
 //!   design: the best compromise of accuracy and run time for landing-gear dynamics).
 //! - [`Dopri5`]: the adaptive Dormand–Prince 5(4) pair with Hairer's fourth-order dense
 //!   output and zero-crossing event location, for problems whose time scales change a lot.
+//! - [`Rosenbrock`]: the L-stable Rosenbrock–W method ROS34PW2 (order 3(2)) with a lagged
+//!   finite-difference Jacobian, for stiff runs — long ground rolls, where a wheel-hop mode
+//!   of a few hundred hertz holds Dormand–Prince to its stability limit, not its accuracy.
 //!
 //! The caller owns the loop: each `step` returns why it stopped ([`StepOutcome`]).
 
 mod dopri5;
+mod locate;
 mod rk4;
+mod rosenbrock;
 mod stepper;
 
-pub use dopri5::{Dopri5, Dopri5Options, Dopri5Stats};
+pub use dopri5::{Dopri5, Dopri5Stats};
 pub use rk4::Rk4;
+pub use rosenbrock::{Rosenbrock, RosenbrockStats};
 pub use stepper::{FixedStep, Stepper};
+
+/// Tolerances and limits of the adaptive integrators ([`Dopri5`], [`Rosenbrock`]).
+#[derive(Debug, Clone, Copy)]
+pub struct AdaptiveOptions {
+    /// Relative tolerance on each state.
+    pub rtol: f64,
+    /// Absolute tolerance on each state (in the state's own unit).
+    pub atol: f64,
+    /// Largest step (s); 0 means the whole interval.
+    pub h_max: f64,
+    /// First step (s); 0 lets Hairer's estimate choose it.
+    pub h_init: f64,
+    /// Step limit before [`IntegrateError::TooManySteps`].
+    pub max_steps: usize,
+    /// Time tolerance (s) to which event crossings are located.
+    pub event_tolerance: f64,
+}
+
+impl Default for AdaptiveOptions {
+    fn default() -> Self {
+        Self { rtol: 1e-6, atol: 1e-9, h_max: 0.0, h_init: 0.0, max_steps: 1_000_000, event_tolerance: 1e-10 }
+    }
+}
 
 /// A first-order system dx/dt = f(t, x).
 pub trait OdeSystem {
@@ -25,6 +54,12 @@ pub trait OdeSystem {
     /// Writes f(t, x) into `dxdt` (same length as `x`). Takes `&mut self` so a system may
     /// keep scratch values of the last evaluation (forces, kinematics) for its outputs.
     fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]);
+    /// The states 0..n the derivative depends on; the rest (running integrals such as an
+    /// energy ledger) only accumulate, so an implicit integrator's Jacobian leaves them
+    /// out. By default all of them.
+    fn feedback_dim(&self) -> usize {
+        self.dim()
+    }
 }
 
 /// Which sign changes of an event function count.

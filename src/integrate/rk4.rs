@@ -91,6 +91,41 @@ pub(crate) mod tests {
         }
     }
 
+    /// Two event functions on x = cos t: its falling and its rising zero crossings.
+    pub struct CosineZero;
+    impl crate::integrate::EventFunctions for CosineZero {
+        fn len(&self) -> usize {
+            2
+        }
+        fn direction(&self, i: usize) -> crate::integrate::Direction {
+            if i == 0 {
+                crate::integrate::Direction::Falling
+            } else {
+                crate::integrate::Direction::Rising
+            }
+        }
+        fn eval(&mut self, _t: f64, x: &[f64], g: &mut [f64]) {
+            g[0] = x[0];
+            g[1] = x[0];
+        }
+    }
+
+    /// The crossings (time, index) a stepper locates on the unit oscillator over 5 s.
+    pub fn cosine_crossings<S: crate::integrate::Stepper>(mut stepper: S) -> Vec<(f64, usize)> {
+        let mut sys = Oscillator { omega: 1.0 };
+        let mut ev = CosineZero;
+        stepper.start(&mut sys, &mut ev, 0.0, &[1.0, 0.0], 5.0);
+        let mut found = Vec::new();
+        loop {
+            match stepper.advance(&mut sys, &mut ev).unwrap() {
+                crate::integrate::StepOutcome::Event { t, index } => found.push((t, index)),
+                crate::integrate::StepOutcome::Finished => break,
+                crate::integrate::StepOutcome::Step => {}
+            }
+        }
+        found
+    }
+
     fn error_bf(n: usize) -> f64 {
         let mut x = [0.5];
         Rk4::new(1).integrate(&mut BurdenFaires, 0.0, &mut x, 2.0, n);

@@ -7,7 +7,7 @@
 //! makes sure of it, at no cost when the stepper's last evaluation was already there
 //! (RK4's first stage, Dormand–Prince's first-same-as-last stage).
 
-use super::{Dopri5, EventFunctions, IntegrateError, OdeSystem, Rk4, StepOutcome};
+use super::{Dopri5, EventFunctions, IntegrateError, OdeSystem, Rk4, Rosenbrock, StepOutcome};
 
 /// A time stepper that owns its time and state.
 pub trait Stepper {
@@ -138,6 +138,37 @@ impl Stepper for Dopri5 {
     }
     fn at_end(&self) -> bool {
         Dopri5::time(self) >= self.end_time()
+    }
+    fn steps(&self) -> usize {
+        self.stats().accepted
+    }
+    fn evaluations(&self) -> usize {
+        self.stats().evaluations
+    }
+}
+
+impl Stepper for Rosenbrock {
+    const EXACT_STOPS: bool = true;
+    fn start<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t: f64, x: &[f64], t_end: f64) {
+        self.init(sys, events, t, x, t_end);
+    }
+    fn resume<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t: f64, x: &[f64], t_end: f64) {
+        Rosenbrock::resume(self, sys, events, t, x, t_end);
+    }
+    fn evaluate_current<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) {
+        self.refresh(sys);
+    }
+    fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E) -> Result<StepOutcome, IntegrateError> {
+        self.step(sys, events)
+    }
+    fn time(&self) -> f64 {
+        Rosenbrock::time(self)
+    }
+    fn state(&self) -> &[f64] {
+        Rosenbrock::state(self)
+    }
+    fn at_end(&self) -> bool {
+        Rosenbrock::time(self) >= self.end_time()
     }
     fn steps(&self) -> usize {
         self.stats().accepted

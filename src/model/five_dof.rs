@@ -205,7 +205,7 @@ mod tests {
     /// attitude quaternion the channels read matches θ and ψ.
     #[test]
     fn free_body_keeps_energy_and_vertical_angular_momentum() {
-        use crate::integrate::{Dopri5, Dopri5Options, NoEvents, OdeSystem, StepOutcome};
+        use crate::integrate::{Dopri5, AdaptiveOptions, NoEvents, OdeSystem, StepOutcome};
         let b = body(150.0);
         struct Free(FiveDofModel);
         impl OdeSystem for Free {
@@ -227,7 +227,7 @@ mod tests {
         };
         let (e0, h0) = (b.mechanical_energy(&x), h_z(&x));
         let mut sys = Free(b.clone());
-        let mut dp = Dopri5::new(state::LEN, Dopri5Options { rtol: 1e-12, atol: 1e-12, ..Default::default() });
+        let mut dp = Dopri5::new(state::LEN, AdaptiveOptions { rtol: 1e-12, atol: 1e-12, ..Default::default() });
         dp.init(&mut sys, &mut NoEvents, 0.0, &x, 10.0);
         while dp.step(&mut sys, &mut NoEvents).unwrap() != StepOutcome::Finished {}
         let x1 = dp.state().to_vec();

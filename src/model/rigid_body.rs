@@ -359,7 +359,7 @@ mod tests {
     /// quaternion keeps unit norm to 1e-9.
     #[test]
     fn torque_free_body_keeps_angular_momentum_and_energy() {
-        use crate::integrate::{Dopri5, Dopri5Options, NoEvents, OdeSystem, StepOutcome};
+        use crate::integrate::{Dopri5, AdaptiveOptions, NoEvents, OdeSystem, StepOutcome};
         let body = RigidBody {
             mass: 1000.0,
             inertia: Inertia { xx: 1.0e3, yy: 2.5e3, zz: 3.2e3, xy: 0.0, xz: 150.0, yz: 0.0 },
@@ -394,7 +394,7 @@ mod tests {
         };
         let (h0, e0) = (body.angular_momentum(&x), energy(&x));
         let mut sys = Free(body.clone());
-        let mut d = Dopri5::new(state::LEN, Dopri5Options { rtol: 1e-12, atol: 1e-12, ..Default::default() });
+        let mut d = Dopri5::new(state::LEN, AdaptiveOptions { rtol: 1e-12, atol: 1e-12, ..Default::default() });
         d.init(&mut sys, &mut NoEvents, 0.0, &x, 20.0);
         let mut q_min = f64::INFINITY;
         while d.step(&mut sys, &mut NoEvents).unwrap() != StepOutcome::Finished {

@@ -64,6 +64,26 @@ pub enum Solver {
         #[serde(default = "default_max_steps")]
         max_steps: u64,
     },
+    /// Adaptive Rosenbrock–W ROS34PW2 (L-stable, order 3, a lagged finite-difference
+    /// Jacobian): for long ground rolls, where the wheel-hop modes (100–150 Hz) hold
+    /// Dormand–Prince to its stability limit of a few milliseconds whatever its tolerance.
+    /// Rows and located events as Dormand–Prince.
+    Rosenbrock {
+        #[serde(default = "default_rtol")]
+        rtol: f64,
+        /// Absolute tolerance, in each state's unit (default 1e-4: 0.1 mm, 0.1 mm/s,
+        /// 10⁻⁴ rad/s). Each state's error is held to atol + rtol·|x|; at Dormand–Prince's
+        /// 1e-8 the near-zero rates of a smooth roll (a bogie's pitch rate of 10⁻⁵ rad/s)
+        /// would be resolved to 10⁻⁸ and hold the step to milliseconds. On the wide-body
+        /// take-off 1e-4 gives every metric Dormand–Prince's default gives, to 0.2 %.
+        #[serde(default = "default_stiff_atol")]
+        atol: f64,
+        /// Largest step (s).
+        #[serde(default = "default_stiff_hmax")]
+        max_step: f64,
+        #[serde(default = "default_max_steps")]
+        max_steps: u64,
+    },
 }
 
 /// The default bound on a run's steps: 10 million (over an hour of a drop at the default
@@ -88,6 +108,15 @@ fn default_atol() -> f64 {
 /// resolved modes are near 100 Hz) is stepped over between located contacts.
 fn default_hmax() -> f64 {
     1e-2
+}
+fn default_stiff_atol() -> f64 {
+    1e-4
+}
+/// The largest Rosenbrock step (s): 50 ms. The method's error control, not stability,
+/// sets its step; the bound keeps a tyre lifting off and landing again within one step
+/// from being missed by the contact location.
+fn default_stiff_hmax() -> f64 {
+    5e-2
 }
 
 impl Default for Solver {

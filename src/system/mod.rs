@@ -940,6 +940,11 @@ impl OdeSystem for Sim {
         self.model.layout.len()
     }
 
+    /// The energy ledger, last in the state, feeds nothing back.
+    fn feedback_dim(&self) -> usize {
+        self.model.ledger_offset
+    }
+
     fn rhs(&mut self, t: f64, x: &[f64], d: &mut [f64]) {
         if self.model.airframe.rotates() {
             self.rhs_of::<true>(t, x, d)

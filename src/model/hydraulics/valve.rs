@@ -119,7 +119,7 @@ impl Subsystem for ValveModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrate::{Dopri5, Dopri5Options, NoEvents, OdeSystem, StepOutcome};
+    use crate::integrate::{Dopri5, AdaptiveOptions, NoEvents, OdeSystem, StepOutcome};
 
     struct Step(ValveModel, f64);
     impl OdeSystem for Step {
@@ -134,7 +134,7 @@ mod tests {
     fn response(p: &ValveParams, command: f64, t_end: f64) -> Vec<f64> {
         let v = ValveModel::build(p);
         let mut s = Step(v, command);
-        let mut dp = Dopri5::new(2, Dopri5Options { rtol: 1e-10, atol: 1e-6, ..Default::default() });
+        let mut dp = Dopri5::new(2, AdaptiveOptions { rtol: 1e-10, atol: 1e-6, ..Default::default() });
         dp.init(&mut s, &mut NoEvents, 0.0, &[0.0, 0.0], t_end);
         while dp.step(&mut s, &mut NoEvents).unwrap() != StepOutcome::Finished {}
         dp.state().to_vec()

@@ -1,0 +1,126 @@
+//! What the adaptive integrators share: the event functions' values at the ends of the
+//! last step, the location of a crossing on the step's dense output (Illinois regula
+//! falsi), and Hairer's initial-step estimate.
+
+use super::{AdaptiveOptions, EventFunctions, OdeSystem};
+
+/// The event functions' values at the start and end of the last step, and the scratch
+/// the location needs; sized once per run.
+#[derive(Default)]
+pub(crate) struct EventTracker {
+    g_old: Vec<f64>,
+    g_new: Vec<f64>,
+    g_probe: Vec<f64>,
+    xs: Vec<f64>,
+}
+
+impl EventTracker {
+    /// Evaluates the functions at the start point (t0, x0) of an integration.
+    pub fn start<E: EventFunctions + ?Sized>(&mut self, events: &mut E, t0: f64, x0: &[f64]) {
+        self.g_old.resize(events.len(), 0.0);
+        self.g_new.resize(events.len(), 0.0);
+        self.g_probe.resize(events.len(), 0.0);
+        self.xs.resize(x0.len(), 0.0);
+        events.eval(t0, x0, &mut self.g_old);
+    }
+
+    /// Evaluates the functions at the end (t1, x1) of an accepted step; whether any of
+    /// them crossed zero in its direction (then call [`EventTracker::locate`], else the
+    /// end values become the next step's start values).
+    pub fn crossed<E: EventFunctions + ?Sized>(&mut self, events: &mut E, t1: f64, x1: &[f64]) -> bool {
+        events.eval(t1, x1, &mut self.g_new);
+        let any = (0..events.len()).any(|i| events.direction(i).matches(self.g_old[i], self.g_new[i]));
+        if !any {
+            self.g_old.copy_from_slice(&self.g_new);
+        }
+        any
+    }
+
+    /// The earliest crossing in the step [t0, t1], located on the dense output `dense` to
+    /// `tolerance` in time; the time reported is the end of the final bracket past the
+    /// crossing, so the state there is on the far side. The caller then moves the
+    /// integrator there and calls [`EventTracker::restart_past`].
+    pub fn locate<E: EventFunctions + ?Sized>(&mut self, events: &mut E, t0: f64, t1: f64, tolerance: f64, mut dense: impl FnMut(f64, &mut [f64])) -> (f64, usize) {
+        let mut best: Option<(f64, usize)> = None;
+        for i in 0..events.len() {
+            let (g0, g1) = (self.g_old[i], self.g_new[i]);
+            if !events.direction(i).matches(g0, g1) {
+                continue;
+            }
+            // Illinois regula falsi on [a, b] with g(a)·g(b) ≤ 0.
+            let (mut a, mut b, mut ga, mut gb) = (t0, t1, g0, g1);
+            let mut side = 0i8;
+            for _ in 0..200 {
+                if (b - a).abs() <= tolerance {
+                    break;
+                }
+                let mut tc = if gb != ga { b - gb * (b - a) / (gb - ga) } else { 0.5 * (a + b) };
+                if !(tc > a && tc < b) {
+                    tc = 0.5 * (a + b);
+                }
+                dense(tc, &mut self.xs);
+                events.eval(tc, &self.xs, &mut self.g_probe);
+                let gc = self.g_probe[i];
+                if gc == 0.0 {
+                    b = tc;
+                    break;
+                }
+                if (gc < 0.0) == (gb < 0.0) {
+                    b = tc;
+                    gb = gc;
+                    if side == 1 {
+                        ga *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    a = tc;
+                    ga = gc;
+                    if side == -1 {
+                        gb *= 0.5;
+                    }
+                    side = -1;
+                }
+            }
+            if best.map_or(true, |(tb, _)| b < tb) {
+                best = Some((b, i));
+            }
+        }
+        best.expect("a crossing was found by `crossed`")
+    }
+
+    /// Re-evaluates the functions at the located point, marking event `index` as passed
+    /// so the same crossing is not found again.
+    pub fn restart_past<E: EventFunctions + ?Sized>(&mut self, events: &mut E, t: f64, x: &[f64], index: usize) {
+        events.eval(t, x, &mut self.g_old);
+        self.g_old[index] = 0.0;
+    }
+}
+
+/// Hairer's `hinit`: a first step whose explicit-Euler error is about the tolerance, for a
+/// method of the given order; `f0` is the derivative at (t, x), `tmp` and `f1` scratch.
+/// Returns the step; it costs one derivative evaluation.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn initial_step<S: OdeSystem + ?Sized>(sys: &mut S, opts: &AdaptiveOptions, order: i32, h_max: f64, t: f64, x: &[f64], f0: &[f64], tmp: &mut [f64], f1: &mut [f64]) -> f64 {
+    let n = x.len();
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..n {
+        let sk = opts.atol + opts.rtol * x[i].abs();
+        dnf += (f0[i] / sk).powi(2);
+        dny += (x[i] / sk).powi(2);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { (dny / dnf).sqrt() * 0.01 };
+    h = h.min(h_max);
+    for i in 0..n {
+        tmp[i] = x[i] + h * f0[i];
+    }
+    sys.rhs(t + h, tmp, f1);
+    let mut der2 = 0.0;
+    for i in 0..n {
+        let sk = opts.atol + opts.rtol * x[i].abs();
+        der2 += ((f1[i] - f0[i]) / sk).powi(2);
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 { (1e-6f64).max(h.abs() * 1e-3) } else { (0.01 / der12).powf(1.0 / order as f64) };
+    (100.0 * h).min(h1).min(h_max)
+}
