@@ -387,7 +387,7 @@ fn dense_eval(cont: &[Vec<f64>; 5], t_old: f64, h_old: f64, t: f64, out: &mut [f
 
 #[cfg(test)]
 mod tests {
-    use super::super::rk4::tests::{cosine_crossings, BurdenFaires, Oscillator};
+    use super::super::rk4::tests::{burden_faires_error_held, cosine_crossings, Oscillator};
     use super::super::OdeSystem;
     use super::*;
 
@@ -436,13 +436,7 @@ mod tests {
     /// the step divides the global error by about 2⁵.
     #[test]
     fn observed_order_is_five() {
-        let err = |n: usize| {
-            let h = 2.0 / n as f64;
-            let opts = AdaptiveOptions { rtol: 1e10, atol: 1e10, h_max: h, h_init: h, ..Default::default() };
-            let mut x = [0.5];
-            Dopri5::solve(&mut BurdenFaires, 0.0, &mut x, 2.0, opts).unwrap();
-            (x[0] - (9.0 - 0.5 * 2f64.exp())).abs()
-        };
+        let err = |n| burden_faires_error_held(n, |o| Dopri5::new(1, o));
         let p = (err(10) / err(20)).log2();
         assert!((p - 5.0).abs() < 0.3, "order {p}");
     }

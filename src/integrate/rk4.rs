@@ -126,6 +126,17 @@ pub(crate) mod tests {
         found
     }
 
+    /// The error at t = 2 of the Burden–Faires problem integrated by an adaptive stepper
+    /// held to n equal steps (a tolerance so loose every step is accepted).
+    pub fn burden_faires_error_held<S: crate::integrate::Stepper>(n: usize, make: impl Fn(crate::integrate::AdaptiveOptions) -> S) -> f64 {
+        let h = 2.0 / n as f64;
+        let mut stepper = make(crate::integrate::AdaptiveOptions { rtol: 1e10, atol: 1e10, h_max: h, h_init: h, ..Default::default() });
+        let mut none = crate::integrate::NoEvents;
+        stepper.start(&mut BurdenFaires, &mut none, 0.0, &[0.5], 2.0);
+        while stepper.advance(&mut BurdenFaires, &mut none).unwrap() != crate::integrate::StepOutcome::Finished {}
+        (stepper.state()[0] - (9.0 - 0.5 * 2f64.exp())).abs()
+    }
+
     fn error_bf(n: usize) -> f64 {
         let mut x = [0.5];
         Rk4::new(1).integrate(&mut BurdenFaires, 0.0, &mut x, 2.0, n);

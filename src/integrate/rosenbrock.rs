@@ -518,7 +518,7 @@ fn hermite(x0: &[f64], f0: &[f64], x1: &[f64], f1: &[f64], t0: f64, h: f64, t: f
 
 #[cfg(test)]
 mod tests {
-    use super::super::rk4::tests::{cosine_crossings, BurdenFaires, Oscillator};
+    use super::super::rk4::tests::{burden_faires_error_held, cosine_crossings, Oscillator};
     use super::super::{Dopri5, OdeSystem};
     use super::*;
 
@@ -541,13 +541,7 @@ mod tests {
     /// divides the global error on the non-autonomous Burden–Faires problem by about 2³.
     #[test]
     fn observed_order_is_three() {
-        let err = |n: usize| {
-            let h = 2.0 / n as f64;
-            let opts = AdaptiveOptions { rtol: 1e10, atol: 1e10, h_max: h, h_init: h, ..Default::default() };
-            let mut x = [0.5];
-            Rosenbrock::solve_to(&mut BurdenFaires, 0.0, &mut x, 2.0, opts).unwrap();
-            (x[0] - (9.0 - 0.5 * 2f64.exp())).abs()
-        };
+        let err = |n| burden_faires_error_held(n, |o| Rosenbrock::new(1, o));
         let p = (err(40) / err(80)).log2();
         assert!((p - 3.0).abs() < 0.2, "order {p}");
     }
