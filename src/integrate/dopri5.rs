@@ -9,7 +9,7 @@
 //! requested direction is located on the dense output by the Illinois variant of regula
 //! falsi to `event_tolerance` in time, and the integrator stops exactly there.
 
-use super::locate::{initial_step, EventTracker};
+use super::locate::{initial_step, restart_step, step_limit, EventTracker};
 use super::{AdaptiveOptions, EventFunctions, IntegrateError, OdeSystem, StepOutcome};
 
 const C2: f64 = 1.0 / 5.0;
@@ -138,20 +138,14 @@ impl Dopri5 {
         sys.rhs(t0, &self.x, &mut self.k[0]);
         self.stats.evaluations += 1;
         self.k1_valid = true;
-        self.h = match h {
-            Some(h) => h.min(self.h_max()),
-            None if self.opts.h_init > 0.0 => self.opts.h_init,
-            None => {
-                let h_max = self.h_max();
-                let (k0, rest) = self.k.split_at_mut(1);
-                self.stats.evaluations += 1;
-                initial_step(sys, &self.opts, 5, h_max, t0, &self.x, &k0[0], &mut self.tmp, &mut rest[0])
-            }
-        };
+        let h_max = self.h_max();
+        let (k0, rest) = self.k.split_at_mut(1);
+        let (h, estimated) = restart_step(h, &self.opts, h_max, || initial_step(sys, &self.opts, 5, h_max, t0, &self.x, &k0[0], &mut self.tmp, &mut rest[0]));
+        self.h = h;
+        self.stats.evaluations += estimated as usize;
+        self.current = !estimated;
         self.tracker.start(events, t0, &self.x);
         self.fac_old = 1e-4;
-        // A fresh initial-step estimate evaluated the system away from (t0, x0).
-        self.current = h.is_some() || self.opts.h_init > 0.0;
     }
 
     /// Makes the system's last evaluation be at the present point.
@@ -184,11 +178,7 @@ impl Dopri5 {
     }
 
     fn h_max(&self) -> f64 {
-        if self.opts.h_max > 0.0 {
-            self.opts.h_max
-        } else {
-            (self.t_end - self.t).abs().max(f64::MIN_POSITIVE)
-        }
+        step_limit(&self.opts, self.t, self.t_end)
     }
 
 

@@ -1,6 +1,6 @@
 //! What the adaptive integrators share: the event functions' values at the ends of the
 //! last step, the location of a crossing on the step's dense output (Illinois regula
-//! falsi), and Hairer's initial-step estimate.
+//! falsi), the step limit, and the first step of a (re)start.
 
 use super::{AdaptiveOptions, EventFunctions, OdeSystem};
 
@@ -123,4 +123,25 @@ pub(crate) fn initial_step<S: OdeSystem + ?Sized>(sys: &mut S, opts: &AdaptiveOp
     let der12 = der2.max(dnf.sqrt());
     let h1 = if der12 <= 1e-15 { (1e-6f64).max(h.abs() * 1e-3) } else { (0.01 / der12).powf(1.0 / order as f64) };
     (100.0 * h).min(h1).min(h_max)
+}
+
+/// The largest step from t towards t_end: the configured limit, else the whole interval.
+pub(crate) fn step_limit(opts: &AdaptiveOptions, t: f64, t_end: f64) -> f64 {
+    if opts.h_max > 0.0 {
+        opts.h_max
+    } else {
+        (t_end - t).abs().max(f64::MIN_POSITIVE)
+    }
+}
+
+/// The first step of a (re)start: the step kept from before (a restart after an input
+/// jump, capped to `h_max`), else the configured first step, else `estimate` (Hairer's,
+/// which evaluates the system once away from the start). Returns the step and whether
+/// it was estimated — the system's last evaluation is then no longer at the start.
+pub(crate) fn restart_step(kept: Option<f64>, opts: &AdaptiveOptions, h_max: f64, estimate: impl FnOnce() -> f64) -> (f64, bool) {
+    match kept {
+        Some(h) => (h.min(h_max), false),
+        None if opts.h_init > 0.0 => (opts.h_init, false),
+        None => (estimate(), true),
+    }
 }

@@ -26,7 +26,7 @@
 //! Dense output, for event location and nothing else, is the cubic Hermite interpolant of
 //! the step's end values and derivatives (third order, like the method).
 
-use super::locate::{initial_step, EventTracker};
+use super::locate::{initial_step, restart_step, step_limit, EventTracker};
 use super::{AdaptiveOptions, EventFunctions, IntegrateError, OdeSystem, StepOutcome};
 
 const STAGES: usize = 4;
@@ -200,18 +200,13 @@ impl Rosenbrock {
         sys.rhs(t0, &self.x, &mut self.f);
         self.stats.evaluations += 1;
         self.f_valid = true;
-        self.h = match h {
-            Some(h) => h.min(self.h_max()),
-            None if self.opts.h_init > 0.0 => self.opts.h_init,
-            None => {
-                self.stats.evaluations += 1;
-                let h_max = self.h_max();
-                initial_step(sys, &self.opts, 3, h_max, t0, &self.x, &self.f, &mut self.arg, &mut self.f_new)
-            }
-        };
+        let h_max = self.h_max();
+        let (h, estimated) = restart_step(h, &self.opts, h_max, || initial_step(sys, &self.opts, 3, h_max, t0, &self.x, &self.f, &mut self.arg, &mut self.f_new));
+        self.h = h;
+        self.stats.evaluations += estimated as usize;
+        self.current = !estimated;
         self.tracker.start(events, t0, &self.x);
         self.h_acc = 0.0;
-        self.current = h.is_some() || self.opts.h_init > 0.0;
     }
 
     /// Makes the system's last evaluation be at the present point.
@@ -238,11 +233,7 @@ impl Rosenbrock {
     }
 
     fn h_max(&self) -> f64 {
-        if self.opts.h_max > 0.0 {
-            self.opts.h_max
-        } else {
-            (self.t_end - self.t).abs().max(f64::MIN_POSITIVE)
-        }
+        step_limit(&self.opts, self.t, self.t_end)
     }
 
     /// ∂f/∂x at (t, x) over the feedback states by forward differences (Hairer's
