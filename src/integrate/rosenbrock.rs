@@ -49,7 +49,8 @@ const B: [f64; STAGES] = [2.421_238_070_609_535e-1, -1.223_250_583_904_515, 1.54
 const B_HAT: [f64; STAGES] = [3.781_090_314_581_937e-1, -9.604_229_221_242_318e-2, 0.5, 2.179_332_607_542_295e-1];
 
 /// Accepted steps a Jacobian serves before it is recomputed (a located event — a contact
-/// made or lost — or a rejected step on an aged one recomputes it sooner).
+/// made or lost — recomputes it after the first step past it, and a second rejection in
+/// a row on an aged one at once).
 const JACOBIAN_AGE: usize = 40;
 /// The step may change by this factor either way before the matrix is refactorised.
 const REFACTOR_RATIO: f64 = 1.2;
@@ -129,6 +130,9 @@ pub struct Rosenbrock {
     jac_valid: bool,
     /// Accepted steps since the Jacobian was computed.
     jac_age: usize,
+    /// Whether the Jacobian is to be renewed after the next accepted step: the one taken
+    /// at a located event straddles the kink in the force law (see [`Rosenbrock::step`]).
+    jac_after_event: bool,
     /// LU factors of I/(h_lu·γ) − J with row pivots; h_lu = 0 when there are none.
     lu: Vec<f64>,
     pivots: Vec<usize>,
@@ -167,6 +171,7 @@ impl Rosenbrock {
             jac: vec![0.0; dim * dim],
             jac_valid: false,
             jac_age: 0,
+            jac_after_event: false,
             lu: vec![0.0; dim * dim],
             pivots: vec![0; dim],
             h_lu: 0.0,
@@ -182,6 +187,7 @@ impl Rosenbrock {
     pub fn init<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64) {
         self.nd = sys.feedback_dim().min(self.n);
         self.jac_valid = false;
+        self.jac_after_event = false;
         self.place(sys, events, t0, x0, t_end, None);
     }
 
@@ -457,8 +463,9 @@ impl Rosenbrock {
                 self.current = true;
                 // No growth straight after a rejection.
                 self.h = if rejected_in_row > 0 { h * fac.min(1.0) } else { h * fac };
-                if self.jac_age >= JACOBIAN_AGE {
+                if self.jac_age >= JACOBIAN_AGE || self.jac_after_event {
                     self.jac_valid = false;
+                    self.jac_after_event = false;
                 }
                 if !events.is_empty() && self.tracker.crossed(events, t + h, &self.x) {
                     let (x0, f0, x1, f1) = (&self.x_old, &self.f_old, &self.x, &self.f);
@@ -469,7 +476,11 @@ impl Rosenbrock {
                     self.f_valid = false;
                     self.current = false;
                     // A contact made or lost, an end stop reached: the dynamics changed.
-                    self.jac_valid = false;
+                    // The state is located just past the switch (by the event tolerance),
+                    // so a forward difference from it may reach back across the kink and
+                    // miss the new stiffness (an end stop's 10⁸ N/m, say): the Jacobian is
+                    // renewed after the first step, from well inside.
+                    self.jac_after_event = true;
                     self.tracker.restart_past(events, te, &self.x, index);
                     return Ok(StepOutcome::Event { t: te, index });
                 }
@@ -629,4 +640,63 @@ mod tests {
         assert!((found[0].0 - std::f64::consts::FRAC_PI_2).abs() < 1e-7 && found[0].1 == 0, "{found:?}");
         assert!((found[1].0 - 1.5 * std::f64::consts::PI).abs() < 1e-7 && found[1].1 == 1, "{found:?}");
     }
+
+    /// A mass falling 1 mm onto a critically damped end stop (10⁶ N/m on 1 kg, λ = −1000
+    /// s⁻¹ twice) comes to rest on it. The contact is a located event, and the state is
+    /// put just past it — 10⁻¹⁸ m into the stop — where a forward difference of the
+    /// position (4.7·10⁻¹¹ m) reaches back to the free side and sees none of the stop's
+    /// stiffness. So the Jacobian is renewed after the first step in contact, from inside:
+    /// the next steps grow by the controller's factor, and three of them are shorter than
+    /// a microsecond. Renewed at the contact itself (the code before), the stiffness stayed
+    /// out of the matrix for the next 40 steps, each held by stability to 36 ns (41 steps
+    /// under a microsecond; 165 accepted in all, against 124) — what the main gear's
+    /// extension stop did on a touchdown bounce.
+    #[test]
+    fn jacobian_after_a_contact_sees_the_stop() {
+        struct Stop;
+        impl OdeSystem for Stop {
+            fn dim(&self) -> usize {
+                2
+            }
+            fn rhs(&mut self, _t: f64, x: &[f64], d: &mut [f64]) {
+                let p = -x[0];
+                let stop = if p > 0.0 { 1e6 * p - 2000.0 * x[1] } else { 0.0 };
+                d[0] = x[1];
+                d[1] = -9.81 + stop;
+            }
+        }
+        struct Contact;
+        impl EventFunctions for Contact {
+            fn len(&self) -> usize {
+                1
+            }
+            fn direction(&self, _: usize) -> super::super::Direction {
+                super::super::Direction::Either
+            }
+            fn eval(&mut self, _t: f64, x: &[f64], g: &mut [f64]) {
+                g[0] = x[0];
+            }
+        }
+        let opts = AdaptiveOptions { rtol: 1e-5, atol: 1e-6, h_max: 0.05, ..Default::default() };
+        let mut r = Rosenbrock::new(2, opts);
+        let (mut sys, mut ev) = (Stop, Contact);
+        r.init(&mut sys, &mut ev, 0.0, &[1e-3, 0.0], 1.0);
+        let (mut contact, mut short_after) = (None, 0);
+        loop {
+            match r.step(&mut sys, &mut ev).unwrap() {
+                StepOutcome::Finished => break,
+                StepOutcome::Event { t, .. } => {
+                    assert!(contact.is_none(), "it rests on the stop: no second contact change");
+                    contact = Some(t);
+                }
+                StepOutcome::Step => short_after += (contact.is_some() && r.h_old < 1e-6) as usize,
+            }
+        }
+        // Free fall of 1 mm: √(2·10⁻³/9.81) s.
+        assert!((contact.unwrap() - (2e-3f64 / 9.81).sqrt()).abs() < 1e-8);
+        // At rest, deflected by m·g/k.
+        assert!((r.state()[0] + 9.81e-6).abs() < 1e-8, "{:?}", r.state());
+        assert!(short_after <= 5, "{short_after} steps under 1 µs after the contact; {:?}", r.stats());
+    }
+
 }
