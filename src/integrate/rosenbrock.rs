@@ -7,7 +7,7 @@
 //! and is a W-method: it keeps its order with any matrix in place of the Jacobian. So the
 //! Jacobian is computed by forward differences only now and then and reused over many
 //! steps, the iteration matrix is refactorised only when the step has changed by more than
-//! a fifth, and the explicit time dependence ∂f/∂t is left out (the method applied to the
+//! 5 %, and the explicit time dependence ∂f/∂t is left out (the method applied to the
 //! autonomous form with that column of its matrix zero). Each accepted step then costs four
 //! derivative evaluations — three stages and the end point, which is the next step's first
 //! stage — and four solves with the factorised matrix.
@@ -52,8 +52,12 @@ const B_HAT: [f64; STAGES] = [3.781_090_314_581_937e-1, -9.604_229_221_242_318e-
 /// made or lost — recomputes it after the first step past it, and a second rejection in
 /// a row on an aged one at once).
 const JACOBIAN_AGE: usize = 40;
-/// The step may change by this factor either way before the matrix is refactorised.
-const REFACTOR_RATIO: f64 = 1.2;
+/// The step may change by this factor either way before the matrix is refactorised. The
+/// method keeps its order with a matrix for another step, but its error estimate grows with
+/// the mismatch: at 1.05 the shipped take-off, RTO and VMCG cases take 1–10 % fewer
+/// instructions than at 1.2 (fewer steps and rejections outweigh the factorisations; at
+/// 1.5 and 2 they take 12 % and 105 % more, refactorising at every step 6 % fewer).
+const REFACTOR_RATIO: f64 = 1.05;
 
 /// Work counters, pinned in tests so a change to the controller shows.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
