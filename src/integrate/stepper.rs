@@ -116,64 +116,42 @@ impl Stepper for FixedStep {
     }
 }
 
-impl Stepper for Dopri5 {
-    const EXACT_STOPS: bool = true;
-    fn start<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t: f64, x: &[f64], t_end: f64) {
-        self.init(sys, events, t, x, t_end);
-    }
-    fn resume<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t: f64, x: &[f64], t_end: f64) {
-        Dopri5::resume(self, sys, events, t, x, t_end);
-    }
-    fn evaluate_current<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) {
-        self.refresh(sys);
-    }
-    fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E) -> Result<StepOutcome, IntegrateError> {
-        self.step(sys, events)
-    }
-    fn time(&self) -> f64 {
-        Dopri5::time(self)
-    }
-    fn state(&self) -> &[f64] {
-        Dopri5::state(self)
-    }
-    fn at_end(&self) -> bool {
-        Dopri5::time(self) >= self.end_time()
-    }
-    fn steps(&self) -> usize {
-        self.stats().accepted
-    }
-    fn evaluations(&self) -> usize {
-        self.stats().evaluations
-    }
+/// The adaptive integrators' [`Stepper`]: each owns its time, state and statistics under
+/// the same inherent names (`init`, `resume`, `refresh`, `step`, `end_time`, `stats`).
+macro_rules! adaptive_stepper {
+    ($t:ident) => {
+        impl Stepper for $t {
+            const EXACT_STOPS: bool = true;
+            fn start<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t: f64, x: &[f64], t_end: f64) {
+                self.init(sys, events, t, x, t_end);
+            }
+            fn resume<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t: f64, x: &[f64], t_end: f64) {
+                $t::resume(self, sys, events, t, x, t_end);
+            }
+            fn evaluate_current<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) {
+                self.refresh(sys);
+            }
+            fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E) -> Result<StepOutcome, IntegrateError> {
+                self.step(sys, events)
+            }
+            fn time(&self) -> f64 {
+                $t::time(self)
+            }
+            fn state(&self) -> &[f64] {
+                $t::state(self)
+            }
+            fn at_end(&self) -> bool {
+                $t::time(self) >= self.end_time()
+            }
+            fn steps(&self) -> usize {
+                self.stats().accepted
+            }
+            fn evaluations(&self) -> usize {
+                self.stats().evaluations
+            }
+        }
+    };
 }
 
-impl Stepper for Rosenbrock {
-    const EXACT_STOPS: bool = true;
-    fn start<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t: f64, x: &[f64], t_end: f64) {
-        self.init(sys, events, t, x, t_end);
-    }
-    fn resume<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t: f64, x: &[f64], t_end: f64) {
-        Rosenbrock::resume(self, sys, events, t, x, t_end);
-    }
-    fn evaluate_current<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) {
-        self.refresh(sys);
-    }
-    fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E) -> Result<StepOutcome, IntegrateError> {
-        self.step(sys, events)
-    }
-    fn time(&self) -> f64 {
-        Rosenbrock::time(self)
-    }
-    fn state(&self) -> &[f64] {
-        Rosenbrock::state(self)
-    }
-    fn at_end(&self) -> bool {
-        Rosenbrock::time(self) >= self.end_time()
-    }
-    fn steps(&self) -> usize {
-        self.stats().accepted
-    }
-    fn evaluations(&self) -> usize {
-        self.stats().evaluations
-    }
-}
+adaptive_stepper!(Dopri5);
+adaptive_stepper!(Rosenbrock);
