@@ -5,36 +5,46 @@
 //! The cockpit, `arm` metres ahead of the CG on the centreline, feels the CG's load factor
 //! plus the pitch acceleration's share: n_c = n_cg + q̇·arm/g (a nose-up pitch acceleration
 //! lifts the nose); the centripetal terms of the body's rates are second order and left
-//! out. RMS is the standard deviation over the window, sampled at the output rows.
+//! out. RMS is the standard deviation over the window in time, ∫(n − n̄)² dt / T with the
+//! load factor linear between rows: an adaptive integrator's rows crowd where the
+//! response is busiest, and a plain average over them would weight those stretches more.
 
 use super::Recorder;
 use crate::system::Channel;
 
-/// One point's running sums.
+/// One point's running time integrals, by the trapezoidal rule between rows.
 #[derive(Debug, Clone, Copy, Default)]
 struct Point {
-    n: f64,
+    /// The previous row's time and load factor, once one is in the window.
+    last: Option<(f64, f64)>,
+    /// Window so far (s), ∫n dt and ∫n² dt.
+    span: f64,
     sum: f64,
     sum_sq: f64,
     peak: f64,
 }
 
 impl Point {
-    fn add(&mut self, nz: f64) {
-        self.n += 1.0;
-        self.sum += nz;
-        self.sum_sq += nz * nz;
+    fn add(&mut self, t: f64, nz: f64) {
+        if let Some((t0, n0)) = self.last {
+            let dt = t - t0;
+            self.span += dt;
+            self.sum += 0.5 * dt * (n0 + nz);
+            // ∫ of the linear interpolant's square over the interval, exactly.
+            self.sum_sq += dt * (n0 * n0 + n0 * nz + nz * nz) / 3.0;
+        }
+        self.last = Some((t, nz));
         self.peak = self.peak.max((nz - 1.0).abs());
     }
     fn rms(&self) -> f64 {
-        if self.n < 2.0 {
+        if self.span <= 0.0 {
             return f64::NAN;
         }
-        let mean = self.sum / self.n;
-        (self.sum_sq / self.n - mean * mean).max(0.0).sqrt()
+        let mean = self.sum / self.span;
+        (self.sum_sq / self.span - mean * mean).max(0.0).sqrt()
     }
     fn peak(&self) -> f64 {
-        if self.n < 1.0 {
+        if self.last.is_none() {
             f64::NAN
         } else {
             self.peak
@@ -95,9 +105,9 @@ impl Recorder for RideMetrics {
             return;
         }
         let nz = row[self.idx[0]];
-        self.cg.add(nz);
+        self.cg.add(t, nz);
         if let Some(arm) = self.arm {
-            self.cockpit.add(nz + row[self.idx[1]].to_radians() * arm / crate::model::G);
+            self.cockpit.add(t, nz + row[self.idx[1]].to_radians() * arm / crate::model::G);
         }
     }
 }
@@ -124,5 +134,23 @@ mod tests {
         assert!((get("cg_vertical_acceleration_peak") - 0.1).abs() < 1e-6);
         let c = 0.1 + 2f64.to_radians() * 10.0 / crate::model::G;
         assert!((get("cockpit_vertical_acceleration_peak") - c).abs() < 1e-6, "{}", get("cockpit_vertical_acceleration_peak"));
+    }
+
+    /// Rows as an adaptive integrator gives them: ten times denser where the load factor
+    /// is above 1 g than below. The RMS is the time average, so it is still 0.1/√2 (a plain
+    /// average over the rows gives 0.048 about a mean pulled up to 1.052 g).
+    #[test]
+    fn uneven_rows_give_the_time_rms() {
+        let mut m = RideMetrics::new(0.0, None);
+        m.idx = [0, 1];
+        let mut t = 0.0;
+        while t <= 10.0 {
+            let s = (std::f64::consts::TAU * 2.0 * t).sin();
+            m.record(t, &[1.0 + 0.1 * s, 0.0]);
+            t += if s > 0.0 { 1e-4 } else { 1e-3 };
+        }
+        let f = m.fields();
+        let rms = f.iter().find(|x| x.0 == "cg_vertical_acceleration_rms").unwrap().2;
+        assert!((rms - 0.1 / 2f64.sqrt()).abs() < 2e-4, "{rms}");
     }
 }
