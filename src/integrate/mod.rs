@@ -14,6 +14,7 @@
 //! The caller owns the loop: each `step` returns why it stopped ([`StepOutcome`]).
 
 mod dopri5;
+mod lu;
 mod locate;
 mod rk4;
 mod rosenbrock;

@@ -27,6 +27,7 @@
 //! the step's end values and derivatives (third order, like the method).
 
 use super::locate::{initial_step, restart_step, step_limit, EventTracker};
+use super::lu;
 use super::{AdaptiveOptions, EventFunctions, IntegrateError, OdeSystem, StepOutcome};
 
 const STAGES: usize = 4;
@@ -271,9 +272,7 @@ impl Rosenbrock {
         self.current = false;
     }
 
-    /// LU factors of I/(hγ) − J with partial pivoting; false if singular. Column-major
-    /// (the Jacobian's columns are stored contiguously), so the pivot search, the column
-    /// scaling and every update of the trailing block run down contiguous columns.
+    /// LU factors of I/(hγ) − J with partial pivoting ([`lu`]); false if singular.
     fn factorise(&mut self, h: f64) -> bool {
         let nd = self.nd;
         let d = 1.0 / (h * GAMMA);
@@ -285,69 +284,19 @@ impl Rosenbrock {
             a[i * nd + i] += d;
         }
         self.stats.factorisations += 1;
-        for k in 0..nd {
-            let col = &a[k * nd..(k + 1) * nd];
-            let mut p = k;
-            for r in k + 1..nd {
-                if col[r].abs() > col[p].abs() {
-                    p = r;
-                }
-            }
-            self.pivots[k] = p;
-            if a[k * nd + p] == 0.0 {
-                self.h_lu = 0.0;
-                return false;
-            }
-            if p != k {
-                for c in 0..nd {
-                    a.swap(c * nd + k, c * nd + p);
-                }
-            }
-            let (left, right) = a.split_at_mut((k + 1) * nd);
-            let colk = &mut left[k * nd..];
-            let inv = 1.0 / colk[k];
-            for v in &mut colk[k + 1..] {
-                *v *= inv;
-            }
-            let l = &colk[k + 1..];
-            for cj in right.chunks_exact_mut(nd) {
-                let u = cj[k];
-                if u != 0.0 {
-                    for (y, &x) in cj[k + 1..].iter_mut().zip(l) {
-                        *y -= x * u;
-                    }
-                }
-            }
+        if !lu::factorise(a, nd, &mut self.pivots[..nd]) {
+            self.h_lu = 0.0;
+            return false;
         }
         self.h_lu = h;
         true
     }
 
-    /// Solves the factorised system in place on the feedback states (column by column:
-    /// each step an update down a contiguous column); the other states' rows are the
-    /// diagonal 1/(h_lu·γ).
-    fn solve(lu: &[f64], pivots: &[usize], nd: usize, h_lu: f64, b: &mut [f64]) {
-        for k in 0..nd {
-            b.swap(k, pivots[k]);
-        }
+    /// Solves the factorised system in place on the feedback states; the other states'
+    /// rows are the diagonal 1/(h_lu·γ).
+    fn solve(factors: &[f64], pivots: &[usize], nd: usize, h_lu: f64, b: &mut [f64]) {
         let (x, rest) = b.split_at_mut(nd);
-        for k in 0..nd {
-            let v = x[k];
-            if v != 0.0 {
-                for (y, &l) in x[k + 1..].iter_mut().zip(&lu[k * nd + k + 1..(k + 1) * nd]) {
-                    *y -= l * v;
-                }
-            }
-        }
-        for k in (0..nd).rev() {
-            x[k] /= lu[k * nd + k];
-            let v = x[k];
-            if v != 0.0 {
-                for (y, &u) in x[..k].iter_mut().zip(&lu[k * nd..k * nd + k]) {
-                    *y -= u * v;
-                }
-            }
-        }
+        lu::solve(&factors[..nd * nd], &pivots[..nd], x);
         let g = h_lu * GAMMA;
         for v in rest {
             *v *= g;
@@ -704,3 +653,4 @@ mod tests {
     }
 
 }
+
