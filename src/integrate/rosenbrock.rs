@@ -6,8 +6,9 @@
 //! stages, order 3 with an embedded order-2 solution, is L-stable and stiffly accurate,
 //! and is a W-method: it keeps its order with any matrix in place of the Jacobian. So the
 //! Jacobian is computed by forward differences only now and then and reused over many
-//! steps, the iteration matrix is refactorised only when the step has changed by more than
-//! 5 %, and the explicit time dependence ∂f/∂t is left out (the method applied to the
+//! steps, the iteration matrix is refactorised only when the step has shrunk by more than
+//! 5 % or grown by more than 30 % (a step up to 30 % longer is held at the factorised one),
+//! and the explicit time dependence ∂f/∂t is left out (the method applied to the
 //! autonomous form with that column of its matrix zero). Each accepted step then costs four
 //! derivative evaluations — three stages and the end point, which is the next step's first
 //! stage — and four solves with the factorised matrix.
@@ -53,12 +54,20 @@ const B_HAT: [f64; STAGES] = [3.781_090_314_581_937e-1, -9.604_229_221_242_318e-
 /// made or lost — recomputes it after the first step past it, and a second rejection in
 /// a row on an aged one at once).
 const JACOBIAN_AGE: usize = 40;
-/// The step may change by this factor either way before the matrix is refactorised. The
-/// method keeps its order with a matrix for another step, but its error estimate grows with
-/// the mismatch: at 1.05 the shipped take-off, RTO and VMCG cases take 1–10 % fewer
-/// instructions than at 1.2 (fewer steps and rejections outweigh the factorisations; at
-/// 1.5 and 2 they take 12 % and 105 % more, refactorising at every step 6 % fewer).
+/// A step shorter than the factorised one by up to this factor is taken with its matrix;
+/// further, it is refactorised. The method keeps its order with a matrix for another step,
+/// but its error estimate grows with the mismatch: at 1.05 the shipped take-off, RTO and
+/// VMCG cases take 1–10 % fewer instructions than at 1.2 (fewer steps and rejections
+/// outweigh the factorisations; at 1.5 and 2 they take 12 % and 105 % more, refactorising
+/// at every step 6 % fewer).
 const REFACTOR_RATIO: f64 = 1.05;
+/// A step the controller would lengthen by up to this factor over the factorised one is
+/// held at the factorised one instead (as Hairer and Wanner's RADAU5 holds its step within
+/// a fifth): a slightly shorter step with the exact matrix, and no factorisation. Only a
+/// longer step is held, never a shorter one, so the error control is not overruled. On the
+/// shipped take-off, RTO and VMCG cases 1.3 takes 6–15 % fewer instructions than no hold,
+/// 11 % over the four (1.1: 6 %, 1.2: 8 %, 1.5: 11 %).
+const HOLD_RATIO: f64 = 1.3;
 
 /// Work counters, pinned in tests so a change to the controller shows.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -329,6 +338,10 @@ impl Rosenbrock {
             }
             if !self.jac_valid {
                 self.jacobian(sys);
+            }
+            // A step up to HOLD_RATIO longer than the factorised one is taken at that one.
+            if !last && self.h_lu > 0.0 && (1.0..=HOLD_RATIO).contains(&(h / self.h_lu)) {
+                h = self.h_lu;
             }
             let ratio = h / self.h_lu;
             if (self.h_lu == 0.0 || !(1.0 / REFACTOR_RATIO..=REFACTOR_RATIO).contains(&ratio)) && !self.factorise(h) {
