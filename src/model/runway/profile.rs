@@ -239,12 +239,15 @@ pub fn inverse_fft(re: &mut [f64], im: &mut [f64]) {
             im.swap(i, j);
         }
     }
+    // The twiddles e^{2πi·k/N}, k < N/2, once: a pass of length `len` takes every
+    // (N/len)-th (a sine and cosine per butterfly took most of a 2^16-point profile's build).
+    let twiddles: Vec<(f64, f64)> = (0..n / 2).map(|k| (TAU * k as f64 / n as f64).sin_cos()).collect();
     let mut len = 2;
     while len <= n {
-        let ang = TAU / len as f64;
+        let stride = n / len;
         for start in (0..n).step_by(len) {
             for k in 0..len / 2 {
-                let (s, c) = (ang * k as f64).sin_cos();
+                let (s, c) = twiddles[k * stride];
                 let (a, b) = (start + k, start + k + len / 2);
                 let (tr, ti) = (re[b] * c - im[b] * s, re[b] * s + im[b] * c);
                 re[b] = re[a] - tr;
