@@ -541,7 +541,8 @@ mod tests {
     /// A stiff oscillator with a fast, lightly damped mode (the wheel-hop kind: 130 Hz,
     /// ζ = 0.25) under a slow forcing: the fast mode decays, and the slow response matches
     /// a tight Dormand–Prince solution, with a Jacobian computed a few times only (the
-    /// system is linear, so one serves every step).
+    /// system is linear, so one serves every step) and the matrix refactorised for fewer
+    /// than half the steps.
     #[test]
     fn stiff_oscillator_matches_explicit_reference() {
         struct Two;
@@ -569,6 +570,9 @@ mod tests {
         }
         assert!(stats.accepted * 5 < dp.accepted, "{stats:?} vs {dp:?}");
         assert!(stats.jacobians < stats.accepted / 10, "{stats:?}");
+        // Holding a step that would grow by up to HOLD_RATIO at the factorised one: 1 625
+        // factorisations in 4 394 steps tried; without the hold 3 678 in 6 332.
+        assert!(2 * stats.factorisations < stats.accepted + stats.rejected, "{stats:?}");
     }
 
     /// A running integral past `feedback_dim` is integrated like the other states though
@@ -666,4 +670,3 @@ mod tests {
     }
 
 }
-
