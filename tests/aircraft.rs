@@ -962,3 +962,17 @@ fn aft_cg_unloads_the_nose_until_the_aircraft_tips() {
     let e = gearsim::scenario::run_case(&cfg, None::<&mut gearsim::record::History>, &mut Quiet).err().expect("a CG behind the mains has no standing trim");
     assert!(e.to_string().contains("trim"), "{e}");
 }
+
+/// The shipped rolled landing's Dormand–Prince steps are held, for the four seconds the
+/// nose is in the air, at the stability limit of the nose leg on its extension stop and of
+/// the mains on their strut friction (|λ| ≈ 850 and 1 000 s⁻¹). The step is not grown
+/// straight after a rejection (the rule of Hairer's `dopri5.f`), so the evaluations stay
+/// within 20 % over the six an accepted step takes: 15 031 in 2 136 steps; growing at once
+/// again after a rejection takes 15 871 in 2 138 (24 % over, 504 rejections against 366).
+#[test]
+fn stability_limited_touchdown_steps_are_rarely_rejected() {
+    let r = run(&load("single_aisle_rolled_landing_3p05", &[]));
+    let (steps, evals) = (r.result.outcome.steps, r.result.outcome.evaluations);
+    assert!(steps > 1500, "stability-limited: {steps} steps");
+    assert!(evals * 5 < steps * 6 * 6, "{evals} evaluations in {steps} steps");
+}
