@@ -75,7 +75,8 @@ def test_run_history_is_arrow_without_a_copy():
     """pyarrow (pa.table), polars (pl.DataFrame) and DuckDB read the history through
     __arrow_c_stream__; two imports see the same buffer address (the Rust memory itself,
     not a copy); units ride in the field metadata; the summary's peak load is the recorded
-    channel's maximum (to 1e-5: the metric locates the peak between recorded steps)."""
+    channel's maximum or a little above it: the metric locates the peak between recorded
+    steps, by up to 1e-4 of it at the default tolerance (6e-5 on the shipped drop)."""
     r = gearsim.run(DROP, set={"output.every": 1})
     history, summary = r
     assert r.status["status"] == "completed"
@@ -88,7 +89,8 @@ def test_run_history_is_arrow_without_a_copy():
     df = pl.DataFrame(history)
     assert df.height == t1.num_rows and "time" in df.columns
     peak = summary["legs"][0]["peak_vertical_load"]
-    assert abs(df["gear.main.vertical_load"].max() - peak) <= 1e-5 * peak
+    row_max = df["gear.main.vertical_load"].max()
+    assert row_max - 1e-9 * peak <= peak <= row_max + 1e-4 * peak
     assert r.metrics["main_peak_vertical_load"] == peak
     got = duckdb.sql('select max("gear.main.vertical_load") as p from history').fetchall()[0][0]
     assert got == df["gear.main.vertical_load"].max()
