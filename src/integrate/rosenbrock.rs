@@ -69,7 +69,8 @@ const REFACTOR_RATIO: f64 = 1.05;
 /// 11 % over the four (1.1: 6 %, 1.2: 8 %, 1.5: 11 %).
 const HOLD_RATIO: f64 = 1.3;
 
-/// Work counters, pinned in tests so a change to the controller shows.
+/// Work counters; the tests bound them (fewer Jacobians than a tenth of the steps, fewer
+/// factorisations than half the steps tried), so a change to the controller shows.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct RosenbrockStats {
     pub accepted: usize,
