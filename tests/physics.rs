@@ -479,3 +479,30 @@ fn linearised_bounce_modes_are_the_two_mass_closed_form() {
     }
     assert!((hop_hz / hz((kt + ks) / mu) - 1.0).abs() < 1e-2, "hop {hop_hz} Hz against √((k_t + k_s)/m_u)");
 }
+
+/// `method = "auto"` on the shipped vertical drops: Dormand–Prince hands over to the
+/// Rosenbrock–W method once the wheels have left the platform and the unsprung mass hangs
+/// on its recoil orifice (an eigenvalue near −1 400 s⁻¹ that holds Dormand–Prince alone to
+/// 2–3 ms steps). The hand-over comes after the impact, so the drop metrics are Dormand–
+/// Prince's to 1e-9 (equal bits seen, the spring-back load to 1e-11: the stiff phase must
+/// not start during the impact); the energy balance closes to 5e-4 of the energy to
+/// absorb (1.6e-4 seen: the third-order stiff phase integrates the ledger less closely
+/// than the fifth-order explicit one's 1e-5), and it takes at most 70 % of Dormand–
+/// Prince's derivative evaluations (64 % seen: 1 737 against 2 735).
+#[test]
+fn auto_switching_agrees_with_dormand_prince_on_the_vertical_drops_in_fewer_evaluations() {
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
+    for name in ["main_gear_drop_3p05_vertical", "main_gear_drop_3p66_vertical"] {
+        let dp = run(&load(name, &[]));
+        let auto = run(&load(name, &["solver.method=\"auto\""]));
+        assert!(matches!(auto.result.outcome.status, RunStatus::Completed));
+        let peak = "main_peak_vertical_load";
+        assert!(rel(auto.metric(peak), dp.metric(peak)) < 1e-9, "{name} {peak}: {} vs {}", auto.metric(peak), dp.metric(peak));
+        for m in ["main_max_stroke", "main_max_tyre_deflection", "main_strut_efficiency", "main_spring_back_load"] {
+            assert!(rel(auto.metric(m), dp.metric(m)) < 1e-9, "{name} {m}: {} vs {}", auto.metric(m), dp.metric(m));
+        }
+        assert!(auto.result.energy_balance_error < 5e-4, "{name}: {}", auto.result.energy_balance_error);
+        let (a, d) = (auto.result.outcome.evaluations, dp.result.outcome.evaluations);
+        assert!(10 * a <= 7 * d, "{name}: {a} evaluations against {d}");
+    }
+}

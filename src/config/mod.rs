@@ -21,8 +21,10 @@
 //! kind = "drop_test"
 //! sink_rate = 3.05
 //! [solver]
-//! method = "dopri5"                           # the default; "rosenbrock" (stiff: long ground
-//!                                             # rolls; atol 1e-4); or "rk4" with step = 4e-4
+//! method = "dopri5"                           # the default; "auto" (Dormand–Prince, handing
+//!                                             # over to Rosenbrock where stiff, as LSODA;
+//!                                             # stiff_atol 1e-4); "rosenbrock" (stiff: long
+//!                                             # ground rolls; atol 1e-4); or "rk4", step = 4e-4
 //! rtol = 1e-5
 //! max_steps = 10000000                        # a run needing more is refused at load
 //! [output]
@@ -1016,11 +1018,17 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         Some(Solver::Rk4 { step, .. }) if !(*step > 0.0 && *step <= 0.01) => {
             errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "solver.step".into(), value: step.to_string(), rule: "must lie in (0, 0.01] s".into() })
         }
-        Some(Solver::Dopri5 { rtol, atol, max_step, .. } | Solver::Rosenbrock { rtol, atol, max_step, .. }) if !(*rtol > 0.0 && *atol > 0.0 && *max_step > 0.0) => errors.push(ConfigError::Invalid {
+        Some(Solver::Dopri5 { rtol, atol, max_step, .. } | Solver::Auto { rtol, atol, max_step, .. } | Solver::Rosenbrock { rtol, atol, max_step, .. }) if !(*rtol > 0.0 && *atol > 0.0 && *max_step > 0.0) => errors.push(ConfigError::Invalid {
             file: path.to_path_buf(),
             field: "solver".into(),
             value: format!("rtol {rtol}, atol {atol}, max_step {max_step}"),
             rule: "tolerances and the step limit must be greater than 0".into(),
+        }),
+        Some(Solver::Auto { stiff_atol, .. }) if !(*stiff_atol > 0.0) => errors.push(ConfigError::Invalid {
+            file: path.to_path_buf(),
+            field: "solver.stiff_atol".into(),
+            value: stiff_atol.to_string(),
+            rule: "must be greater than 0".into(),
         }),
         _ => {}
     }

@@ -81,7 +81,20 @@ pub struct Dopri5 {
     current: bool,
     tracker: EventTracker,
     stats: Dopri5Stats,
+    /// Hairer's stiffness detection (`dopri5.f`), when asked for: accepted steps in a row
+    /// with h·ρ past the stability boundary, and since the last such step.
+    detect: bool,
+    stiff_steps: u32,
+    nonstiff_steps: u32,
 }
+
+/// h·ρ past which a step counts as held by stability (Hairer's dopri5.f: the boundary of
+/// the method's stability region on the negative real axis is near 3.3).
+pub(crate) const STIFF_H_RHO: f64 = 2.9;
+/// Accepted steps in a row past [`STIFF_H_RHO`] before the problem is called stiff, and
+/// steps under it that clear the count (Hairer's 15 and 6).
+const STIFF_STEPS: u32 = 15;
+const NONSTIFF_STEPS: u32 = 6;
 
 impl Dopri5 {
     pub fn new(dim: usize, opts: AdaptiveOptions) -> Self {
@@ -105,7 +118,79 @@ impl Dopri5 {
             current: false,
             tracker: EventTracker::default(),
             stats: Dopri5Stats::default(),
+            detect: false,
+            stiff_steps: 0,
+            nonstiff_steps: 0,
         }
+    }
+
+    /// Turns Hairer's stiffness detection on or off (off by default) and clears its count.
+    pub(crate) fn detect_stiffness(&mut self, on: bool) {
+        self.detect = on;
+        self.stiff_steps = 0;
+        self.nonstiff_steps = 0;
+    }
+
+    /// Whether the last [`STIFF_STEPS`] accepted steps were all held by stability: h·ρ past
+    /// [`STIFF_H_RHO`], with ρ = ‖f(x₁) − f(x̃₆)‖ / ‖x₁ − x̃₆‖ from the step's last two
+    /// stages, both at t + h (Hairer & Wanner, *Solving ODEs II*, IV.2).
+    pub(crate) fn is_stiff(&self) -> bool {
+        self.stiff_steps >= STIFF_STEPS
+    }
+
+    /// h·ρ at the present point, with ρ the spectral radius of ∂f/∂x over the first `nd`
+    /// states estimated by `iterations` matrix-free power iterations (each one derivative
+    /// evaluation, J·v by a forward difference from f(t, x)), in the error-weighted norm,
+    /// from a fixed start with a part along every eigenvector; h is the last accepted step.
+    /// Hairer's estimate from the stages sees a stiff mode only while it is excited; this
+    /// one sees it whenever it holds the step. Call after an accepted step; the system's
+    /// last evaluation is then no longer at the present point.
+    pub(crate) fn probe_h_rho<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, nd: usize, iterations: usize) -> f64 {
+        let (n, t) = (self.n, self.t);
+        if !self.k1_valid {
+            sys.rhs(t, &self.x, &mut self.k[0]);
+            self.stats.evaluations += 1;
+            self.k1_valid = true;
+        }
+        let nd = nd.min(n);
+        let [f0, u, w, ..] = &mut self.k;
+        // k[1], k[2] are free between steps: u the direction, w the perturbed derivative.
+        for (i, ui) in u[..n].iter_mut().enumerate() {
+            *ui = if i < nd { 0.5 + (i as f64 * 0.618_033_988_749_895).fract() } else { 0.0 };
+        }
+        let scale = |i: usize, x: &[f64]| self.opts.atol + self.opts.rtol * x[i].abs();
+        let mut norm_u = (0..nd).map(|i| u[i] * u[i]).sum::<f64>().sqrt();
+        let (mut log_sum, mut counted) = (0.0, 0usize);
+        for it in 0..iterations {
+            for i in 0..n {
+                self.tmp[i] = self.x[i] + if i < nd { scale(i, &self.x) * u[i] / norm_u } else { 0.0 };
+            }
+            sys.rhs(t, &self.tmp, w);
+            self.stats.evaluations += 1;
+            let mut norm = 0.0;
+            for i in 0..nd {
+                u[i] = (w[i] - f0[i]) / scale(i, &self.x);
+                norm += u[i] * u[i];
+            }
+            norm_u = norm.sqrt();
+            if !(norm_u > 0.0 && norm_u.is_finite()) {
+                self.current = false;
+                return if norm_u == 0.0 { 0.0 } else { f64::INFINITY };
+            }
+            if 2 * it >= iterations {
+                log_sum += norm_u.ln();
+                counted += 1;
+            }
+        }
+        self.current = false;
+        self.h_old * (log_sum / counted.max(1) as f64).exp()
+    }
+
+    /// Restarts at (t0, x0) with the step `h` (a hand-over from another integrator).
+    pub(crate) fn take_over<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64, h: f64) {
+        self.place(sys, events, t0, x0, t_end, Some(h));
+        self.stiff_steps = 0;
+        self.nonstiff_steps = 0;
     }
 
     /// Starts (or restarts) at (t0, x0), integrating towards t_end.
@@ -317,6 +402,23 @@ impl Dopri5 {
             let err = (err / n as f64).sqrt();
             let fac11 = err.powf(expo1);
             if err <= 1.0 {
+                if self.detect {
+                    // tmp holds the sixth stage's argument x̃₆, k6 = f(x̃₆), k7 = f(x₁).
+                    let (mut num, mut den) = (0.0, 0.0);
+                    for i in 0..n {
+                        num += (k7[i] - k6[i]).powi(2);
+                        den += (x_new[i] - tmp[i]).powi(2);
+                    }
+                    if den > 0.0 && h * (num / den).sqrt() > STIFF_H_RHO {
+                        self.stiff_steps += 1;
+                        self.nonstiff_steps = 0;
+                    } else {
+                        self.nonstiff_steps += 1;
+                        if self.nonstiff_steps >= NONSTIFF_STEPS {
+                            self.stiff_steps = 0;
+                        }
+                    }
+                }
                 // Accept; the dense output is built only if an event needs it.
                 let fac = (fac11 / self.fac_old.powf(beta) / 0.9).clamp(0.1, 5.0);
                 self.fac_old = err.max(1e-4);

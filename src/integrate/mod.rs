@@ -10,6 +10,8 @@
 //! - [`Rosenbrock`]: the L-stable Rosenbrock–W method ROS34PW2 (order 3(2)) with a lagged
 //!   finite-difference Jacobian, for stiff runs — long ground rolls, where a wheel-hop mode
 //!   of a few hundred hertz holds Dormand–Prince to its stability limit, not its accuracy.
+//! - [`Switching`]: Dormand–Prince that hands over to the Rosenbrock method where it
+//!   detects stiffness, and takes over again where the stiffness has gone (as LSODA).
 //!
 //! The caller owns the loop: each `step` returns why it stopped ([`StepOutcome`]).
 
@@ -19,11 +21,13 @@ mod locate;
 mod rk4;
 mod rosenbrock;
 mod stepper;
+mod switching;
 
 pub use dopri5::{Dopri5, Dopri5Stats};
 pub use rk4::Rk4;
 pub use rosenbrock::{Rosenbrock, RosenbrockStats};
 pub use stepper::{FixedStep, Stepper};
+pub use switching::{Switching, SwitchingStats};
 
 /// Tolerances and limits of the adaptive integrators ([`Dopri5`], [`Rosenbrock`]).
 #[derive(Debug, Clone, Copy)]

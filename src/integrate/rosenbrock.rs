@@ -159,7 +159,18 @@ pub struct Rosenbrock {
     current: bool,
     tracker: EventTracker,
     stats: RosenbrockStats,
+    /// Whether each Jacobian's spectral radius is estimated ([`Rosenbrock::track_spectral_radius`]),
+    /// the last estimate (s⁻¹), and the power iteration's two vectors.
+    track_rho: bool,
+    rho: f64,
+    pv: Vec<f64>,
+    pw: Vec<f64>,
 }
+
+/// Power iterations for the spectral radius, and how many of the last ones are averaged
+/// (geometrically: a complex dominant pair turns the iterate rather than settling it).
+const POWER_ITERATIONS: usize = 12;
+const POWER_AVERAGED: usize = 6;
 
 impl Rosenbrock {
     pub fn new(dim: usize, opts: AdaptiveOptions) -> Self {
@@ -195,7 +206,65 @@ impl Rosenbrock {
             current: false,
             tracker: EventTracker::default(),
             stats: RosenbrockStats::default(),
+            track_rho: false,
+            rho: 0.0,
+            pv: v(),
+            pw: v(),
         }
+    }
+
+    /// Estimates the spectral radius of every Jacobian computed from now on (off by
+    /// default): what an explicit integrator handed the problem back would be held by.
+    pub(crate) fn track_spectral_radius(&mut self, on: bool) {
+        self.track_rho = on;
+    }
+
+    /// The step the controller proposes next times the last Jacobian's spectral radius:
+    /// how far past an explicit method's stability boundary the problem's steps now are.
+    pub(crate) fn h_rho(&self) -> f64 {
+        self.h * self.rho
+    }
+
+    /// Starts at (t0, x0) with the step `h` and a fresh Jacobian (a hand-over from another
+    /// integrator).
+    pub(crate) fn take_over<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64, h: f64) {
+        self.nd = sys.feedback_dim().min(self.n);
+        self.jac_valid = false;
+        self.jac_after_event = false;
+        self.h_lu = 0.0;
+        self.place(sys, events, t0, x0, t_end, Some(h));
+    }
+
+    /// The spectral radius of the Jacobian by power iteration from a fixed start (so the
+    /// same Jacobian gives the same bits).
+    fn spectral_radius(&mut self) -> f64 {
+        let nd = self.nd;
+        let (v, w) = (&mut self.pv[..nd], &mut self.pw[..nd]);
+        // A start with a part along every eigenvector, whatever the problem's symmetry (a
+        // vector of ones would miss a left–right antisymmetric mode).
+        for (i, vi) in v.iter_mut().enumerate() {
+            *vi = 0.5 + (i as f64 * 0.618_033_988_749_895).fract();
+        }
+        let mut log_sum = 0.0;
+        for it in 0..POWER_ITERATIONS {
+            w.fill(0.0);
+            for (j, &vj) in v.iter().enumerate() {
+                for (wi, &jij) in w.iter_mut().zip(&self.jac[j * nd..(j + 1) * nd]) {
+                    *wi += jij * vj;
+                }
+            }
+            let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return if norm == 0.0 { 0.0 } else { f64::INFINITY };
+            }
+            if it >= POWER_ITERATIONS - POWER_AVERAGED {
+                log_sum += norm.ln();
+            }
+            for (vi, &wi) in v.iter_mut().zip(w.iter()) {
+                *vi = wi / norm;
+            }
+        }
+        (log_sum / POWER_AVERAGED as f64).exp()
     }
 
     /// Starts at (t0, x0), integrating towards t_end, with a fresh Jacobian and step.
@@ -252,6 +321,10 @@ impl Rosenbrock {
     pub fn stats(&self) -> RosenbrockStats {
         self.stats
     }
+    /// The step size the controller proposes next.
+    pub fn next_step(&self) -> f64 {
+        self.h
+    }
 
     fn h_max(&self) -> f64 {
         step_limit(&self.opts, self.t, self.t_end)
@@ -276,6 +349,9 @@ impl Rosenbrock {
         }
         self.stats.evaluations += nd;
         self.stats.jacobians += 1;
+        if self.track_rho {
+            self.rho = self.spectral_radius();
+        }
         self.jac_valid = true;
         self.jac_age = 0;
         self.h_lu = 0.0;

@@ -16,7 +16,7 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use super::Solver;
-use crate::integrate::{AdaptiveOptions, Direction, Dopri5, EventFunctions, FixedStep, NoEvents, Rosenbrock, Stepper};
+use crate::integrate::{AdaptiveOptions, Direction, Dopri5, EventFunctions, FixedStep, NoEvents, Rosenbrock, Stepper, Switching};
 use crate::record::Recorder;
 use crate::system::{Channel, Model, Sim, Source, Trigger};
 
@@ -65,16 +65,26 @@ pub fn simulate<R: Recorder>(sim: &mut Sim, x0: &[f64], t0: f64, duration: f64, 
     match *solver {
         Solver::Rk4 { step, .. } => drive(sim, FixedStep::new(n, step), &mut NoEvents, x0, t0, duration, channels, rec, observer),
         Solver::Dopri5 { rtol, atol, max_step, max_steps } => {
-            let opts = AdaptiveOptions { rtol, atol, h_max: max_step, max_steps: max_steps.min(usize::MAX as u64) as usize, ..Default::default() };
+            let opts = adaptive(rtol, atol, max_step, max_steps);
             let mut events = Located::new(sim);
             drive(sim, Dopri5::new(n, opts), &mut events, x0, t0, duration, channels, rec, observer)
         }
+        Solver::Auto { rtol, atol, stiff_atol, max_step, max_steps } => {
+            let opts = adaptive(rtol, atol, max_step, max_steps);
+            let mut events = Located::new(sim);
+            drive(sim, Switching::new(n, opts, stiff_atol), &mut events, x0, t0, duration, channels, rec, observer)
+        }
         Solver::Rosenbrock { rtol, atol, max_step, max_steps } => {
-            let opts = AdaptiveOptions { rtol, atol, h_max: max_step, max_steps: max_steps.min(usize::MAX as u64) as usize, ..Default::default() };
+            let opts = adaptive(rtol, atol, max_step, max_steps);
             let mut events = Located::new(sim);
             drive(sim, Rosenbrock::new(n, opts), &mut events, x0, t0, duration, channels, rec, observer)
         }
     }
+}
+
+/// The adaptive integrators' options from a configuration's solver fields.
+fn adaptive(rtol: f64, atol: f64, max_step: f64, max_steps: u64) -> AdaptiveOptions {
+    AdaptiveOptions { rtol, atol, h_max: max_step, max_steps: max_steps.min(usize::MAX as u64) as usize, ..Default::default() }
 }
 
 trait Refresh {

@@ -64,6 +64,27 @@ pub enum Solver {
         #[serde(default = "default_max_steps")]
         max_steps: u64,
     },
+    /// Adaptive Dormand–Prince 5(4) that hands over to the Rosenbrock–W method where it
+    /// finds the problem stiff — its steps held at the stability limit, as by a wheel
+    /// hanging on its strut in the air — and takes over again where the stiffness has gone
+    /// (as LSODA switches Adams and BDF). Same tolerances in both; rows and located
+    /// events as Dormand–Prince.
+    Auto {
+        #[serde(default = "default_rtol")]
+        rtol: f64,
+        #[serde(default = "default_atol")]
+        atol: f64,
+        /// Absolute tolerance of the stiff phases (default 1e-4, as the Rosenbrock
+        /// method's own default: the near-zero rates of a smooth roll resolved to 10⁻⁸
+        /// would hold its step to milliseconds).
+        #[serde(default = "default_stiff_atol")]
+        stiff_atol: f64,
+        /// Largest step (s), of either method.
+        #[serde(default = "default_hmax")]
+        max_step: f64,
+        #[serde(default = "default_max_steps")]
+        max_steps: u64,
+    },
     /// Adaptive Rosenbrock–W ROS34PW2 (L-stable, order 3, a lagged finite-difference
     /// Jacobian): for long ground rolls, where the wheel-hop modes (100–150 Hz) hold
     /// Dormand–Prince to its stability limit of a few milliseconds whatever its tolerance.

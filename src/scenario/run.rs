@@ -89,7 +89,7 @@ pub fn assemble_cached(cfg: &Config, cache: Option<&crate::system::ComponentCach
     let mut m = built.map_err(|source| RunError::Assembly { file: cfg.path.clone(), source })?;
     m.fixed_step = match cfg.solver {
         super::Solver::Rk4 { step, .. } => step,
-        super::Solver::Dopri5 { .. } | super::Solver::Rosenbrock { .. } => 0.0,
+        super::Solver::Dopri5 { .. } | super::Solver::Auto { .. } | super::Solver::Rosenbrock { .. } => 0.0,
     };
     Ok(Arc::new(m))
 }
