@@ -11,6 +11,14 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The shipped configurations (`studies/configs/*.toml`), in name order; anything else in
+/// the folder — a `results/` a command run from there wrote, say — is not one.
+pub fn shipped_configs() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("studies/configs")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "toml")).collect();
+    v.sort();
+    v
+}
+
 pub fn example(name: &str) -> PathBuf {
     root().join("studies/configs").join(format!("{name}.toml"))
 }

@@ -90,8 +90,7 @@ fn channels_lists_every_channel_with_its_unit() {
 
 #[test]
 fn every_shipped_configuration_checks() {
-    for e in std::fs::read_dir(crate::common::root().join("studies/configs")).unwrap() {
-        let p = e.unwrap().path();
+    for p in crate::common::shipped_configs() {
         let o = gearsim().arg("check").arg(&p).output().unwrap();
         assert!(o.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&o.stderr));
     }
@@ -164,8 +163,7 @@ fn linearise_writes_the_state_space_and_modes() {
 /// history with every channel would otherwise hold two columns of one name).
 #[test]
 fn channel_names_are_unique() {
-    for e in std::fs::read_dir(crate::common::root().join("studies/configs")).unwrap() {
-        let p = e.unwrap().path();
+    for p in crate::common::shipped_configs() {
         let cfg = gearsim::config::load(&p, &[]).unwrap();
         let model = gearsim::scenario::run::assemble(&cfg).unwrap();
         let mut seen = std::collections::HashSet::new();

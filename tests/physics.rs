@@ -135,8 +135,8 @@ fn stop_converges(name: &str, cfg: &gearsim::config::Config, runs: [&crate::comm
 #[test]
 fn metrics_converge_with_tolerance_and_step() {
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
-    for e in std::fs::read_dir(crate::common::root().join("studies/configs")).unwrap() {
-        let name = e.unwrap().path().file_stem().unwrap().to_string_lossy().into_owned();
+    for p in crate::common::shipped_configs() {
+        let name = p.file_stem().unwrap().to_string_lossy().into_owned();
         let cfg = load(&name, &[]);
         let takeoff = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Takeoff(_));
         let stiff = matches!(cfg.solver, gearsim::scenario::Solver::Rosenbrock { rtol, atol, .. } if rtol == 1e-5 && atol == 1e-4);
@@ -373,8 +373,8 @@ fn fore_aft_leg_frequency_matches_the_closed_form() {
 /// events RK4 sees at step boundaries).
 #[test]
 fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
-    for e in std::fs::read_dir(crate::common::root().join("studies/configs")).unwrap() {
-        let name = e.unwrap().path().file_stem().unwrap().to_string_lossy().into_owned();
+    for p in crate::common::shipped_configs() {
+        let name = p.file_stem().unwrap().to_string_lossy().into_owned();
         let fixed = run(&load(&name, &[&format!("solver={{method=\"rk4\", step={}}}", rk4_step(&name))]));
         let mut cfg = load(&name, &[]);
         cfg.solver = gearsim::scenario::Solver::Dopri5 { rtol: 1e-9, atol: 1e-9, max_step: 2e-4, max_steps: 10_000_000 };
