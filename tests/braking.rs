@@ -61,10 +61,15 @@ fn constant_torque_stop_matches_its_closed_form() {
 /// dependent friction): the kinetic energy lost equals brake heat plus tyre slip, rolling
 /// resistance, strut and other losses, below 1e-8 of the kinetic energy at the start; the
 /// brakes' `brake_heat` entry equals the heat their thermal states hold (no cooling) to
-/// 1e-6; and each brake's recorded energy is half of it (two wheels alike).
+/// 1e-6; and each brake's recorded energy is half of it (two wheels alike). The ledger's
+/// bookkeeping is checked on Dormand–Prince at rtol 1e-5 (7e-13 seen), whose fifth order
+/// integrates it far past the bound; the shipped third-order Rosenbrock–W method closes it
+/// to 2e-6 (8e-7 seen).
 #[test]
 fn stop_closes_its_energy_with_the_brake_heat() {
-    let (_d, cfg) = rig(&[], &[]);
+    let shipped = run(&rig(&[], &[]).1);
+    assert!(shipped.energy_balance_error < 2e-6, "shipped solver: {:e}", shipped.energy_balance_error);
+    let (_d, cfg) = rig(&[], &["solver={method=\"dopri5\", rtol=1e-5}"]);
     let r = run(&cfg);
     assert!(r.energy_balance_error < 1e-8, "{:e}", r.energy_balance_error);
     let model = &r.model;

@@ -127,7 +127,7 @@ fn stop_converges(name: &str, cfg: &gearsim::config::Config, runs: [&crate::comm
 }
 
 /// The shipped default — Dormand–Prince at rtol 1e-5 (the Rosenbrock–W method at rtol 1e-5,
-/// atol 1e-4 on the take-off rolls) — converged on every shipped drop: a
+/// atol 1e-4 on the take-off rolls and the braking rig) — converged on every shipped drop: a
 /// tenfold tighter tolerance moves the peak vertical load by less than 0.01 % and the
 /// other metrics by less than 0.1 %. And fixed-step RK4 converges too: halving its 0.4 ms
 /// step (0.4 ms; 0.2 ms for the pre-spun drop) moves the peak by less than 0.1 % and the
@@ -138,9 +138,9 @@ fn metrics_converge_with_tolerance_and_step() {
     for p in crate::common::shipped_configs() {
         let name = p.file_stem().unwrap().to_string_lossy().into_owned();
         let cfg = load(&name, &[]);
-        let takeoff = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Takeoff(_));
+        let rolls = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Takeoff(_) | gearsim::scenario::ScenarioSpec::Braking(_));
         let stiff = matches!(cfg.solver, gearsim::scenario::Solver::Rosenbrock { rtol, atol, .. } if rtol == 1e-5 && atol == 1e-4);
-        assert!(matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5) || (takeoff && stiff), "{name} ships the default solver");
+        assert!(matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5) || (rolls && stiff), "{name} ships the default solver (the Rosenbrock one on a long roll)");
         let shipped = run(&cfg);
         let tight = run(&load(&name, if stiff { &["solver.rtol=1e-6", "solver.atol=1e-5"] } else { &["solver.rtol=1e-6"] }));
         let h = rk4_step(&name);
