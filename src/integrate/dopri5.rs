@@ -9,7 +9,7 @@
 //! requested direction is located on the dense output by the Illinois variant of regula
 //! falsi to `event_tolerance` in time, and the integrator stops exactly there.
 
-use super::locate::{initial_step, restart_step, step_limit, EventTracker};
+use super::locate::{initial_step, power_start, restart_step, step_limit, EventTracker};
 use super::{AdaptiveOptions, EventFunctions, IntegrateError, OdeSystem, StepOutcome};
 
 const C2: f64 = 1.0 / 5.0;
@@ -88,8 +88,11 @@ pub struct Dopri5 {
     nonstiff_steps: u32,
 }
 
-/// h·ρ past which a step counts as held by stability (Hairer's dopri5.f: the boundary of
-/// the method's stability region on the negative real axis is near 3.3).
+/// h·ρ past which a step counts as held by stability. The boundary of the method's
+/// stability region on the negative real axis is near 3.3 and Hairer's dopri5.f uses 3.25;
+/// a step held there reads 3.0–3.3 by this estimate, so at 3.25 the count keeps being
+/// cleared (on the shipped vertical drop it handed over only at 0.56 s, with the wheels
+/// long off the platform).
 pub(crate) const STIFF_H_RHO: f64 = 2.9;
 /// Accepted steps in a row past [`STIFF_H_RHO`] before the problem is called stiff, and
 /// steps under it that clear the count (Hairer's 15 and 6).
@@ -156,7 +159,7 @@ impl Dopri5 {
         let [f0, u, w, ..] = &mut self.k;
         // k[1], k[2] are free between steps: u the direction, w the perturbed derivative.
         for (i, ui) in u[..n].iter_mut().enumerate() {
-            *ui = if i < nd { 0.5 + (i as f64 * 0.618_033_988_749_895).fract() } else { 0.0 };
+            *ui = if i < nd { power_start(i) } else { 0.0 };
         }
         let scale = |i: usize, x: &[f64]| self.opts.atol + self.opts.rtol * x[i].abs();
         let mut norm_u = (0..nd).map(|i| u[i] * u[i]).sum::<f64>().sqrt();

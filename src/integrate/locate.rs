@@ -145,3 +145,11 @@ pub(crate) fn restart_step(kept: Option<f64>, opts: &AdaptiveOptions, h_max: f64
         None => (estimate(), true),
     }
 }
+
+/// Component i of the fixed start of a power iteration for a spectral radius: 0.5 plus the
+/// fractional part of i·φ⁻¹, so every component differs and the start has a part along
+/// every eigenvector whatever the problem's symmetry (a vector of ones would miss a
+/// left–right antisymmetric mode), and the same problem gives the same bits.
+pub(crate) fn power_start(i: usize) -> f64 {
+    0.5 + (i as f64 * 0.618_033_988_749_895).fract()
+}

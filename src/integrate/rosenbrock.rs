@@ -27,7 +27,7 @@
 //! Dense output, for event location and nothing else, is the cubic Hermite interpolant of
 //! the step's end values and derivatives (third order, like the method).
 
-use super::locate::{initial_step, restart_step, step_limit, EventTracker};
+use super::locate::{initial_step, power_start, restart_step, step_limit, EventTracker};
 use super::lu;
 use super::{AdaptiveOptions, EventFunctions, IntegrateError, OdeSystem, StepOutcome};
 
@@ -240,10 +240,8 @@ impl Rosenbrock {
     fn spectral_radius(&mut self) -> f64 {
         let nd = self.nd;
         let (v, w) = (&mut self.pv[..nd], &mut self.pw[..nd]);
-        // A start with a part along every eigenvector, whatever the problem's symmetry (a
-        // vector of ones would miss a left–right antisymmetric mode).
         for (i, vi) in v.iter_mut().enumerate() {
-            *vi = 0.5 + (i as f64 * 0.618_033_988_749_895).fract();
+            *vi = power_start(i);
         }
         let mut log_sum = 0.0;
         for it in 0..POWER_ITERATIONS {

@@ -9,7 +9,7 @@
 //! whatever its tolerance. So:
 //!
 //! - **explicit → stiff**: Dormand–Prince estimates h·ρ from its last two stages at every
-//!   accepted step; after 15 steps in a row past 3.25 (Hairer's rule) the Rosenbrock
+//!   accepted step; after 15 steps in a row past 2.9 (Hairer's rule, at 3.25) the Rosenbrock
 //!   method takes over at the present point, with the step Dormand–Prince had reached and a
 //!   fresh Jacobian;
 //! - **stiff → explicit**: at every Jacobian the Rosenbrock method estimates its spectral
