@@ -6,17 +6,23 @@ use gearsim::scenario::RunStatus;
 
 use crate::common::{column, load, run, RK4};
 
-/// Energy balance of a spin-up drop: kinetic and potential energy given up, plus the work
-/// of lift, equals the energy stored in the gas, tyres and leg plus everything dissipated
-/// (orifice, friction, tyre damping and slip, rolling resistance, leg damping). The issue
-/// asks 0.5 %; the ledger integrates the dissipations alongside the states, so the balance
-/// closes to integration accuracy — we require 1e-5 of the energy to absorb.
+/// Energy balance of a drop: kinetic and potential energy given up, plus the work of lift,
+/// equals the energy stored in the gas, tyres and leg plus everything dissipated (orifice,
+/// friction, tyre damping and slip, rolling resistance, leg damping). 25.723's energy
+/// absorption is judged to 0.5 %; the ledger integrates the dissipations alongside the
+/// states, so on Dormand–Prince the balance closes to integration accuracy — we require
+/// 1e-5 of the energy to absorb. The vertical drops ship `method = "auto"`, whose
+/// third-order stiff phase integrates the ledger less closely: there the shipped solver
+/// must close it to 5e-4 (1.6e-4 seen).
 #[test]
 fn drop_energy_balance_closes() {
     for name in ["main_gear_drop_3p05_spinup", "main_gear_drop_3p66_vertical", "main_gear_drop_3p05_prespun"] {
-        let r = run(&load(name, &[]));
+        let r = run(&load(name, &["solver.method=\"dopri5\""]));
         assert_eq!(r.outcome.status, RunStatus::Completed);
         assert!(r.energy_balance_error < 1e-5, "{name}: energy balance error {}", r.energy_balance_error);
+        let shipped = run(&load(name, &[]));
+        assert_eq!(shipped.outcome.status, RunStatus::Completed);
+        assert!(shipped.energy_balance_error < 5e-4, "{name} on its shipped solver: energy balance error {}", shipped.energy_balance_error);
     }
 }
 
@@ -127,7 +133,8 @@ fn stop_converges(name: &str, cfg: &gearsim::config::Config, runs: [&crate::comm
 }
 
 /// The shipped default — Dormand–Prince at rtol 1e-5 (the Rosenbrock–W method at rtol 1e-5,
-/// atol 1e-4 on the take-off rolls and the braking rig) — converged on every shipped drop: a
+/// atol 1e-4 on the take-off rolls and the braking rig; the switching method at rtol 1e-5
+/// on the vertical drops) — converged on every shipped configuration: a
 /// tenfold tighter tolerance moves the peak vertical load by less than 0.01 % and the
 /// other metrics by less than 0.1 %. And fixed-step RK4 converges too: halving its 0.4 ms
 /// step (0.4 ms; 0.2 ms for the pre-spun drop) moves the peak by less than 0.1 % and the
@@ -140,7 +147,9 @@ fn metrics_converge_with_tolerance_and_step() {
         let cfg = load(&name, &[]);
         let rolls = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Takeoff(_) | gearsim::scenario::ScenarioSpec::Braking(_));
         let stiff = matches!(cfg.solver, gearsim::scenario::Solver::Rosenbrock { rtol, atol, .. } if rtol == 1e-5 && atol == 1e-4);
-        assert!(matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5) || (rolls && stiff), "{name} ships the default solver (the Rosenbrock one on a long roll)");
+        let drop = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::DropTest(_));
+        let switching = matches!(cfg.solver, gearsim::scenario::Solver::Auto { rtol, .. } if rtol == 1e-5);
+        assert!(matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5) || (rolls && stiff) || (drop && switching), "{name} ships the default solver (the Rosenbrock one on a long roll, the switching one on a drop)");
         let shipped = run(&cfg);
         let tight = run(&load(&name, if stiff { &["solver.rtol=1e-6", "solver.atol=1e-5"] } else { &["solver.rtol=1e-6"] }));
         let h = rk4_step(&name);
@@ -480,7 +489,7 @@ fn linearised_bounce_modes_are_the_two_mass_closed_form() {
     assert!((hop_hz / hz((kt + ks) / mu) - 1.0).abs() < 1e-2, "hop {hop_hz} Hz against √((k_t + k_s)/m_u)");
 }
 
-/// `method = "auto"` on the shipped vertical drops: Dormand–Prince hands over to the
+/// `method = "auto"`, which the vertical drops ship: Dormand–Prince hands over to the
 /// Rosenbrock–W method once the wheels have left the platform and the unsprung mass hangs
 /// on its recoil orifice (an eigenvalue near −1 400 s⁻¹ that holds Dormand–Prince alone to
 /// 2–3 ms steps). The hand-over comes after the impact, so the drop metrics are Dormand–
@@ -493,8 +502,10 @@ fn linearised_bounce_modes_are_the_two_mass_closed_form() {
 fn auto_switching_agrees_with_dormand_prince_on_the_vertical_drops_in_fewer_evaluations() {
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
     for name in ["main_gear_drop_3p05_vertical", "main_gear_drop_3p66_vertical"] {
-        let dp = run(&load(name, &[]));
-        let auto = run(&load(name, &["solver.method=\"auto\""]));
+        let cfg = load(name, &[]);
+        assert!(matches!(cfg.solver, gearsim::scenario::Solver::Auto { .. }), "{name} ships method = \"auto\"");
+        let dp = run(&load(name, &["solver.method=\"dopri5\""]));
+        let auto = run(&cfg);
         assert!(matches!(auto.result.outcome.status, RunStatus::Completed));
         let peak = "main_peak_vertical_load";
         assert!(rel(auto.metric(peak), dp.metric(peak)) < 1e-9, "{name} {peak}: {} vs {}", auto.metric(peak), dp.metric(peak));
