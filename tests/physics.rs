@@ -404,6 +404,39 @@ fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
     }
 }
 
+/// Twin wheels — the same built tyre at the same deflection, speed, spin and slip — share
+/// one tyre evaluation in the derivative (the second copies the first's contact). It is an
+/// optimisation only: the spin-up drop and the braking rig, each built once with their two
+/// wheels sharing a tyre and once with two separately built (equal) tyres, which evaluate
+/// every contact, end in the same bits after the same evaluations, and the shared build
+/// does share the tyre.
+#[test]
+fn twin_wheels_sharing_a_tyre_evaluation_give_the_same_bits() {
+    use gearsim::model::{oleo::OleoModel, tyre::TyreModel};
+    use gearsim::scenario::{driver::Quiet, simulate, Scenario};
+    use gearsim::system::{Model, Sim};
+    use std::sync::Arc;
+    for name in ["main_gear_drop_3p05_spinup", "main_gear_braking_dry"] {
+        let cfg = load(name, &[]);
+        let shared = gearsim::scenario::run::assemble(&cfg).unwrap();
+        let w = &shared.legs[0].wheels;
+        assert!(w.len() == 2 && Arc::ptr_eq(&w[0].tyre, &w[1].tyre), "{name}: equal tyres share one built model");
+        let separate = Arc::new(Model::build_with(&cfg.system, &cfg.events, &mut |t| Arc::new(TyreModel::build(t)), &mut |o| Arc::new(OleoModel::build(o))).unwrap());
+        assert!(!Arc::ptr_eq(&separate.legs[0].wheels[0].tyre, &separate.legs[0].wheels[1].tyre));
+        let outcome = |model: &Arc<Model>| {
+            let mut sim = Sim::new(model.clone());
+            gearsim::with_scenario!(&cfg.scenario, s => {
+                let (x0, _) = s.initial_state(&mut sim).unwrap();
+                simulate(&mut sim, &x0, 0.0, s.duration(), &cfg.solver, &[], &mut gearsim::record::History::new(1), &mut Quiet)
+            })
+        };
+        let (a, b) = (outcome(&shared), outcome(&separate));
+        assert_eq!(a.evaluations, b.evaluations, "{name}");
+        assert!(a.evaluations > 1000);
+        assert_eq!(a.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{name}");
+    }
+}
+
 /// A sampled controller runs at its own period and holds its output in between (zero-order
 /// hold): a 10 ms controller toggling the lift factor changes the input only at multiples of
 /// 10 ms — located exactly by the adaptive integrator, on the step grid with RK4 — and runs

@@ -353,7 +353,18 @@ pub enum AssemblyError {
 impl Model {
     /// Assembles validated data, with the events' inputs resolved by name.
     pub fn build(spec: &SystemSpec, events: &[(String, Trigger, Action)]) -> Result<Self, AssemblyError> {
-        Self::build_with(spec, events, &mut |t| Arc::new(TyreModel::build(t)), &mut |o| Arc::new(OleoModel::build(o)))
+        // Equal tyres (a leg's twin wheels) share one built model, as they do from a
+        // study's cache: the twin-wheel copy in the derivative evaluation needs it.
+        let mut tyres: Vec<(TyreParams, Arc<TyreModel>)> = Vec::new();
+        let mut tyre = |t: &TyreParams| {
+            if let Some((_, m)) = tyres.iter().find(|(p, _)| p == t) {
+                return m.clone();
+            }
+            let m = Arc::new(TyreModel::build(t));
+            tyres.push((t.clone(), m.clone()));
+            m
+        };
+        Self::build_with(spec, events, &mut tyre, &mut |o| Arc::new(OleoModel::build(o)))
     }
 
     /// As [`Model::build`], taking built tyres and oleos from the given makers (a study's
@@ -842,6 +853,12 @@ impl Model {
     }
 }
 
+/// Whether two argument lists are the same bits (branch-free: no call to `memcmp`).
+#[inline(always)]
+fn same_bits(a: &[f64; 6], b: &[f64; 6]) -> bool {
+    a.iter().zip(b).fold(0, |d, (a, b)| d | (a.to_bits() ^ b.to_bits())) == 0
+}
+
 /// Where a wheel meets the runway: its centre's position and velocity (earth axes), the
 /// profile and friction under it, its forward and lateral speeds and, on a bogie, its axle's
 /// place on the beam (from the pivot) and that place's rate of change with the pitch.
@@ -1039,7 +1056,12 @@ impl Sim {
             // the strut, and each axle's load.
             let (mut beam_moment, mut couple, mut axle_load) = (0.0, Vector3::zeros(), [0.0; MAX_AXLES]);
             let mut tyre_torque = 0.0;
-            for ((w, c_out), b_out) in leg.wheels.iter().zip(ev.tyres.iter_mut()).zip(ev.brakes.iter_mut()) {
+            // The previous wheel's tyre and the bits of its contact's arguments: twin wheels
+            // on one axle (the same tyre, at the same deflection, speed, spin and slip, as
+            // on any symmetric case) have the same contact, which is copied, not evaluated
+            // again — the same bits either way.
+            let mut twin_key: Option<(*const TyreModel, [f64; 6])> = None;
+            for (i, w) in leg.wheels.iter().enumerate() {
                 let pt = match &on_beam {
                     Some(beam) => &beam[w.axle],
                     None => &at_axle,
@@ -1052,7 +1074,11 @@ impl Sim {
                 let v_fwd = pt.v_fwd - w.offset * yaw_rate;
                 let v_lat = pt.v_lat;
                 let lambda = if dry { pt.lambda } else { friction_input * m.runway.friction_for(pt.r.x, v_fwd, w.tyre.peak_friction(), &w.tyre.wet) };
-                let mut c = w.tyre.contact(delta, delta_rate, v_fwd, omega, x[w.slip], lambda, m.fixed_step);
+                let key = (Arc::as_ptr(&w.tyre), [delta, delta_rate, v_fwd, omega, x[w.slip], lambda]);
+                let twin = twin_key.is_some_and(|(t, a)| t == key.0 && same_bits(&a, &key.1));
+                let mut c = if i > 0 && twin { ev.tyres[i - 1] } else { w.tyre.contact(delta, delta_rate, v_fwd, omega, x[w.slip], lambda, m.fixed_step) };
+                // Only a contact left as evaluated (no side force added) is a twin's.
+                twin_key = w.lateral_slip.is_none().then_some(key);
                 if let Some(ls) = w.lateral_slip {
                     w.tyre.side(&mut c, v_fwd, v_lat, yaw_rate, x[ls], lambda, m.fixed_step);
                     d[ls] = c.lateral_slip_rate;
@@ -1107,7 +1133,7 @@ impl Sim {
                             brake_reaction += e.reaction;
                         }
                         feed::<BrakeModel>(&b.ledger, &e, &mut d[lo..]);
-                        *b_out = e;
+                        ev.brakes[i] = e;
                         e.torque
                     }
                 };
@@ -1129,7 +1155,7 @@ impl Sim {
                     couple += pt.rel.cross(&f);
                     axle_load[w.axle] += c.vertical;
                 }
-                *c_out = c;
+                ev.tyres[i] = c;
             }
             // The beam: the ground's and the brakes' moments, its restraint's and stops'
             // (which react on the strut, as does the ground's couple about the other axes).
