@@ -133,7 +133,7 @@ fn stop_converges(name: &str, cfg: &gearsim::config::Config, runs: [&crate::comm
 }
 
 /// The shipped default — Dormand–Prince at rtol 1e-5 (the Rosenbrock–W method at rtol 1e-5,
-/// atol 1e-4 on the take-off rolls and the braking rig; the switching method at rtol 1e-5
+/// atol 1e-4 on the take-off rolls, the roll-out and the braking rig; the switching method at rtol 1e-5
 /// on the vertical drops) — converged on every shipped configuration: a
 /// tenfold tighter tolerance moves the peak vertical load by less than 0.01 % and the
 /// other metrics by less than 0.1 %. And fixed-step RK4 converges too: halving its 0.4 ms
@@ -145,7 +145,7 @@ fn metrics_converge_with_tolerance_and_step() {
     for p in crate::common::shipped_configs() {
         let name = p.file_stem().unwrap().to_string_lossy().into_owned();
         let cfg = load(&name, &[]);
-        let rolls = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Takeoff(_) | gearsim::scenario::ScenarioSpec::Braking(_));
+        let rolls = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Takeoff(_) | gearsim::scenario::ScenarioSpec::Braking(_) | gearsim::scenario::ScenarioSpec::Rollout(_));
         let stiff = matches!(cfg.solver, gearsim::scenario::Solver::Rosenbrock { rtol, atol, .. } if rtol == 1e-5 && atol == 1e-4);
         let drop = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::DropTest(_));
         let switching = matches!(cfg.solver, gearsim::scenario::Solver::Auto { rtol, .. } if rtol == 1e-5);
@@ -200,18 +200,21 @@ fn metrics_converge_with_tolerance_and_step() {
     }
 }
 
-/// The take-off rolls ship the Rosenbrock–W method (rtol 1e-5, atol 1e-4), because the
-/// unsprung masses' overdamped modes hold Dormand–Prince to 3 ms steps through the whole
-/// roll. It must give what a tight Dormand–Prince run (rtol 1e-8, atol 1e-10) gives — the
-/// wide-body's lift-off distance, speed and time, its least tail clearance and every leg's
-/// peak vertical load; the RTO's stopping distance and time and each brake's energy —
-/// within 0.5 % (0.2 % seen on all shipped rolls), in at most a third of the steps of
-/// Dormand–Prince at its default tolerance.
+/// The take-off rolls and the landing roll-out ship the Rosenbrock–W method (rtol 1e-5,
+/// atol 1e-4), because the unsprung masses' overdamped modes hold Dormand–Prince to 3 ms
+/// steps through the whole roll. It must give what a tight Dormand–Prince run (rtol 1e-8,
+/// atol 1e-10) gives — the wide-body's lift-off distance, speed and time, its least tail
+/// clearance; the RTO's stopping distance and time and each brake's energy; the roll-out's
+/// distance and time to its stop speed and the nose and main strokes; and every leg's peak
+/// vertical load — within 0.5 % (0.2 % seen on the take-offs, 0.08 % on the roll-out), in
+/// at most a third of the steps of Dormand–Prince at its default tolerance (the roll-out:
+/// 2 783 against 9 932).
 #[test]
 fn rosenbrock_take_off_rolls_match_tight_dormand_prince() {
     for (name, mut metrics) in [
         ("wide_body_takeoff", vec!["liftoff_distance", "liftoff_speed", "liftoff_time", "min_tail_clearance"]),
         ("single_aisle_rto", vec!["stopping_distance", "stopping_time", "left_main_brake_energy", "right_main_brake_energy"]),
+        ("single_aisle_rollout_3p05", vec!["aircraft_distance", "aircraft_final_time", "nose_max_stroke", "left_main_max_stroke"]),
     ] {
         let cfg = load(name, &[]);
         assert!(matches!(cfg.solver, gearsim::scenario::Solver::Rosenbrock { .. }), "{name}");
