@@ -217,6 +217,7 @@ impl Stepper for Switching {
 
 #[cfg(test)]
 mod tests {
+    use super::super::rk4::tests::Oscillator;
     use super::super::{Dopri5, NoEvents};
     use super::*;
 
@@ -270,22 +271,13 @@ mod tests {
     /// (the probes evaluate the derivative but change no step).
     #[test]
     fn a_non_stiff_problem_stays_explicit_to_the_bit() {
-        struct Oscillator;
-        impl OdeSystem for Oscillator {
-            fn dim(&self) -> usize {
-                2
-            }
-            fn rhs(&mut self, _t: f64, y: &[f64], f: &mut [f64]) {
-                f[0] = y[1];
-                f[1] = -y[0];
-            }
-        }
+        let mut sys = Oscillator { omega: 1.0 };
         let mut a = Switching::new(2, opts(), 1e-8);
         let mut b = Dopri5::new(2, opts());
-        a.start(&mut Oscillator, &mut NoEvents, 0.0, &[1.0, 0.0], 20.0);
-        Stepper::start(&mut b, &mut Oscillator, &mut NoEvents, 0.0, &[1.0, 0.0], 20.0);
-        while a.advance(&mut Oscillator, &mut NoEvents).unwrap() != StepOutcome::Finished {}
-        while Stepper::advance(&mut b, &mut Oscillator, &mut NoEvents).unwrap() != StepOutcome::Finished {}
+        a.start(&mut sys, &mut NoEvents, 0.0, &[1.0, 0.0], 20.0);
+        Stepper::start(&mut b, &mut sys, &mut NoEvents, 0.0, &[1.0, 0.0], 20.0);
+        while a.advance(&mut sys, &mut NoEvents).unwrap() != StepOutcome::Finished {}
+        while Stepper::advance(&mut b, &mut sys, &mut NoEvents).unwrap() != StepOutcome::Finished {}
         assert_eq!(a.stats().to_stiff, 0);
         assert_eq!(a.stats().accepted, b.stats().accepted);
         assert_eq!(a.state(), Stepper::state(&b));

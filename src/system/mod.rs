@@ -353,18 +353,10 @@ pub enum AssemblyError {
 impl Model {
     /// Assembles validated data, with the events' inputs resolved by name.
     pub fn build(spec: &SystemSpec, events: &[(String, Trigger, Action)]) -> Result<Self, AssemblyError> {
-        // Equal tyres (a leg's twin wheels) share one built model, as they do from a
-        // study's cache: the twin-wheel copy in the derivative evaluation needs it.
-        let mut tyres: Vec<(TyreParams, Arc<TyreModel>)> = Vec::new();
-        let mut tyre = |t: &TyreParams| {
-            if let Some((_, m)) = tyres.iter().find(|(p, _)| p == t) {
-                return m.clone();
-            }
-            let m = Arc::new(TyreModel::build(t));
-            tyres.push((t.clone(), m.clone()));
-            m
-        };
-        Self::build_with(spec, events, &mut tyre, &mut |o| Arc::new(OleoModel::build(o)))
+        // Equal tyres (a leg's twin wheels) share one built model, as they do in a study:
+        // the twin-wheel copy in the derivative evaluation needs it.
+        let tyres = ComponentCache::default();
+        Self::build_with(spec, events, &mut |t| tyres.tyre(t), &mut |o| Arc::new(OleoModel::build(o)))
     }
 
     /// As [`Model::build`], taking built tyres and oleos from the given makers (a study's
@@ -1076,7 +1068,7 @@ impl Sim {
                 let lambda = if dry { pt.lambda } else { friction_input * m.runway.friction_for(pt.r.x, v_fwd, w.tyre.peak_friction(), &w.tyre.wet) };
                 let key = (Arc::as_ptr(&w.tyre), [delta, delta_rate, v_fwd, omega, x[w.slip], lambda]);
                 let twin = twin_key.is_some_and(|(t, a)| t == key.0 && same_bits(&a, &key.1));
-                let mut c = if i > 0 && twin { ev.tyres[i - 1] } else { w.tyre.contact(delta, delta_rate, v_fwd, omega, x[w.slip], lambda, m.fixed_step) };
+                let mut c = if twin { ev.tyres[i - 1] } else { w.tyre.contact(delta, delta_rate, v_fwd, omega, x[w.slip], lambda, m.fixed_step) };
                 // Only a contact left as evaluated (no side force added) is a twin's.
                 twin_key = w.lateral_slip.is_none().then_some(key);
                 if let Some(ls) = w.lateral_slip {
