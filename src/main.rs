@@ -285,14 +285,19 @@ fn main() -> ExitCode {
 }
 
 fn load(config: &PathBuf, overrides: &[String]) -> Result<gearsim::config::Config, ExitCode> {
-    gearsim::config::load(config, overrides).map_err(|e| {
+    let cfg = gearsim::config::load(config, overrides).map_err(|e| {
         let problems = e.problems();
         eprintln!("error: {} has {} problem{}:", config.display(), problems.len(), if problems.len() == 1 { "" } else { "s" });
         for p in problems {
             eprintln!("  {p}");
         }
         ExitCode::from(EXIT_INVALID)
-    })
+    })?;
+    let paths: Vec<&str> = overrides.iter().filter_map(|o| o.split_once('=')).map(|(p, _)| p.trim()).collect();
+    for note in gearsim::config::mirror_notes(&cfg.resolved, &paths) {
+        eprintln!("note: --set {note}");
+    }
+    Ok(cfg)
 }
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -364,14 +369,18 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 }
 
 fn load_study(path: &PathBuf) -> Result<gearsim::study::Study, ExitCode> {
-    gearsim::study::Study::load(path).map_err(|e| {
+    let s = gearsim::study::Study::load(path).map_err(|e| {
         let problems = e.problems();
         eprintln!("error: {} has {} problem{}:", path.display(), problems.len(), if problems.len() == 1 { "" } else { "s" });
         for p in problems {
             eprintln!("  {p}");
         }
         ExitCode::from(EXIT_INVALID)
-    })
+    })?;
+    for note in s.mirror_notes() {
+        eprintln!("note: {}: {note}", path.display());
+    }
+    Ok(s)
 }
 
 fn print_post(pp: &gearsim::study::PostProcess, dir: &std::path::Path) {

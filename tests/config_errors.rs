@@ -258,3 +258,38 @@ fn brake_pressure_without_a_brake_is_refused() {
     let e = check_broken(&d, "main_gear_braking_dry");
     assert!(e.contains("scenario.brake_pressure") && e.contains("brakes nothing"), "{e}");
 }
+
+/// A `--set` or study parameter on one leg of a mirrored pair gets a note naming the other
+/// leg's path (a mirror copies its source when the file is read, so the change would
+/// otherwise make the aircraft asymmetric without a word); setting both, or the shipped
+/// rough-runway study's tyre pressure with its `also`, gives none, and the run goes on.
+#[test]
+fn one_leg_of_a_mirrored_pair_is_noted() {
+    let cfg = example("single_aisle_rolled_landing_3p05");
+    let r = gearsim::config::resolve(&cfg).unwrap();
+    let notes = r.mirror_notes(&["gear.left_main.oleo.discharge_coefficient"]);
+    assert_eq!(notes.len(), 1, "{notes:?}");
+    assert!(notes[0].contains("gear.right_main.oleo.discharge_coefficient") && notes[0].contains("`right_main` mirrors `left_main`"), "{}", notes[0]);
+    // From the mirror's side, the source is named.
+    let notes = r.mirror_notes(&["gear.right_main.tyre.inflation_pressure"]);
+    assert!(notes.len() == 1 && notes[0].contains("gear.left_main.tyre.inflation_pressure"), "{notes:?}");
+    assert!(r.mirror_notes(&["gear.left_main.oleo.discharge_coefficient", "gear.right_main.oleo.discharge_coefficient"]).is_empty());
+    assert!(r.mirror_notes(&["gear.nose.oleo.discharge_coefficient", "oleo.discharge_coefficient", "aircraft.mass"]).is_empty());
+
+    let o = gearsim().args(["check"]).arg(&cfg).args(["--set", "gear.left_main.oleo.discharge_coefficient=0.7"]).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("note: --set `gear.left_main.oleo.discharge_coefficient` sets leg `left_main` only") && err.contains("gear.right_main.oleo.discharge_coefficient"), "{err}");
+
+    // A study: the shipped one sets both mains; a copy without `also` is noted.
+    let dir = scratch_studies();
+    let study = dir.path().join("studies/rough_runway.toml");
+    let o = gearsim().args(["study", "check"]).arg(&study).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success() && !err.contains("note:"), "{err}");
+    edit(&study, "also = [\"gear.right_main.tyre.inflation_pressure\"]", "");
+    let o = gearsim().args(["study", "check"]).arg(&study).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("parameter `main_tyre_pressure`: `gear.left_main.tyre.inflation_pressure` sets leg `left_main` only") && err.contains("gear.right_main.tyre.inflation_pressure"), "{err}");
+}

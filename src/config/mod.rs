@@ -605,6 +605,11 @@ impl Resolved {
         Ok(cur.clone())
     }
 
+    /// [`mirror_notes`] on this configuration's legs.
+    pub fn mirror_notes(&self, paths: &[&str]) -> Vec<String> {
+        mirror_notes(&self.doc, paths)
+    }
+
     /// Every file read, with its text as read.
     pub fn files(&self) -> &[(PathBuf, String)] {
         &self.loader.files
@@ -615,6 +620,34 @@ impl Resolved {
         let mut l = Loader { files: Vec::new(), shared: Default::default(), origin: BTreeMap::new() };
         l.read(path)
     }
+}
+
+/// Notes on `paths` (dotted override or study-parameter paths) that set one leg of a
+/// mirrored pair and not the other. A leg written `mirror_of` another takes its own copy of
+/// that leg's tables when the file is read, so `gear.left_main.oleo.…` changes the left leg
+/// only. That may be meant (one tyre under-inflated), but on a symmetric study it silently
+/// makes the aircraft asymmetric; the note names the path to set too (a study parameter's
+/// `also`). No note where `paths` set both.
+pub fn mirror_notes(doc: &Value, paths: &[&str]) -> Vec<String> {
+    let Some(gear) = doc.get("gear").and_then(|g| g.as_table()) else { return Vec::new() };
+    let mirror_of = |leg: &str| gear.get(leg).and_then(|t| t.get("mirror_of")).and_then(|v| v.as_str());
+    let mut notes = Vec::new();
+    for p in paths {
+        let Some((leg, field)) = p.strip_prefix("gear.").and_then(|r| r.split_once('.')) else { continue };
+        if field == "mirror_of" {
+            continue;
+        }
+        // The legs mirroring this one, and the one it mirrors.
+        let partners = gear.keys().filter(|m| mirror_of(m) == Some(leg)).map(String::as_str).chain(mirror_of(leg).filter(|src| gear.contains_key(*src)));
+        for m in partners {
+            let twin = format!("gear.{m}.{field}");
+            if !paths.contains(&twin.as_str()) {
+                let (src, mir) = if mirror_of(m) == Some(leg) { (leg, m) } else { (m, leg) };
+                notes.push(format!("`{p}` sets leg `{leg}` only: `{mir}` mirrors `{src}` but took its own copy of it when the file was read; also set `{twin}` for a symmetric change"));
+            }
+        }
+    }
+    notes
 }
 
 /// Resolves `mirror_of = "<leg>"`: the leg becomes a full copy of the named leg's tables
