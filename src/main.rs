@@ -579,6 +579,9 @@ fn optimize(path: PathBuf, out: Option<PathBuf>, threads: Option<usize>, check: 
             return Ok(ExitCode::from(EXIT_INVALID));
         }
     };
+    for note in problem.mirror_notes() {
+        eprintln!("note: {}: {note}", path.display());
+    }
     if check {
         say!(
             "{}: ok ({} variables in {} entries, {} load cases, {} constraint values)",

@@ -365,3 +365,49 @@ fn shimmy_damper_sizing_finds_the_least_damper_that_holds_the_damping() {
     let damper = r.variables.iter().find(|v| v.0 == "damper").map(|v| v.2).unwrap();
     assert!((damper / hi - 1.0).abs() < 5e-3, "optimum {damper} against the bisected {hi} at {speed} m/s");
 }
+
+/// A design variable's `also` paths take its value in every evaluation (the other main leg
+/// of the mirrored pair), are checked like its path (a path holding another shape is
+/// refused naming `variables[0].also[0]`), and the optimiser's notes flag a variable that
+/// tunes one leg of a mirrored pair without its twin.
+#[test]
+fn design_variable_also_sets_the_mirrored_leg() {
+    let dir = common::scratch_studies();
+    let path = dir.path().join("studies/mirror_tune.toml");
+    let text = r#"
+name = "mirror_tune"
+config = "configs/single_aisle_rolled_landing_3p05.toml"
+
+[[variables]]
+name = "cd"
+path = "gear.left_main.oleo.discharge_coefficient"
+also = ["gear.right_main.oleo.discharge_coefficient"]
+lower = 0.5
+upper = 0.9
+
+[[load_cases]]
+name = "dlw"
+set = ["scenario.sink_rate=3.05"]
+
+[objective]
+metric = "left_main_peak_vertical_load"
+"#;
+    std::fs::write(&path, text).unwrap();
+    let p = gearsim::optimise::DesignProblem::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert!(p.mirror_notes().is_empty(), "{:?}", p.mirror_notes());
+    let over = p.overrides(&[0.61], 0);
+    let cfg = p.base.build(&over).unwrap_or_else(|e| panic!("{e}"));
+    for leg in ["left_main", "right_main"] {
+        assert_eq!(cfg.resolved["gear"][leg]["oleo"]["discharge_coefficient"].as_float(), Some(0.61), "{leg}");
+    }
+    assert_ne!(cfg.resolved["gear"]["nose"]["oleo"]["discharge_coefficient"].as_float(), Some(0.61));
+
+    std::fs::write(&path, text.replace("also = [\"gear.right_main.oleo.discharge_coefficient\"]\n", "")).unwrap();
+    let p = gearsim::optimise::DesignProblem::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let notes = p.mirror_notes();
+    assert!(notes.len() == 1 && notes[0].starts_with("variable `cd`:") && notes[0].contains("gear.right_main.oleo.discharge_coefficient"), "{notes:?}");
+
+    std::fs::write(&path, text.replace("also = [\"gear.right_main.oleo.discharge_coefficient\"]", "also = [\"gear.right_main.oleo.orifice.net_area\"]")).unwrap();
+    let m = problems_of(&path);
+    assert!(m.contains("variables[0].also[0]") && m.contains("not 1 number"), "{m}");
+}

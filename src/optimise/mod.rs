@@ -185,10 +185,11 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
     write_part(&hist, &schema(&cols, &format!("gearsim {}", crate::version())), &cols, &rows).map_err(|e| io(&hist, e))?;
     files.push(hist);
 
-    // Components: baseline and optimum, whole.
+    // Components: baseline and optimum, whole (a variable's `also` paths' too: the other
+    // leg of a mirrored pair gets its own file).
     let mut components: Vec<String> = Vec::new();
-    for v in &p.variables {
-        let c = component_of(&v.path);
+    for path in p.variables.iter().flat_map(|v| std::iter::once(&v.path).chain(&v.also)) {
+        let c = component_of(path);
         if !components.contains(&c) {
             components.push(c);
         }

@@ -8,6 +8,8 @@
 //! [[variables]]               # any numeric value reachable by a dotted path
 //! name = "pin"
 //! path = "oleo.orifice.net_area"   # an array: a vector variable, one entry per station
+//! # also = ["gear.right_main.oleo.orifice.net_area"]   # more paths set to the same value
+//! #                           # (the other leg of a mirrored pair)
 //! lower = 1.0e-4              # a number for every entry, or one per entry
 //! upper = 8.0e-4
 //! monotonic = "decreasing"    # optional, for vector variables: a linear constraint
@@ -117,6 +119,9 @@ pub enum Monotonic {
 pub struct VariableSpec {
     pub name: String,
     pub path: String,
+    /// Further paths set to the same value (the other leg of a mirrored pair).
+    #[serde(default)]
+    pub also: Vec<String>,
     pub lower: Numbers,
     pub upper: Numbers,
     #[serde(default)]
@@ -237,6 +242,8 @@ impl Default for SettingsSpec {
 pub struct Variable {
     pub name: String,
     pub path: String,
+    /// Further paths that take the same value.
+    pub also: Vec<String>,
     pub unit: String,
     pub offset: usize,
     pub len: usize,
@@ -382,7 +389,14 @@ impl DesignProblem {
                     linear.push((g, 0.0));
                 }
             }
-            variables.push(Variable { name: v.name.clone(), path: v.path.clone(), unit: v.unit.clone().unwrap_or_default(), offset, len: n, vector });
+            for (k, a) in v.also.iter().enumerate() {
+                match base.value_at(&base_overrides, a) {
+                    Ok(val) if numbers_of(&val).is_some_and(|x| x.len() == cur.len()) => {}
+                    Ok(val) => errs.push(inv(format!("variables[{i}].also[{k}]"), format!("\"{a}\""), format!("holds {val}, not {} number{} as `{}` does", cur.len(), if cur.len() == 1 { "" } else { "s" }, v.path))),
+                    Err(e) => errs.push(inv(format!("variables[{i}].also[{k}]"), format!("\"{a}\""), format!("names no value in the configuration: {e}"))),
+                }
+            }
+            variables.push(Variable { name: v.name.clone(), path: v.path.clone(), also: v.also.clone(), unit: v.unit.clone().unwrap_or_default(), offset, len: n, vector });
             x0.extend(init);
             lower.extend(lo);
             upper.extend(hi);
@@ -564,12 +578,25 @@ impl DesignProblem {
     pub fn design_overrides(&self, x: &[f64]) -> Vec<(String, String, Value)> {
         self.variables
             .iter()
-            .map(|v| {
+            .flat_map(|v| {
                 let vals = &x[v.offset..v.offset + v.len];
                 let value = if v.vector { Value::Array(vals.iter().map(|&a| Value::Float(a)).collect()) } else { Value::Float(vals[0]) };
-                (format!("design variable {} ({})", v.name, v.path), v.path.clone(), value)
+                std::iter::once(&v.path).chain(&v.also).map(move |p| (format!("design variable {} ({p})", v.name), p.clone(), value.clone()))
             })
             .collect()
+    }
+
+    /// [`crate::config::mirror_notes`] for each design variable (its path with its `also`)
+    /// and the problem's base overrides: where it tunes one leg of a mirrored pair alone.
+    pub fn mirror_notes(&self) -> Vec<String> {
+        let mut notes = Vec::new();
+        for v in &self.variables {
+            let paths: Vec<&str> = std::iter::once(v.path.as_str()).chain(v.also.iter().map(String::as_str)).collect();
+            notes.extend(self.base.mirror_notes(&paths).into_iter().map(|n| format!("variable `{}`: {n}", v.name)));
+        }
+        let base: Vec<&str> = self.base_overrides.iter().map(|o| o.1.as_str()).collect();
+        notes.extend(self.base.mirror_notes(&base).into_iter().map(|n| format!("overrides: {n}")));
+        notes
     }
 
     /// Simulates every (design, load case) pair in parallel: the metric vectors per design,
