@@ -610,6 +610,20 @@ impl Resolved {
         mirror_notes(&self.doc, paths)
     }
 
+    /// [`mirror_notes`] for what sets values together — a study parameter's or a design
+    /// variable's path with its `also`, named `label` — and for `base` overrides, which
+    /// apply together to every case; each note headed by its label, or `overrides`.
+    pub fn grouped_mirror_notes<'a>(&self, groups: impl IntoIterator<Item = (String, &'a str, &'a [String])>, base: &[(String, String, Value)]) -> Vec<String> {
+        let mut notes = Vec::new();
+        for (label, path, also) in groups {
+            let paths: Vec<&str> = std::iter::once(path).chain(also.iter().map(String::as_str)).collect();
+            notes.extend(self.mirror_notes(&paths).into_iter().map(|n| format!("{label}: {n}")));
+        }
+        let base: Vec<&str> = base.iter().map(|o| o.1.as_str()).collect();
+        notes.extend(self.mirror_notes(&base).into_iter().map(|n| format!("overrides: {n}")));
+        notes
+    }
+
     /// Every file read, with its text as read.
     pub fn files(&self) -> &[(PathBuf, String)] {
         &self.loader.files

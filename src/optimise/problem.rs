@@ -589,14 +589,7 @@ impl DesignProblem {
     /// [`crate::config::mirror_notes`] for each design variable (its path with its `also`)
     /// and the problem's base overrides: where it tunes one leg of a mirrored pair alone.
     pub fn mirror_notes(&self) -> Vec<String> {
-        let mut notes = Vec::new();
-        for v in &self.variables {
-            let paths: Vec<&str> = std::iter::once(v.path.as_str()).chain(v.also.iter().map(String::as_str)).collect();
-            notes.extend(self.base.mirror_notes(&paths).into_iter().map(|n| format!("variable `{}`: {n}", v.name)));
-        }
-        let base: Vec<&str> = self.base_overrides.iter().map(|o| o.1.as_str()).collect();
-        notes.extend(self.base.mirror_notes(&base).into_iter().map(|n| format!("overrides: {n}")));
-        notes
+        self.base.grouped_mirror_notes(self.variables.iter().map(|v| (format!("variable `{}`", v.name), v.path.as_str(), v.also.as_slice())), &self.base_overrides)
     }
 
     /// Simulates every (design, load case) pair in parallel: the metric vectors per design,

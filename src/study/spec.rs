@@ -382,14 +382,7 @@ impl Study {
     /// [`crate::config::mirror_notes`] for each parameter (its path with its `also`) and for
     /// the study's base overrides: where a study varies one leg of a mirrored pair alone.
     pub fn mirror_notes(&self) -> Vec<String> {
-        let mut notes = Vec::new();
-        for p in &self.params {
-            let paths: Vec<&str> = std::iter::once(p.path.as_str()).chain(p.also.iter().map(String::as_str)).collect();
-            notes.extend(self.base.mirror_notes(&paths).into_iter().map(|n| format!("parameter `{}`: {n}", p.name)));
-        }
-        let base: Vec<&str> = self.base_overrides.iter().map(|o| o.1.as_str()).collect();
-        notes.extend(self.base.mirror_notes(&base).into_iter().map(|n| format!("overrides: {n}")));
-        notes
+        self.base.grouped_mirror_notes(self.params.iter().map(|p| (format!("parameter `{}`", p.name), p.path.as_str(), p.also.as_slice())), &self.base_overrides)
     }
 
     /// Reads and checks a study file: every problem is reported at once, and a sample of
