@@ -55,7 +55,8 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Override a value by dotted path, e.g. --set gear.main.oleo.discharge_coefficient=0.72
-        /// (a path starting oleo., tyre., wheel. or structure. applies to every leg). Repeatable.
+        /// (a path starting oleo., tyre., wheel. or structure. applies to every leg; a path
+        /// under one leg does not reach the leg that mirrors it, and a note says so). Repeatable.
         #[arg(long = "set", value_name = "PATH=VALUE")]
         overrides: Vec<String>,
         /// Print nothing but errors.
@@ -293,8 +294,9 @@ fn load(config: &PathBuf, overrides: &[String]) -> Result<gearsim::config::Confi
         }
         ExitCode::from(EXIT_INVALID)
     })?;
-    let paths: Vec<&str> = overrides.iter().filter_map(|o| o.split_once('=')).map(|(p, _)| p.trim()).collect();
-    for note in gearsim::config::mirror_notes(&cfg.resolved, &paths) {
+    // The overrides parsed as the load did (all of them, since it succeeded).
+    let paths: Vec<String> = overrides.iter().filter_map(|o| gearsim::config::parse_override(o).ok()).map(|(p, _)| p).collect();
+    for note in gearsim::config::mirror_notes(&cfg.resolved, &paths.iter().map(String::as_str).collect::<Vec<_>>()) {
         eprintln!("note: --set {note}");
     }
     Ok(cfg)
