@@ -784,6 +784,22 @@ fn rough_runway_shakes_the_aircraft_by_its_roughness() {
     assert!(a.metric("left_main_peak_vertical_load") > 1.05 * smooth.metric("left_main_peak_vertical_load"));
 }
 
+/// A run ends at its duration whatever the duration: the taxi's autothrottle samples
+/// every 50 ms, and its instants were a running sum of the period that fell a hair short
+/// of the end (3.999999999999994 s for a 4 s run), leaving the integrator an interval of
+/// 6e-15 s it refused as a step too small: five of the six rough-runway runs here ended
+/// `diverged` before the fix (all but 2 s at 40 m/s). Now each completes at its end.
+#[test]
+fn runs_on_a_sampled_grid_end_at_their_duration() {
+    for (speed, duration) in [(70.0, 3.0), (70.0, 4.0), (70.0, 5.0), (40.0, 2.0), (40.0, 4.0), (40.0, 5.0)] {
+        let o = [format!("scenario.speed={speed}"), format!("scenario.duration={duration}"), "scenario.window=1".to_string()];
+        let o: Vec<&str> = o.iter().map(String::as_str).collect();
+        let r = run(&load("single_aisle_rough_runway", &o));
+        assert_eq!(r.result.outcome.status, RunStatus::Completed, "{speed} m/s for {duration} s");
+        assert_eq!(r.result.outcome.final_time, duration, "{speed} m/s for {duration} s");
+    }
+}
+
 /// A measured profile is the profile it samples: a (1 − cos) bump 10 m long and 30 mm high
 /// written as a CSV every 0.25 m (one track for every gear line) and read through a runway
 /// file beside it gives the same peak leg loads and load factors as the analytic bump,

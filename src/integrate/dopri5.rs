@@ -337,6 +337,19 @@ impl Dopri5 {
                 h = self.t_end - self.t;
             }
             if h.abs() <= 1e-14 * self.t.abs().max(1.0) {
+                if last {
+                    // The end lies a roundoff-sized interval ahead (an event or a sample
+                    // located just short of it): one Euler step, whose error h²·|ẍ|/2 is far
+                    // below any tolerance, reaches it, where a step this short is refused.
+                    for (xi, fi) in self.x.iter_mut().zip(&self.k[0]) {
+                        *xi += h * fi;
+                    }
+                    self.t = self.t_end;
+                    self.k1_valid = false;
+                    self.current = false;
+                    self.dense_ready = false;
+                    return Ok(StepOutcome::Finished);
+                }
                 return Err(IntegrateError::StepSizeTooSmall { time: self.t, h });
             }
             let t = self.t;
@@ -531,6 +544,30 @@ mod tests {
         let err_tight = ((y[0] - ARENSTORF_Y0[0]).powi(2) + y[1].powi(2)).sqrt();
         assert!(err_tight < err / 50.0, "{err_tight} vs {err}");
     }
+    /// An interval left at the end that is shorter than the smallest step (an event or a
+    /// controller sample located 2e-14 s before an 8 s end) is closed, not refused as a
+    /// step too small: both adaptive integrators reach the end, the state moved by the
+    /// derivative times the interval.
+    #[test]
+    fn a_roundoff_sized_last_interval_finishes() {
+        let (t0, t_end) = (8.0 - 2e-14, 8.0);
+        let x0 = [1.0, 0.5];
+        let opts = AdaptiveOptions::default();
+        let mut sys = Oscillator { omega: 3.0 };
+        let mut dp = Dopri5::new(2, opts);
+        dp.init(&mut sys, &mut super::super::NoEvents, t0, &x0, t_end);
+        assert_eq!(dp.step(&mut sys, &mut super::super::NoEvents), Ok(StepOutcome::Finished));
+        assert_eq!(dp.time(), t_end);
+        let mut ros = super::super::Rosenbrock::new(2, opts);
+        ros.init(&mut sys, &mut super::super::NoEvents, t0, &x0, t_end);
+        assert_eq!(ros.step(&mut sys, &mut super::super::NoEvents), Ok(StepOutcome::Finished));
+        assert_eq!(ros.time(), t_end);
+        for x in [dp.state(), ros.state()] {
+            let h = t_end - t0;
+            assert!((x[0] - (1.0 + h * 0.5)).abs() < 1e-15 && (x[1] - (0.5 - h * 9.0)).abs() < 1e-15, "{x:?}");
+        }
+    }
+
     const PINNED_ARENSTORF: Dopri5Stats = Dopri5Stats { accepted: 216, rejected: 24, evaluations: 1442 };
 
     /// Fifth order: with the steps fixed (rtol huge so every step is accepted), halving

@@ -409,6 +409,18 @@ impl Rosenbrock {
                 h = self.t_end - self.t;
             }
             if h.abs() <= 1e-14 * self.t.abs().max(1.0) {
+                if last {
+                    // The end lies a roundoff-sized interval ahead (an event or a sample
+                    // located just short of it): one Euler step, whose error h²·|ẍ|/2 is far
+                    // below any tolerance, reaches it, where a step this short is refused.
+                    for (xi, fi) in self.x.iter_mut().zip(&self.f) {
+                        *xi += h * fi;
+                    }
+                    self.t = self.t_end;
+                    self.f_valid = false;
+                    self.current = false;
+                    return Ok(StepOutcome::Finished);
+                }
                 return Err(IntegrateError::StepSizeTooSmall { time: self.t, h });
             }
             if !self.jac_valid {

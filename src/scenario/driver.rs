@@ -58,6 +58,9 @@ impl Observer for Quiet {
 /// Steps between observer calls.
 const OBSERVE_EVERY: usize = 512;
 
+/// How near its instant (s) a controller's sample counts as due.
+const SAMPLE_TOLERANCE: f64 = 1e-9;
+
 /// Integrates the case from (t0, x0) for `duration` seconds, pushing a row of the given
 /// channels at every stop of the stepper to `rec`.
 pub fn simulate<R: Recorder>(sim: &mut Sim, x0: &[f64], t0: f64, duration: f64, solver: &Solver, channels: &[Channel], rec: &mut R, observer: &mut dyn Observer) -> RunOutcome {
@@ -116,7 +119,9 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
     events.refresh(sim);
     // A stepper that stops exactly where told integrates to the next sample instant of the
     // controllers (or the end), so samples need no event location.
-    let horizon = |sim: &Sim, t: f64| if S::EXACT_STOPS { sim.ws.controllers.next_instants().iter().fold(t_end, |a, &b| if b > t { a.min(b) } else { a }) } else { t_end };
+    // A sample within the controllers' tolerance of the end is taken at the end, not a
+    // hair before it with a roundoff-sized interval left over.
+    let horizon = |sim: &Sim, t: f64| if S::EXACT_STOPS { sim.ws.controllers.next_instants().iter().fold(t_end, |a, &b| if b > t && b < t_end - SAMPLE_TOLERANCE { a.min(b) } else { a }) } else { t_end };
     stepper.start(sim, events, t0, x0, horizon(sim, t0));
     let mut status = RunStatus::Completed;
     let mut passes = 0usize;
@@ -127,7 +132,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
             // Sampled controllers read the evaluation at their instant, then hold.
             stepper.evaluate_current(sim);
             let ws = &mut sim.ws;
-            jumped |= ws.controllers.run_due(t, 1e-9, stepper.state(), &ws.scratch, &mut ws.inputs) > 0;
+            jumped |= ws.controllers.run_due(t, SAMPLE_TOLERANCE, stepper.state(), &ws.scratch, &mut ws.inputs) > 0;
         }
         let at_sample = S::EXACT_STOPS && stepper.at_end() && t < t_end;
         if jumped || at_sample {
