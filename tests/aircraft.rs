@@ -223,6 +223,37 @@ fn approach_trim_is_steady() {
     }
 }
 
+/// Near the stall: the example's lift curve (JSBSim A320, flap 40°) peaks at C_L 2.40 at
+/// 16.0°, a 1-g stall speed out of ground effect of √(2W/(ρ·S·C_L,max)) = 59.1 m/s. At
+/// 62 m/s Newton from level climbed over the top of the curve and trimmed the approach at
+/// α = 18.0° on its stalled side (pitch 15.2°, a slope against 63 m/s's 11.6°); now it is
+/// trimmed on the rising side, steady, at an angle of attack below the peak and a pitch
+/// between 63 m/s's and the peak's. At 55 m/s no trim exists: the error names the stall
+/// speed and the field to change.
+#[test]
+fn an_approach_near_the_stall_is_trimmed_on_the_rising_side_of_the_lift_curve() {
+    let at = |v: f64| load(EXAMPLE, &[&format!("scenario.forward_speed={v}")]);
+    let trimmed = |v: f64| {
+        let cfg = at(v);
+        let model = assemble(&cfg).unwrap();
+        let mut sim = Sim::new(model.clone());
+        let ScenarioSpec::Touchdown(s) = &cfg.scenario else { unreachable!() };
+        s.initial_state(&mut sim).map(|(x0, _)| {
+            let mut d = vec![0.0; model.dim()];
+            sim.rhs(0.0, &x0, &mut d);
+            let a = model.airframe_offset;
+            assert!(d[a + ac::W].abs() < 1e-6 && d[a + lon::Q].abs() < 1e-6, "{v} m/s: ẇ {} q̇ {}", d[a + ac::W], d[a + lon::Q]);
+            (x0[a + lon::THETA].to_degrees(), sim.ws.scratch.airframe.alpha.to_degrees())
+        })
+    };
+    let (pitch_63, _) = trimmed(63.0).unwrap();
+    let (pitch_62, alpha_62) = trimmed(62.0).unwrap();
+    assert!(alpha_62 < 16.04, "α {alpha_62}° at 62 m/s");
+    assert!(pitch_62 > pitch_63 && pitch_62 < pitch_63 + 1.0, "pitch {pitch_62}° at 62 m/s against {pitch_63}° at 63");
+    let e = trimmed(55.0).unwrap_err().to_string();
+    assert!(e.contains("1-g stall speed out of ground effect, about 59.1 m/s") && e.contains("scenario.forward_speed"), "{e}");
+}
+
 /// The sideslip approach (1.5 m/s side velocity at 70 m/s, no wind: about 1.2° of
 /// sideslip): on the 6-DOF aircraft the trim finds rudder, aileron and a wing-low roll
 /// (the right wing, into the relative wind)

@@ -161,6 +161,42 @@ impl super::NumberFields for AeroParams {
 }
 
 impl AeroParams {
+    /// The top of the lift curve out of ground effect, (α (rad), C_L): the table's largest
+    /// value (its first, where it is reached twice). None for the linear form, which does
+    /// not stall.
+    pub fn lift_curve_peak(&self) -> Option<(f64, f64)> {
+        let t = self.cl_table.as_ref()?;
+        let k = (0..t.value.len()).fold(0, |k, i| if t.value[i] > t.value[k] { i } else { k });
+        Some((t.alpha[k].to_radians(), t.value[k]))
+    }
+
+    /// The angle of attack (rad) whose lift coefficient out of ground effect is `cl`, on the
+    /// rising side of the lift curve (below its peak); None where `cl` is above the peak. A
+    /// `cl` below the table's first value gives its first α.
+    pub fn alpha_for_lift(&self, cl: f64) -> Option<f64> {
+        let Some(t) = &self.cl_table else {
+            return (self.cl_alpha > 0.0).then(|| (cl - self.cl0) / self.cl_alpha);
+        };
+        let (peak, top) = self.lift_curve_peak()?;
+        if cl > top {
+            return None;
+        }
+        if cl <= t.value[0] {
+            return Some(t.alpha[0].to_radians());
+        }
+        let rising = t.alpha.iter().zip(&t.value).take_while(|(a, _)| a.to_radians() <= peak);
+        let pts: Vec<(f64, f64)> = rising.map(|(&a, &v)| (a.to_radians(), v)).collect();
+        // The first segment that reaches cl (the curve may dip before its peak).
+        pts.windows(2).find(|w| w[1].1 >= cl && w[0].1 < cl).map(|w| w[0].0 + (cl - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0)).or(Some(peak))
+    }
+
+    /// The 1-g stall speed (m/s) of a weight (N) out of ground effect: √(2W/(ρ·S·C_L,max)),
+    /// with the lift curve's peak; None for the linear form.
+    pub fn stall_speed(&self, weight: f64) -> Option<f64> {
+        let (_, top) = self.lift_curve_peak()?;
+        (top > 0.0).then(|| (2.0 * weight / (self.air_density * self.reference_area * top)).sqrt())
+    }
+
     pub fn check(&self, c: &mut Checks) {
         c.positive("aero.reference_area", self.reference_area);
         c.positive("aero.span", self.span);
@@ -384,6 +420,25 @@ mod tests {
         let cm = -0.1 - 0.2 + 0.15;
         let m = qbar * 122.4 * 4.3 * (cm + -10.0 * 0.1 * 4.3 / (2.0 * 70.0));
         assert!((f.moment - m).abs() < 1e-6 * m.abs());
+    }
+
+    /// The lift curve's peak, the rising-side α of a lift coefficient and the stall speed,
+    /// on a table that rises to 2.4 at 16° and falls after it: C_L 1.5 lies a third of the
+    /// way from 6° (1.2) to 12° (2.1) on the rising side, 8°, not on the falling one; above
+    /// the peak there is none; V_s = √(2W/(ρ S C_L,max)).
+    #[test]
+    fn lift_curve_peak_and_stall_speed() {
+        let mut p = linear();
+        assert_eq!(p.lift_curve_peak(), None);
+        assert!((p.alpha_for_lift(1.27).unwrap() - 0.1).abs() < 1e-12);
+        p.cl_table = Some(AlphaTable { alpha: vec![0.0, 6.0, 12.0, 16.0, 20.0], value: vec![0.75, 1.2, 2.1, 2.4, 1.2] });
+        let (a, top) = p.lift_curve_peak().unwrap();
+        assert_eq!((a, top), (16f64.to_radians(), 2.4));
+        assert!((p.alpha_for_lift(1.5).unwrap() - 8f64.to_radians()).abs() < 1e-12);
+        assert_eq!(p.alpha_for_lift(2.5), None);
+        assert_eq!(p.alpha_for_lift(0.5), Some(0.0));
+        let w = 627e3;
+        assert!((p.stall_speed(w).unwrap() - (2.0 * w / (1.225 * 122.4 * 2.4)).sqrt()).abs() < 1e-12);
     }
 
     /// Ground effect scales the α-dependent lift by the table's factor at h/b.

@@ -456,6 +456,33 @@ impl Touchdown {
     }
 }
 
+impl Touchdown {
+    /// A failed approach trim, with the stall speed where the approach is within 15 % of it.
+    fn near_stall(&self, model: &Model, cause: TrimError) -> TrimError {
+        let Some(p) = model.airframe.aero_params().filter(|_| model.airframe.lift_model() == Some(LiftModel::Aerodynamic)) else { return cause };
+        let (Some((peak, cl_max)), Some(stall_speed)) = (p.lift_curve_peak(), p.stall_speed(model.drop_weight())) else { return cause };
+        let speed = self.forward_speed.unwrap_or(SPEED_GUESS);
+        if speed > 1.15 * stall_speed {
+            return cause;
+        }
+        TrimError::NearStall { speed, stall_speed, cl_max, peak_deg: peak.to_degrees(), cause: Box::new(cause) }
+    }
+
+    /// Refuses an approach trimmed at an angle of attack past the top of the lift curve.
+    fn refuse_stalled(&self, sim: &mut Sim, x: &[f64]) -> Result<(), TrimError> {
+        let model = sim.model.clone();
+        let Some(p) = model.airframe.aero_params().filter(|_| model.airframe.lift_model() == Some(LiftModel::Aerodynamic)) else { return Ok(()) };
+        let (Some((peak, cl_max)), Some(stall_speed)) = (p.lift_curve_peak(), p.stall_speed(model.drop_weight())) else { return Ok(()) };
+        let mut d = vec![0.0; x.len()];
+        crate::integrate::OdeSystem::rhs(sim, 0.0, x, &mut d);
+        let e = &sim.ws.scratch.airframe;
+        if e.alpha <= peak + 1e-9 {
+            return Ok(());
+        }
+        Err(TrimError::Stalled { speed: e.airspeed, alpha_deg: e.alpha.to_degrees(), peak_deg: peak.to_degrees(), cl_max, stall_speed })
+    }
+}
+
 impl Scenario for Touchdown {
     type Metrics = TouchdownMetricSet;
 
@@ -512,6 +539,13 @@ impl Scenario for Touchdown {
         x[a + ac::Z] = -50.0;
         x[a + ac::U] = self.forward_speed.unwrap_or(SPEED_GUESS);
         x[a + ac::W] = self.sink_rate;
+        // With the speed given and the pitch trimmed, the pitch whose angle of attack, on the
+        // rising side of the lift curve, carries the weight out of ground effect.
+        let lift_guess = || {
+            let (p, v) = (air.aero_params()?, self.forward_speed?);
+            let cl = model.drop_weight() / (0.5 * p.air_density * v * v * p.reference_area);
+            Some(p.alpha_for_lift(cl).unwrap_or(p.lift_curve_peak()?.0) - (self.sink_rate / v).atan())
+        };
         let pitch = self.pitch.unwrap_or(0.0).to_radians();
         self.set_attitude(air, &mut x[a..], pitch);
         if let Some(v) = air.lateral_velocity_index() {
@@ -593,25 +627,48 @@ impl Scenario for Touchdown {
             tolerance: 1e-7,
             max_iterations: 60,
         };
-        let mut report = TrimReport { converged: true, iterations: 0, residual: 0.0, free_states: vec![] };
         fn trim_system<'s>(sim: &'s mut Sim, base: Vec<f64>, dims: usize, airframe_var: Option<Var>, roll_trim: bool, inputs: &[(usize, Zeroes)], bogies: &[usize]) -> ApproachTrim<'s> {
             let n = base.len();
             ApproachTrim { sim, base, d: vec![0.0; n], dims, airframe_var, roll_trim, inputs: inputs.to_vec(), bogies: bogies.to_vec() }
         }
         // Trim high, lower the aircraft to the release height, and trim again there (ground
         // effect) until the lowering has nothing left to move.
-        for pass in 0..8 {
-            let mut t = trim_system(&mut *sim, x.clone(), dims.len(), airframe_var, roll_trim, &inputs, &bogies);
-            report = trim(&mut t, 0.0, &mut v, &problem)?;
-            x = t.state(&v);
-            let lowest = model.lowest_tyre(&x);
-            let dz = -self.initial_clearance.max(TRIM_CLEARANCE) - lowest;
-            x[a + ac::Z] += dz;
-            if pass > 0 && dz.abs() < 1e-9 {
-                break;
+        let mut attempt = |mut x: Vec<f64>, mut v: Vec<f64>| -> Result<(Vec<f64>, Vec<f64>, TrimReport), TrimError> {
+            let mut report = TrimReport { converged: true, iterations: 0, residual: 0.0, free_states: vec![] };
+            for pass in 0..8 {
+                let mut t = trim_system(&mut *sim, x.clone(), dims.len(), airframe_var, roll_trim, &inputs, &bogies);
+                report = trim(&mut t, 0.0, &mut v, &problem)?;
+                x = t.state(&v);
+                let lowest = model.lowest_tyre(&x);
+                let dz = -self.initial_clearance.max(TRIM_CLEARANCE) - lowest;
+                x[a + ac::Z] += dz;
+                if pass > 0 && dz.abs() < 1e-9 {
+                    break;
+                }
             }
-        }
-        x = trim_system(&mut *sim, x, dims.len(), airframe_var, roll_trim, &inputs, &bogies).state(&v);
+            x = trim_system(&mut *sim, x, dims.len(), airframe_var, roll_trim, &inputs, &bogies).state(&v);
+            self.refuse_stalled(sim, &x)?;
+            Ok((x, v, report))
+        };
+        let (x, v, report) = match attempt(x.clone(), v.clone()) {
+            Ok(r) => r,
+            // Near the stall speed out of ground effect the high trim fails, or Newton from
+            // level climbs over the top of the lift curve and settles on its stalled side:
+            // trimmed again from the pitch that carries the weight on the rising side, low
+            // over the runway (3 m of clearance), where ground effect adds its lift.
+            Err(first) => match (airframe_var, lift_guess()) {
+                (Some(Var::Pitch), Some(guess)) => {
+                    let mut v = v;
+                    v[nv] = guess;
+                    let mut x = x;
+                    self.set_attitude(air, &mut x[a..], guess);
+                    let lowest = model.lowest_tyre(&x);
+                    x[a + ac::Z] += -(self.initial_clearance.max(TRIM_CLEARANCE) + 3.0) - lowest;
+                    attempt(x, v).map_err(|e| self.near_stall(&model, e))?
+                }
+                _ => return Err(self.near_stall(&model, first)),
+            },
+        };
         let k0 = nv + airframe_var.map_or(0, Var::count) + roll_trim as usize;
         for (k, &(i, _)) in inputs.iter().enumerate() {
             sim.ws.inputs.set_initial(i, Signal::Constant(v[k0 + k]));
