@@ -293,3 +293,15 @@ fn one_leg_of_a_mirrored_pair_is_noted() {
     assert!(o.status.success(), "{err}");
     assert!(err.contains("parameter `main_tyre_pressure`: `gear.left_main.tyre.inflation_pressure` sets leg `left_main` only") && err.contains("gear.right_main.tyre.inflation_pressure"), "{err}");
 }
+
+/// A taxi's steering and kick instants are checked only where there is a steering command
+/// or a kick: a 1 s straight run over the rough runway (no steering, no kick) is accepted,
+/// where it was refused over `kick_at = 2` and `steer_at = 1`, defaults the file never
+/// gave; a kick set past the end of the run is still refused by name.
+#[test]
+fn a_taxi_checks_only_the_instants_it_uses() {
+    let o = |extra: &[&str]| -> Vec<String> { ["scenario.duration=1", "scenario.window=0.5"].iter().chain(extra).map(|s| s.to_string()).collect() };
+    gearsim::config::load(&example("single_aisle_rough_runway"), &o(&[])).unwrap_or_else(|e| panic!("{e}"));
+    let e = gearsim::config::load(&example("single_aisle_rough_runway"), &o(&["scenario.kick_torque=500"])).unwrap_err().to_string();
+    assert!(e.contains("scenario.kick_at") && e.contains("must lie in [0, 1]") && !e.contains("steer_at"), "{e}");
+}

@@ -185,13 +185,19 @@ impl Scenario for Taxi {
     fn check(&self, _legs: usize, c: &mut Checks) {
         c.rule(self.speed > 0.0 && self.speed <= 100.0, "speed", self.speed, "must lie in (0, 100] m/s");
         c.in_range("steering", self.steering, -90.0, 90.0);
-        c.in_range("steer_at", self.steer_at, 0.0, self.duration);
+        // The instants of a steering command and of a kick only matter where there is one
+        // (a straight run over a rough runway, shorter than their defaults, needs neither).
+        if self.steering != 0.0 {
+            c.in_range("steer_at", self.steer_at, 0.0, self.duration);
+        }
         c.in_range("throttle", self.throttle, 0.0, 1.0);
         c.rule(self.duration > 0.0 && self.duration <= 600.0, "duration", self.duration, "must lie in (0, 600] s");
         c.rule(self.window > 0.0 && self.window < self.duration, "window", self.window, "must lie in (0, duration)");
         c.finite("kick_torque", self.kick_torque);
-        c.in_range("kick_at", self.kick_at, 0.0, self.duration);
-        c.rule(self.kick_duration > 0.0 && self.kick_duration <= self.duration, "kick_duration", self.kick_duration, "must lie in (0, duration]");
+        if self.kick_torque != 0.0 {
+            c.in_range("kick_at", self.kick_at, 0.0, self.duration);
+            c.rule(self.kick_duration > 0.0 && self.kick_duration <= self.duration, "kick_duration", self.kick_duration, "must lie in (0, duration]");
+        }
     }
 
     fn duration(&self) -> f64 {
