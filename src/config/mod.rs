@@ -267,6 +267,9 @@ struct Loader {
     shared: std::sync::Arc<Vec<(PathBuf, String)>>,
     /// Which file each component (by dotted path in the resolved document) came from.
     origin: BTreeMap<String, PathBuf>,
+    /// Random runway profiles built by the configurations of this document, shared by its
+    /// clones (a study's cases).
+    profiles: std::sync::Arc<crate::model::runway::profile::ProfileMemo>,
 }
 
 impl Loader {
@@ -631,7 +634,7 @@ impl Resolved {
 
     /// Reads a component file as a value to set at a path (a study's file parameter).
     pub fn read_component(path: &Path) -> Result<Value, ConfigError> {
-        let mut l = Loader { files: Vec::new(), shared: Default::default(), origin: BTreeMap::new() };
+        let mut l = Loader { files: Vec::new(), shared: Default::default(), origin: BTreeMap::new(), profiles: Default::default() };
         l.read(path)
     }
 }
@@ -727,7 +730,7 @@ fn measured_csv(loader: &Loader, doc: &Value, path: &Path) -> Option<(PathBuf, S
 
 /// Reads a configuration and every file it names, and fills in default sections.
 pub fn resolve(path: &Path) -> Result<Resolved, ConfigError> {
-    let mut loader = Loader { files: Vec::new(), shared: Default::default(), origin: BTreeMap::new() };
+    let mut loader = Loader { files: Vec::new(), shared: Default::default(), origin: BTreeMap::new(), profiles: Default::default() };
     let mut doc = loader.read(path)?;
     let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let mut errors = Vec::new();
@@ -915,8 +918,8 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
             });
             let result = match &csv {
                 Some(Err((rel, rule))) => Err(("measured.file".to_string(), format!("\"{rel}\""), rule.clone())),
-                Some(Ok((p, t))) => r.prepare(Some((p.as_path(), t.as_str()))),
-                None => r.prepare(None),
+                Some(Ok((p, t))) => r.prepare_with(Some((p.as_path(), t.as_str())), &loader.profiles),
+                None => r.prepare_with(None, &loader.profiles),
             };
             if let Err((field, value, rule)) = result {
                 errors.push(ConfigError::Invalid { file: file("runway"), field, value, rule });

@@ -243,13 +243,18 @@ impl RunwayParams {
     /// which the configuration has read) and the random one. Errors are (field, value,
     /// rule).
     pub fn prepare(&mut self, csv: Option<(&std::path::Path, &str)>) -> Result<(), (String, String, String)> {
+        self.prepare_with(csv, &profile::ProfileMemo::default())
+    }
+
+    /// [`Self::prepare`], the random profile taken from (or added to) `memo`.
+    pub fn prepare_with(&mut self, csv: Option<(&std::path::Path, &str)>, memo: &profile::ProfileMemo) -> Result<(), (String, String, String)> {
         self.tables.clear();
         if let Some(m) = &self.measured {
             let Some((path, text)) = csv else { return Err(("measured.file".into(), format!("\"{}\"", m.file), "cannot be read".into())) };
             self.tables.push(Arc::new(m.parse(text, path)?));
         }
         if let Some(r) = &self.random {
-            self.tables.push(profile::random_built(r));
+            self.tables.push(memo.random(r));
         }
         Ok(())
     }
