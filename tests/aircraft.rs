@@ -11,7 +11,7 @@ use gearsim::scenario::driver::Quiet;
 use gearsim::scenario::{run::assemble, simulate, RunStatus, Scenario, ScenarioSpec, Solver};
 use gearsim::system::{Model, Sim};
 
-use crate::common::{load, root, run};
+use crate::common::{column, load, root, run};
 
 const EXAMPLE: &str = "single_aisle_touchdown_3p05";
 
@@ -252,6 +252,29 @@ fn an_approach_near_the_stall_is_trimmed_on_the_rising_side_of_the_lift_curve() 
     assert!(pitch_62 > pitch_63 && pitch_62 < pitch_63 + 1.0, "pitch {pitch_62}° at 62 m/s against {pitch_63}° at 63");
     let e = trimmed(55.0).unwrap_err().to_string();
     assert!(e.contains("1-g stall speed out of ground effect, about 59.1 m/s") && e.contains("scenario.forward_speed"), "{e}");
+}
+
+/// The touchdown's least tail clearance, −z_cg + Δx·sin θ − Δz·cos θ for the shipped tail
+/// point (placed where the A320's published tail-strike attitudes put it: 13.5° on the
+/// extended mains): the example at 70 m/s pitches to 9.4° and clears by about a metre; at
+/// 62 m/s, trimmed at 11.9°, it pitches up past 13.5° after the impact and strikes
+/// (negative clearance). The metric is the least of the formula over every step, so no
+/// recorded row is lower and the lowest row is within a centimetre of it.
+#[test]
+fn a_touchdown_reports_its_least_tail_clearance() {
+    for (speed, strikes) in [(70.0, false), (62.0, true)] {
+        let r = run(&load(EXAMPLE, &[&format!("scenario.forward_speed={speed}")]));
+        let least = r.metric("aircraft_min_tail_clearance");
+        let (z, pitch) = (column(&r, "aircraft.z"), column(&r, "aircraft.pitch"));
+        let rows = z.iter().zip(pitch).map(|(z, p)| -z - 15.9 * p.to_radians().sin() + 0.6 * p.to_radians().cos()).fold(f64::INFINITY, f64::min);
+        assert!(rows >= least - 1e-12 && rows - least < 0.01, "{speed} m/s: {least} against the rows' {rows}");
+        let max_pitch = r.metric("aircraft_max_pitch");
+        if strikes {
+            assert!(least < -0.1 && max_pitch > 13.5, "{speed} m/s: clearance {least} m, max pitch {max_pitch}°");
+        } else {
+            assert!(least > 0.5 && max_pitch < 11.7, "{speed} m/s: clearance {least} m, max pitch {max_pitch}°");
+        }
+    }
 }
 
 /// The sideslip approach (1.5 m/s side velocity at 70 m/s, no wind: about 1.2° of

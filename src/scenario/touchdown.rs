@@ -84,6 +84,11 @@ pub struct Touchdown {
     /// Throttle (0–1) held at a ground start.
     #[serde(default)]
     pub throttle: f64,
+    /// The tail-strike point from the CG in body axes, [Δx, Δz] (m; x forward, z down):
+    /// with it the run reports the least tail clearance above the runway (negative: a tail
+    /// strike, CS/FAR 25.481's tail-down landing).
+    #[serde(default)]
+    pub tail_arm: Option<[f64; 2]>,
 }
 
 /// Where a touchdown or roll-out starts.
@@ -163,9 +168,14 @@ pub struct AirframeSummary {
     pub distance: f64,
     pub final_speed: f64,
     pub final_time: f64,
+    /// The least tail clearance (m) and when (s), with a `tail_arm`; NaN without.
+    pub min_tail_clearance: f64,
+    pub time_of_min_tail_clearance: f64,
 }
 
 impl AirframeSummary {
+    /// The figures every touchdown reports (the tail clearance, with a tail point, is
+    /// [`TouchdownMetricSet`]'s to add).
     pub fn fields(&self) -> [(&'static str, &'static str, f64); 10] {
         [
             ("peak_load_factor", "g", self.peak_load_factor),
@@ -195,7 +205,12 @@ pub struct TouchdownMetricSet {
     x0: f64,
     /// The stop and the brakes, when any leg is braked.
     stop: Option<StopMetrics>,
+    /// The tail-strike point from the CG in body axes, [Δx, Δz] (m).
+    tail_arm: Option<[f64; 2]>,
 }
+
+/// Metrics of the tail clearance, with a tail point.
+const TAIL_FIELDS: [(&str, &str); 2] = [("aircraft_min_tail_clearance", "m"), ("aircraft_time_of_min_tail_clearance", "s")];
 
 impl TouchdownMetricSet {
     pub fn summaries(&self) -> Vec<DropSummary> {
@@ -205,7 +220,7 @@ impl TouchdownMetricSet {
         &self.air
     }
     fn airframe_channels(&self) -> Vec<String> {
-        let mut v: Vec<String> = ["aircraft.load_factor", "aircraft.pitch", "aircraft.pitch_rate", "aircraft.x", "aircraft.u"].iter().map(|s| s.to_string()).collect();
+        let mut v: Vec<String> = ["aircraft.load_factor", "aircraft.pitch", "aircraft.pitch_rate", "aircraft.x", "aircraft.u", "aircraft.z"].iter().map(|s| s.to_string()).collect();
         v.extend(self.legs.leg_names().map(|l| format!("gear.{l}.vertical_load")));
         v
     }
@@ -218,7 +233,7 @@ impl Recorder for TouchdownMetricSet {
             s.begin(c);
         }
         self.idx = self.airframe_channels().iter().map(|n| c.iter().position(|ch| &ch.name == n).expect("touchdown metrics need their channels in the row")).collect();
-        self.air = AirframeSummary { max_pitch: f64::NEG_INFINITY, ..Default::default() };
+        self.air = AirframeSummary { max_pitch: f64::NEG_INFINITY, min_tail_clearance: f64::NAN, time_of_min_tail_clearance: f64::NAN, ..Default::default() };
         self.peaks = [Peak::new(0.0); 2];
         self.started = false;
         self.touched = false;
@@ -240,7 +255,15 @@ impl Recorder for TouchdownMetricSet {
         (a.peak_load_factor, a.time_of_peak_load_factor) = (self.peaks[0].value, self.peaks[0].time);
         (a.max_nose_down_pitch_rate, a.time_of_max_nose_down_pitch_rate) = (self.peaks[1].value, self.peaks[1].time);
         a.max_pitch = a.max_pitch.max(pitch);
-        if !self.touched && self.idx[5..].iter().any(|&i| row[i] > 0.0) {
+        if let Some([dx, dz]) = self.tail_arm {
+            // Above a flat runway: −z_cg + Δx·sin θ − Δz·cos θ (z down, θ nose up).
+            let th = pitch.to_radians();
+            let c = -row[self.idx[5]] + dx * th.sin() - dz * th.cos();
+            if !(c >= a.min_tail_clearance) {
+                (a.min_tail_clearance, a.time_of_min_tail_clearance) = (c, t);
+            }
+        }
+        if !self.touched && self.idx[6..].iter().any(|&i| row[i] > 0.0) {
             self.touched = true;
             a.touchdown_pitch = pitch;
             a.time_of_touchdown = t;
@@ -262,6 +285,9 @@ impl MetricSet for TouchdownMetricSet {
     fn catalogue(&self) -> Vec<(String, &'static str)> {
         let mut v = self.legs.catalogue();
         v.extend(AirframeSummary::default().fields().map(|(suffix, unit, _)| (format!("aircraft_{suffix}"), unit)));
+        if self.tail_arm.is_some() {
+            v.extend(TAIL_FIELDS.map(|(n, u)| (n.to_string(), u)));
+        }
         if let Some(s) = &self.stop {
             v.extend(s.fields().into_iter().map(|(n, u, _)| (n, u)));
         }
@@ -270,6 +296,9 @@ impl MetricSet for TouchdownMetricSet {
     fn values(&self) -> Vec<f64> {
         let mut v = self.legs.values();
         v.extend(self.air.fields().map(|f| f.2));
+        if self.tail_arm.is_some() {
+            v.extend([self.air.min_tail_clearance, self.air.time_of_min_tail_clearance]);
+        }
         if let Some(s) = &self.stop {
             v.extend(s.fields().into_iter().map(|f| f.2));
         }
@@ -283,6 +312,10 @@ impl MetricSet for TouchdownMetricSet {
             format!("  max nose-down rate    {:8.2} °/s at {:.3} s", a.max_nose_down_pitch_rate, a.time_of_max_nose_down_pitch_rate),
             format!("  ran {:.1} m in {:.2} s, to {:.2} m/s", a.distance, a.final_time, a.final_speed),
         ];
+        if self.tail_arm.is_some() {
+            let strike = if a.min_tail_clearance < 0.0 { " — TAIL STRIKE" } else { "" };
+            out.push(format!("  least tail clearance  {:8.3} m at {:.3} s{strike}", a.min_tail_clearance, a.time_of_min_tail_clearance));
+        }
         for s in self.summaries() {
             out.push(format!("gear.{}:", s.leg));
             out.push(format!("  peak vertical load   {:10.1} kN at {:.3} s", s.peak_vertical_load * 1e-3, s.time_of_peak_vertical_load));
@@ -452,6 +485,7 @@ impl Touchdown {
             stop: None,
             start: Start::Ground,
             throttle,
+            tail_arm: None,
         }
     }
 }
@@ -488,6 +522,10 @@ impl Scenario for Touchdown {
 
     fn check(&self, legs: usize, c: &mut Checks) {
         c.in_range("sink_rate", self.sink_rate, 0.0, 10.0);
+        if let Some([x, z]) = self.tail_arm {
+            c.finite("tail_arm[0]", x);
+            c.finite("tail_arm[1]", z);
+        }
         if let Some(v) = self.forward_speed {
             c.in_range("forward_speed", v, 0.0, 150.0);
         }
@@ -718,7 +756,7 @@ impl Scenario for Touchdown {
     fn metrics(&self, model: &Model) -> TouchdownMetricSet {
         let legs = DropMetricSet::new(model);
         let braked = model.legs.iter().any(|l| l.wheels.iter().any(|w| w.brake.is_some()));
-        TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), peaks: [Peak::new(0.0); 2], touched: false, started: false, x0: 0.0, stop: braked.then(|| StopMetrics::new(model)) }
+        TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), peaks: [Peak::new(0.0); 2], touched: false, started: false, x0: 0.0, stop: braked.then(|| StopMetrics::new(model)), tail_arm: self.tail_arm }
     }
 
     fn figures(&self, model: &Model, _metrics: &TouchdownMetricSet) -> Vec<Figure> {
