@@ -259,7 +259,8 @@ fn an_approach_near_the_stall_is_trimmed_on_the_rising_side_of_the_lift_curve() 
 /// extended mains): the example at 70 m/s pitches to 9.4° and clears by about a metre; at
 /// 62 m/s, trimmed at 11.9°, it pitches up past 13.5° after the impact and strikes
 /// (negative clearance). The metric is the least of the formula over every step, so no
-/// recorded row is lower and the lowest row is within a centimetre of it.
+/// recorded row is lower and the lowest row is within a centimetre of it. A leg that never
+/// touched is summarised as such.
 #[test]
 fn a_touchdown_reports_its_least_tail_clearance() {
     for (speed, strikes) in [(70.0, false), (62.0, true)] {
@@ -269,6 +270,10 @@ fn a_touchdown_reports_its_least_tail_clearance() {
         let rows = z.iter().zip(pitch).map(|(z, p)| -z - 15.9 * p.to_radians().sin() + 0.6 * p.to_radians().cos()).fold(f64::INFINITY, f64::min);
         assert!(rows >= least - 1e-12 && rows - least < 0.01, "{speed} m/s: {least} against the rows' {rows}");
         let max_pitch = r.metric("aircraft_max_pitch");
+        // At 62 m/s the nose is held off all the way: the summary says so instead of
+        // listing a spin-up for a wheel that never touched.
+        let nose = r.summary_lines.iter().find(|l| l.starts_with("gear.nose")).unwrap();
+        assert_eq!(nose.contains("no ground contact"), strikes, "{nose}");
         if strikes {
             assert!(least < -0.1 && max_pitch > 13.5, "{speed} m/s: clearance {least} m, max pitch {max_pitch}°");
         } else {

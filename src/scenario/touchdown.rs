@@ -317,6 +317,12 @@ impl MetricSet for TouchdownMetricSet {
             out.push(format!("  least tail clearance  {:8.3} m at {:.3} s{strike}", a.min_tail_clearance, a.time_of_min_tail_clearance));
         }
         for s in self.summaries() {
+            if s.peak_vertical_load <= 0.0 {
+                // A leg that never touched (the nose held off): its fore-aft leg loads are
+                // its unsprung mass's inertia, not a spin-up.
+                out.push(format!("gear.{}: no ground contact (fore-aft leg load {:.1} kN aft, {:.1} kN forward: the unsprung mass's inertia)", s.leg, s.spin_up_load * 1e-3, s.spring_back_load * 1e-3));
+                continue;
+            }
             out.push(format!("gear.{}:", s.leg));
             out.push(format!("  peak vertical load   {:10.1} kN at {:.3} s", s.peak_vertical_load * 1e-3, s.time_of_peak_vertical_load));
             out.push(format!("  spin-up (aft) load   {:10.1} kN at {:.3} s", s.spin_up_load * 1e-3, s.time_of_spin_up_load));
