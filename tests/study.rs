@@ -414,7 +414,9 @@ fn fast_case_patch_equals_the_document_path() {
 
 /// A per-leg grouped envelope (`per_leg = true`) writes one row per load condition and leg,
 /// with a `leg` column and each metric under its name without the leg prefix; its values
-/// are the wide envelope's per-leg maxima.
+/// are the wide envelope's per-leg maxima. Metrics listed in `minimum` (a margin, a
+/// clearance) are enveloped by their least value, `min_<metric>`, per leg as well: the
+/// cases' own minima per group.
 #[test]
 fn per_leg_envelope_has_a_row_per_condition_and_leg() {
     let d = tempfile::tempdir().unwrap();
@@ -423,7 +425,7 @@ fn per_leg_envelope_has_a_row_per_condition_and_leg() {
     std::fs::write(
         &s,
         format!(
-            "name = \"ll\"\nconfig = \"{}\"\nseed = 1\n\n[[parameters]]\nname = \"sink_rate\"\npath = \"scenario.sink_rate\"\nunit = \"m/s\"\nvalues = [2.0, 3.05]\n\n[[parameters]]\nname = \"cg_x\"\npath = \"aircraft.cg.0\"\nunit = \"m\"\nvalues = [-16.5, -16.8]\n\n[[design]]\nkind = \"grid\"\nparameters = [\"sink_rate\", \"cg_x\"]\n\n[[envelopes]]\nname = \"legs\"\nby = [\"sink_rate\"]\nper_leg = true\nmetrics = [\"peak_vertical_load\", \"max_stroke\"]\n\n[[envelopes]]\nname = \"wide\"\nby = [\"sink_rate\"]\nmetrics = [\"nose_peak_vertical_load\", \"left_main_peak_vertical_load\"]\n",
+            "name = \"ll\"\nconfig = \"{}\"\nseed = 1\n\n[[parameters]]\nname = \"sink_rate\"\npath = \"scenario.sink_rate\"\nunit = \"m/s\"\nvalues = [2.0, 3.05]\n\n[[parameters]]\nname = \"cg_x\"\npath = \"aircraft.cg.0\"\nunit = \"m\"\nvalues = [-16.5, -16.8]\n\n[[design]]\nkind = \"grid\"\nparameters = [\"sink_rate\", \"cg_x\"]\n\n[[envelopes]]\nname = \"legs\"\nby = [\"sink_rate\"]\nper_leg = true\nmetrics = [\"peak_vertical_load\", \"max_stroke\", \"stroke_margin\"]\nminimum = [\"stroke_margin\"]\n\n[[envelopes]]\nname = \"wide\"\nby = [\"sink_rate\"]\nmetrics = [\"nose_peak_vertical_load\", \"left_main_peak_vertical_load\", \"aircraft_min_tail_clearance\"]\nminimum = [\"aircraft_min_tail_clearance\"]\n",
             config.display()
         ),
     )
@@ -436,6 +438,7 @@ fn per_leg_envelope_has_a_row_per_condition_and_leg() {
 import sys, pyarrow.parquet as pq
 long = pq.read_table(sys.argv[1] + "/envelope_legs.parquet").to_pylist()
 wide = pq.read_table(sys.argv[1] + "/envelope_wide.parquet").to_pylist()
+cases = pq.read_table(sys.argv[1] + "/cases").to_pylist()
 assert len(long) == 2 * 3, len(long)
 assert all("max_max_stroke" in r and "cases" in r for r in long)
 for g, w in enumerate(wide):
@@ -445,6 +448,11 @@ for g, w in enumerate(wide):
     assert rows[0]["max_peak_vertical_load"] == w["max_left_main_peak_vertical_load"]
     assert rows[1]["max_peak_vertical_load"] == w["max_nose_peak_vertical_load"]
     assert rows[2]["max_peak_vertical_load"] == rows[0]["max_peak_vertical_load"]
+    mine = [c for c in cases if c["sink_rate"] == w["sink_rate"]]
+    assert w["min_aircraft_min_tail_clearance"] == min(c["aircraft_min_tail_clearance"] for c in mine), w
+    for r in rows:
+        assert r["min_stroke_margin"] == min(c[r["leg"] + "_stroke_margin"] for c in mine), r
+        assert "max_stroke_margin" not in r
 print("per-leg ok")
 "#;
     let o = Command::new("python3").arg("-c").arg(script).arg(&out).output().expect("python3 runs");

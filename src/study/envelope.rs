@@ -116,7 +116,8 @@ pub fn write_extremes(path: &Path, ex: &[Extreme], units: &dyn Fn(&str) -> Strin
 }
 
 /// Grouped envelopes: the maximum (and the case count) of each metric per group of the
-/// `by` parameters, written to `envelope_<name>.parquet`; returns the polars frames.
+/// `by` parameters — the minimum of those the envelope lists in `minimum` (margins,
+/// clearances) — written to `envelope_<name>.parquet`; returns the polars frames.
 pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Result<Vec<(String, DataFrame)>, EnvelopeError> {
     let mut frames = Vec::new();
     let legs: Vec<String> = study.base_config.as_ref().map(|c| c.system.legs.iter().map(|l| l.name.clone()).collect()).unwrap_or_default();
@@ -130,7 +131,11 @@ pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Res
             e.metrics.iter().collect()
         };
         let by: Vec<Expr> = e.by.iter().map(|b| col(b.as_str())).collect();
-        let mut aggs: Vec<Expr> = ms.iter().map(|m| col(m.as_str()).fill_nan(lit(NULL)).max().alias(format!("max_{m}"))).collect();
+        // A metric's statistic: min for those listed (per leg, by the name without the leg).
+        let least = |m: &str| e.minimum.iter().any(|n| n == m || (e.per_leg && legs.iter().any(|l| m.strip_prefix(l.as_str()).and_then(|r| r.strip_prefix('_')) == Some(n.as_str()))));
+        let stat = |m: &str| if least(m) { "min" } else { "max" };
+        let reduce = |x: Expr, m: &str| if least(m) { x.min() } else { x.max() };
+        let mut aggs: Vec<Expr> = ms.iter().map(|m| reduce(col(m.as_str()).fill_nan(lit(NULL)), m).alias(format!("{}_{m}", stat(m)))).collect();
         aggs.push(len().cast(DataType::UInt64).alias("cases"));
         // Per part, then the per-part groups merged (a max of maxima, a sum of counts), so
         // memory stays that of one part.
@@ -142,7 +147,7 @@ pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Res
         if partial.is_empty() {
             continue;
         }
-        let mut merge: Vec<Expr> = ms.iter().map(|m| col(format!("max_{m}").as_str()).max()).collect();
+        let mut merge: Vec<Expr> = ms.iter().map(|m| reduce(col(format!("{}_{m}", stat(m)).as_str()), m)).collect();
         merge.push(col("cases").sum());
         let mut df = concat(partial, UnionArgs::default())
             .map_err(pl(dir))?
@@ -158,11 +163,12 @@ pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Res
                 let mut sel: Vec<Expr> = e.by.iter().map(|b| col(b.as_str())).collect();
                 sel.push(lit(l.as_str()).alias("leg"));
                 for m in &e.metrics {
-                    let c = format!("max_{l}_{m}");
+                    let st = if e.minimum.contains(m) { "min" } else { "max" };
+                    let c = format!("{st}_{l}_{m}");
                     if df.get_column_names().iter().any(|n| n.as_str() == c) {
-                        sel.push(col(c.as_str()).alias(format!("max_{m}")));
+                        sel.push(col(c.as_str()).alias(format!("{st}_{m}")));
                     } else {
-                        sel.push(lit(NULL).cast(DataType::Float64).alias(format!("max_{m}")));
+                        sel.push(lit(NULL).cast(DataType::Float64).alias(format!("{st}_{m}")));
                     }
                 }
                 sel.push(col("cases"));

@@ -57,6 +57,7 @@
 //! by = ["mass", "sink"]
 //! # metrics = ["main_peak_vertical_load"]          # all metrics when absent
 //! # per_leg = true            # a row per group and leg; metrics then without the leg prefix
+//! # minimum = ["aircraft_min_tail_clearance"]      # enveloped by their least value
 //!
 //! [[plots]]                   # a metric against a parameter, a line per level of another
 //! name = "distance_vs_speed"
@@ -247,6 +248,10 @@ pub struct EnvelopeSpec {
     /// `left_main_peak_vertical_load`, …).
     #[serde(default)]
     pub per_leg: bool,
+    /// Metrics (of `metrics`, per-leg ones without the prefix) whose envelope is their
+    /// least value — margins and clearances: column `min_<metric>` instead of `max_…`.
+    #[serde(default)]
+    pub minimum: Vec<String>,
 }
 
 /// Which cases also write a time history.
@@ -631,6 +636,11 @@ impl Study {
             for n in &es.by {
                 if !params.iter().any(|p| &p.name == n) {
                     errs.push(inv(format!("envelopes[{e}].by"), format!("\"{n}\""), "is not a declared parameter".into()));
+                }
+            }
+            for n in &es.minimum {
+                if !es.metrics.is_empty() && !es.metrics.contains(n) {
+                    errs.push(inv(format!("envelopes[{e}].minimum"), format!("\"{n}\""), "must be one of the envelope's metrics".into()));
                 }
             }
         }
