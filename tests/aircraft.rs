@@ -282,6 +282,33 @@ fn a_touchdown_reports_its_least_tail_clearance() {
     }
 }
 
+/// `speed_over_stall` sets the approach speed to a multiple of the 1-g stall speed out of
+/// ground effect at the case's weight, √(2W/(ρ·S·C_L,max)) with the example's lift-table
+/// peak (2.40): 1.23 of it at the landing weight and at the take-off weight (the airframe
+/// 62.8 and 72.3 t, the gear's 1.2 t added), the speed following √W, reported as
+/// `aircraft_approach_speed`; the same run at a study's fast path (the mass patched into
+/// the checked configuration) gives the same bits; below the stall it is refused.
+#[test]
+fn the_approach_speed_can_be_a_multiple_of_the_stall_speed() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml"))).unwrap().replace("../components", &root().join("studies/components").display().to_string());
+    let p = dir.path().join("case.toml");
+    std::fs::write(&p, text.replace("forward_speed = 70.0", "speed_over_stall = 1.23")).unwrap();
+    let base = gearsim::config::load(&p, &[]).unwrap();
+    for mass in [62757.0, 72300.0] {
+        let cfg = gearsim::config::load(&p, &[format!("aircraft.mass={mass}")]).unwrap();
+        let r = run(&cfg);
+        let w = (mass + 1200.0) * G;
+        let vs = (2.0 * w / (1.225 * 122.35 * 2.40)).sqrt();
+        assert!((r.result.model.drop_weight() - w).abs() < 1e-6 * w);
+        assert!((r.metric("aircraft_approach_speed") - 1.23 * vs).abs() < 1e-9, "{mass} kg: {} against {}", r.metric("aircraft_approach_speed"), 1.23 * vs);
+        let fast = base.patched(&[("mass".to_string(), "aircraft.mass".to_string(), toml::Value::Float(mass))]).expect("a number the fast path sets");
+        assert_eq!(run(&fast).metric("left_main_peak_vertical_load").to_bits(), r.metric("left_main_peak_vertical_load").to_bits());
+    }
+    let e = gearsim::config::load(&p, &["scenario.speed_over_stall=0.9".to_string()]).unwrap_err().to_string();
+    assert!(e.contains("scenario.speed_over_stall") && e.contains("must lie in (1, 3]"), "{e}");
+}
+
 /// The sideslip approach (1.5 m/s side velocity at 70 m/s, no wind: about 1.2° of
 /// sideslip): on the 6-DOF aircraft the trim finds rudder, aileron and a wing-low roll
 /// (the right wing, into the relative wind)

@@ -43,6 +43,12 @@ pub struct Touchdown {
     /// Forward speed (m/s); no wind, so it is also the airspeed.
     #[serde(default)]
     pub forward_speed: Option<f64>,
+    /// The forward speed as a multiple of the aircraft's 1-g stall speed out of ground
+    /// effect at the case's weight, √(2W/(ρ·S·C_L,max)) from its lift table, in place of
+    /// `forward_speed` (an approach start): a study sweeping the weight keeps each case at
+    /// the same margin over the stall (1.23 for a reference approach speed).
+    #[serde(default)]
+    pub speed_over_stall: Option<f64>,
     /// Pitch attitude at release (deg, nose up).
     #[serde(default)]
     pub pitch: Option<f64>,
@@ -139,6 +145,7 @@ impl crate::model::NumberFields for Touchdown {
         Some(match path {
             "sink_rate" => &mut self.sink_rate,
             "forward_speed" => self.forward_speed.as_mut()?,
+            "speed_over_stall" => self.speed_over_stall.as_mut()?,
             "pitch" => self.pitch.as_mut()?,
             "initial_clearance" => &mut self.initial_clearance,
             "lift_factor" => &mut self.lift_factor,
@@ -155,6 +162,8 @@ impl crate::model::NumberFields for Touchdown {
 /// The aircraft's own metrics of a touchdown.
 #[derive(Debug, Clone, Default, Serialize, PartialEq)]
 pub struct AirframeSummary {
+    /// Forward speed at release (m/s): given, trimmed, or the multiple of the stall speed.
+    pub approach_speed: f64,
     pub peak_load_factor: f64,
     pub time_of_peak_load_factor: f64,
     /// Largest nose-down pitch rate (deg/s, positive nose down).
@@ -176,8 +185,9 @@ pub struct AirframeSummary {
 impl AirframeSummary {
     /// The figures every touchdown reports (the tail clearance, with a tail point, is
     /// [`TouchdownMetricSet`]'s to add).
-    pub fn fields(&self) -> [(&'static str, &'static str, f64); 10] {
+    pub fn fields(&self) -> [(&'static str, &'static str, f64); 11] {
         [
+            ("approach_speed", "m/s", self.approach_speed),
             ("peak_load_factor", "g", self.peak_load_factor),
             ("time_of_peak_load_factor", "s", self.time_of_peak_load_factor),
             ("max_nose_down_pitch_rate", "deg/s", self.max_nose_down_pitch_rate),
@@ -246,6 +256,7 @@ impl Recorder for TouchdownMetricSet {
         let (nz, pitch, rate, x, u) = (row[self.idx[0]], row[self.idx[1]], row[self.idx[2]], row[self.idx[3]], row[self.idx[4]]);
         if !self.started {
             self.x0 = x;
+            self.air.approach_speed = u;
             self.started = true;
         }
         (self.air.distance, self.air.final_speed, self.air.final_time) = (x - self.x0, u, t);
@@ -481,6 +492,7 @@ impl Touchdown {
         Touchdown {
             sink_rate: 0.0,
             forward_speed: Some(speed),
+            speed_over_stall: None,
             pitch: None,
             initial_clearance: 0.0,
             lift_factor: 1.0,
@@ -498,10 +510,10 @@ impl Touchdown {
 
 impl Touchdown {
     /// A failed approach trim, with the stall speed where the approach is within 15 % of it.
-    fn near_stall(&self, model: &Model, cause: TrimError) -> TrimError {
+    fn near_stall(&self, model: &Model, forward_speed: Option<f64>, cause: TrimError) -> TrimError {
         let Some(p) = model.airframe.aero_params().filter(|_| model.airframe.lift_model() == Some(LiftModel::Aerodynamic)) else { return cause };
         let (Some((peak, cl_max)), Some(stall_speed)) = (p.lift_curve_peak(), p.stall_speed(model.drop_weight())) else { return cause };
-        let speed = self.forward_speed.unwrap_or(SPEED_GUESS);
+        let speed = forward_speed.unwrap_or(SPEED_GUESS);
         if speed > 1.15 * stall_speed {
             return cause;
         }
@@ -538,7 +550,12 @@ impl Scenario for Touchdown {
         if let Some(p) = self.pitch {
             c.in_range("pitch", p, -10.0, 25.0);
         }
-        c.rule(self.start == Start::Ground || self.forward_speed.is_some() || self.pitch.is_some(), "forward_speed", "none (nor pitch)", "give the forward speed, the pitch attitude, or both");
+        c.rule(self.start == Start::Ground || self.forward_speed.is_some() || self.speed_over_stall.is_some() || self.pitch.is_some(), "forward_speed", "none (nor pitch)", "give the forward speed (or speed_over_stall), the pitch attitude, or both");
+        if let Some(k) = self.speed_over_stall {
+            c.rule(k > 1.0 && k <= 3.0, "speed_over_stall", k, "must lie in (1, 3]: the approach speed over the 1-g stall speed");
+            c.rule(self.forward_speed.is_none(), "speed_over_stall", k, "give forward_speed or speed_over_stall, not both");
+            c.rule(self.start == Start::Approach, "speed_over_stall", k, "sets an approach speed: not for a start on the ground");
+        }
         c.in_range("throttle", self.throttle, 0.0, 1.0);
         c.rule(self.start == Start::Approach || self.sink_rate == 0.0, "sink_rate", self.sink_rate, "must be 0 for a start on the ground");
         c.in_range("initial_clearance", self.initial_clearance, 0.0, 5.0);
@@ -578,15 +595,19 @@ impl Scenario for Touchdown {
             sim.ws.inputs.reset();
             return self.ground_state(sim);
         }
+        let forward_speed = match self.speed_over_stall {
+            None => self.forward_speed,
+            Some(k) => Some(k * model.airframe.aero_params().and_then(|p| p.stall_speed(model.drop_weight())).ok_or(TrimError::NoStallSpeed)?),
+        };
         let a = model.airframe_offset;
         let mut x = model.rest_state();
         x[a + ac::Z] = -50.0;
-        x[a + ac::U] = self.forward_speed.unwrap_or(SPEED_GUESS);
+        x[a + ac::U] = forward_speed.unwrap_or(SPEED_GUESS);
         x[a + ac::W] = self.sink_rate;
         // With the speed given and the pitch trimmed, the pitch whose angle of attack, on the
         // rising side of the lift curve, carries the weight out of ground effect.
         let lift_guess = || {
-            let (p, v) = (air.aero_params()?, self.forward_speed?);
+            let (p, v) = (air.aero_params()?, forward_speed?);
             let cl = model.drop_weight() / (0.5 * p.air_density * v * v * p.reference_area);
             Some(p.alpha_for_lift(cl).unwrap_or(p.lift_curve_peak()?.0) - (self.sink_rate / v).atan())
         };
@@ -603,7 +624,7 @@ impl Scenario for Touchdown {
         names.extend(axle_names);
         trim_targets.extend(axle_targets);
         let aerodynamic = air.lift_model() == Some(LiftModel::Aerodynamic);
-        let airframe_var = match (aerodynamic, self.forward_speed, self.pitch) {
+        let airframe_var = match (aerodynamic, forward_speed, self.pitch) {
             (true, Some(_), None) => Some(Var::Pitch),
             (true, None, Some(_)) => Some(Var::Speed),
             _ => None,
@@ -708,9 +729,9 @@ impl Scenario for Touchdown {
                     self.set_attitude(air, &mut x[a..], guess);
                     let lowest = model.lowest_tyre(&x);
                     x[a + ac::Z] += -(self.initial_clearance.max(TRIM_CLEARANCE) + 3.0) - lowest;
-                    attempt(x, v).map_err(|e| self.near_stall(&model, e))?
+                    attempt(x, v).map_err(|e| self.near_stall(&model, forward_speed, e))?
                 }
-                _ => return Err(self.near_stall(&model, first)),
+                _ => return Err(self.near_stall(&model, forward_speed, first)),
             },
         };
         let k0 = nv + airframe_var.map_or(0, Var::count) + roll_trim as usize;
