@@ -508,11 +508,18 @@ impl Touchdown {
     }
 }
 
+/// The lift curve's top of an aircraft with aerodynamic lift and a lift table: (α at the
+/// peak (rad), C_L,max, the 1-g stall speed out of ground effect at the model's weight).
+fn stall_data(model: &Model) -> Option<(f64, f64, f64)> {
+    let p = model.airframe.aero_params().filter(|_| model.airframe.lift_model() == Some(LiftModel::Aerodynamic))?;
+    let (peak, cl_max) = p.lift_curve_peak()?;
+    Some((peak, cl_max, p.stall_speed(model.drop_weight())?))
+}
+
 impl Touchdown {
     /// A failed approach trim, with the stall speed where the approach is within 15 % of it.
     fn near_stall(&self, model: &Model, forward_speed: Option<f64>, cause: TrimError) -> TrimError {
-        let Some(p) = model.airframe.aero_params().filter(|_| model.airframe.lift_model() == Some(LiftModel::Aerodynamic)) else { return cause };
-        let (Some((peak, cl_max)), Some(stall_speed)) = (p.lift_curve_peak(), p.stall_speed(model.drop_weight())) else { return cause };
+        let Some((peak, cl_max, stall_speed)) = stall_data(model) else { return cause };
         let speed = forward_speed.unwrap_or(SPEED_GUESS);
         if speed > 1.15 * stall_speed {
             return cause;
@@ -522,9 +529,7 @@ impl Touchdown {
 
     /// Refuses an approach trimmed at an angle of attack past the top of the lift curve.
     fn refuse_stalled(&self, sim: &mut Sim, x: &[f64]) -> Result<(), TrimError> {
-        let model = sim.model.clone();
-        let Some(p) = model.airframe.aero_params().filter(|_| model.airframe.lift_model() == Some(LiftModel::Aerodynamic)) else { return Ok(()) };
-        let (Some((peak, cl_max)), Some(stall_speed)) = (p.lift_curve_peak(), p.stall_speed(model.drop_weight())) else { return Ok(()) };
+        let Some((peak, cl_max, stall_speed)) = stall_data(&sim.model) else { return Ok(()) };
         let mut d = vec![0.0; x.len()];
         crate::integrate::OdeSystem::rhs(sim, 0.0, x, &mut d);
         let e = &sim.ws.scratch.airframe;
