@@ -269,7 +269,7 @@ struct Loader {
     origin: BTreeMap<String, PathBuf>,
     /// Random runway profiles built by the configurations of this document, shared by its
     /// clones (a study's cases).
-    profiles: std::sync::Arc<crate::model::runway::profile::ProfileMemo>,
+    profiles: std::sync::Arc<crate::system::ProfileMemo>,
 }
 
 impl Loader {
@@ -918,8 +918,8 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
             });
             let result = match &csv {
                 Some(Err((rel, rule))) => Err(("measured.file".to_string(), format!("\"{rel}\""), rule.clone())),
-                Some(Ok((p, t))) => r.prepare_with(Some((p.as_path(), t.as_str())), &loader.profiles),
-                None => r.prepare_with(None, &loader.profiles),
+                Some(Ok((p, t))) => r.prepare_with(Some((p.as_path(), t.as_str())), |q| loader.profiles.random(q)),
+                None => r.prepare_with(None, |q| loader.profiles.random(q)),
             };
             if let Err((field, value, rule)) = result {
                 errors.push(ConfigError::Invalid { file: file("runway"), field, value, rule });

@@ -20,7 +20,7 @@ pub use peak::Peak;
 pub use reducers::{ChannelReducers, Reduce};
 pub use ride::RideMetrics;
 pub use shimmy::{fit_decay, ShimmyMetrics, ShimmySummary};
-pub use takeoff::{TakeOffMetrics, VmcgMetrics, VMCG_DEVIATION_LIMIT};
+pub use takeoff::{tail_clearance, TakeOffMetrics, VmcgMetrics, VMCG_DEVIATION_LIMIT};
 pub use turn::{TurnMetrics, TurnSummary};
 
 use crate::system::Channel;

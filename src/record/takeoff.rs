@@ -96,14 +96,22 @@ impl Recorder for TakeOffMetrics {
             self.liftoff = Some([t, x - x0, u]);
         }
         if self.screen.is_none() {
-            if let Some([dx, dz]) = self.tail_arm {
-                self.min_tail = self.min_tail.min(-z + dx * pitch.sin() - dz * pitch.cos());
+            if let Some(arm) = self.tail_arm {
+                self.min_tail = self.min_tail.min(tail_clearance(z, pitch, arm));
             }
             if z0 - z >= self.screen_height {
                 self.screen = Some([t, x - x0, u]);
             }
         }
     }
+}
+
+/// The clearance (m) above a flat runway of the tail point `arm` = [Δx, Δz] (from the CG in
+/// body axes, z down) with the CG at height −z and the pitch θ (rad, nose up):
+/// −z + Δx·sin θ − Δz·cos θ.
+#[inline]
+pub fn tail_clearance(z: f64, pitch: f64, [dx, dz]: [f64; 2]) -> f64 {
+    -z + dx * pitch.sin() - dz * pitch.cos()
 }
 
 /// CS 25.149(e)'s limit on the lateral deviation after an engine failure on the ground:

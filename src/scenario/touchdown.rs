@@ -266,10 +266,8 @@ impl Recorder for TouchdownMetricSet {
         (a.peak_load_factor, a.time_of_peak_load_factor) = (self.peaks[0].value, self.peaks[0].time);
         (a.max_nose_down_pitch_rate, a.time_of_max_nose_down_pitch_rate) = (self.peaks[1].value, self.peaks[1].time);
         a.max_pitch = a.max_pitch.max(pitch);
-        if let Some([dx, dz]) = self.tail_arm {
-            // Above a flat runway: −z_cg + Δx·sin θ − Δz·cos θ (z down, θ nose up).
-            let th = pitch.to_radians();
-            let c = -row[self.idx[5]] + dx * th.sin() - dz * th.cos();
+        if let Some(arm) = self.tail_arm {
+            let c = crate::record::tail_clearance(row[self.idx[5]], pitch.to_radians(), arm);
             if !(c >= a.min_tail_clearance) {
                 (a.min_tail_clearance, a.time_of_min_tail_clearance) = (c, t);
             }

@@ -52,13 +52,13 @@ pub enum TrimError {
     #[error("trim did not converge in {iterations} iterations: residual {residual:e} (tolerance {tolerance:e}), largest in target `{worst}`")]
     NotConverged { iterations: usize, residual: f64, tolerance: f64, worst: String },
     /// An approach trimmed past the top of the lift curve: flying, but stalled.
-    #[error("the approach trim at {speed} m/s finds an angle of attack of {alpha_deg:.1}°, past the top of the lift curve (C_L {cl_max} at {peak_deg:.1}°): the aircraft is stalled. The aero data's 1-g stall speed out of ground effect is about {stall_speed:.1} m/s; raise scenario.forward_speed (or lower scenario.pitch)")]
+    #[error("the approach trim at {speed:.1} m/s finds an angle of attack of {alpha_deg:.1}°, past the top of the lift curve (C_L {cl_max} at {peak_deg:.1}°): the aircraft is stalled. The aero data's 1-g stall speed out of ground effect is about {stall_speed:.1} m/s; raise scenario.forward_speed (or lower scenario.pitch)")]
     Stalled { speed: f64, alpha_deg: f64, peak_deg: f64, cl_max: f64, stall_speed: f64 },
     /// An approach speed given over the stall speed of an aircraft whose data give none.
     #[error("scenario.speed_over_stall needs the aircraft's 1-g stall speed, from a lift table (aero.cl_table) with a peak; this aircraft has none: give scenario.forward_speed instead")]
     NoStallSpeed,
     /// An approach trim that failed near or below the stall speed.
-    #[error("{cause}. At {speed} m/s the approach is near or below the aero data's 1-g stall speed out of ground effect, about {stall_speed:.1} m/s (C_L,max {cl_max} at α = {peak_deg:.1}°, the elevator's trim and the thrust aside): raise scenario.forward_speed")]
+    #[error("{cause}. At {speed:.1} m/s the approach is near or below the aero data's 1-g stall speed out of ground effect, about {stall_speed:.1} m/s (C_L,max {cl_max} at α = {peak_deg:.1}°, the elevator's trim and the thrust aside): raise scenario.forward_speed")]
     NearStall { speed: f64, stall_speed: f64, cl_max: f64, peak_deg: f64, cause: Box<TrimError> },
 }
 

@@ -4,6 +4,7 @@
 use std::sync::{Arc, Mutex};
 
 use crate::model::oleo::{OleoModel, OleoParams, OrificeKey, SharedCurves, SpringCurve, SpringKey};
+use crate::model::runway::profile::{BuiltProfile, RandomProfile};
 use crate::table::Table1;
 use crate::model::tyre::{TyreModel, TyreParams};
 
@@ -65,6 +66,20 @@ impl ComponentCache {
     }
 }
 
+/// Random runway profiles built once and shared by the configurations read from one
+/// resolved document (a study's cases): the same data give the same profile, bit for bit,
+/// so a case that only changes the speed or the mass does not synthesise its 65 536
+/// samples again.
+#[derive(Debug, Default)]
+pub struct ProfileMemo(Mutex<Vec<(RandomProfile, Arc<BuiltProfile>)>>);
+
+impl ProfileMemo {
+    /// The built profile of `r`, from the memo or built now.
+    pub fn random(&self, r: &RandomProfile) -> Arc<BuiltProfile> {
+        get_or_build(&self.0, r, RandomProfile::built)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -87,5 +102,25 @@ mod tests {
         let fresh = OleoModel::build(&OleoParams::Physical(q.clone()));
         assert_eq!(b.forces(0.1, 3.0, 0.0).damping, fresh.forces(0.1, 3.0, 0.0).damping);
         assert_eq!(*b.spring_curve(), *OleoModel::build(&OleoParams::Physical(q)).spring_curve());
+    }
+
+    fn class_b() -> RandomProfile {
+        RandomProfile { psd_at_reference: 64e-6, reference_frequency: 0.1, waviness: 2.0, shortest_wavelength: 0.5, longest_wavelength: 100.0, length: 2000.0, seed: 7 }
+    }
+
+    /// The memo gives the profile it built before for the same data (one allocation, the
+    /// same bits as a fresh build), another for another seed, and keeps the last sixteen.
+    #[test]
+    fn memo_shares_a_profile_by_its_data() {
+        let m = ProfileMemo::default();
+        let a = m.random(&class_b());
+        assert!(Arc::ptr_eq(&a, &m.random(&class_b())));
+        assert_eq!(*a, class_b().built());
+        let other = m.random(&RandomProfile { seed: 8, ..class_b() });
+        assert!(!Arc::ptr_eq(&a, &other) && *a != *other);
+        for seed in 9..25 {
+            m.random(&RandomProfile { seed, ..class_b() });
+        }
+        assert!(!Arc::ptr_eq(&a, &m.random(&class_b())), "the oldest is let go");
     }
 }

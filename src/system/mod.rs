@@ -52,7 +52,7 @@ use crate::model::hydraulics::{HydraulicsParams, ValveModel};
 use crate::model::steering::{SteeringEval, SteeringModel, SteeringParams};
 use crate::model::shaker::{Shaker, ShakerEval};
 use crate::model::{InputDecl, Subsystem};
-pub use cache::ComponentCache;
+pub use cache::{ComponentCache, ProfileMemo};
 pub use channels::{Channel, Source};
 use channels::{at, declare};
 use energy::{feed, Ledger, Slots};

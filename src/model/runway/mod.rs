@@ -243,18 +243,18 @@ impl RunwayParams {
     /// which the configuration has read) and the random one. Errors are (field, value,
     /// rule).
     pub fn prepare(&mut self, csv: Option<(&std::path::Path, &str)>) -> Result<(), (String, String, String)> {
-        self.prepare_with(csv, &profile::ProfileMemo::default())
+        self.prepare_with(csv, profile::random_built)
     }
 
-    /// [`Self::prepare`], the random profile taken from (or added to) `memo`.
-    pub fn prepare_with(&mut self, csv: Option<(&std::path::Path, &str)>, memo: &profile::ProfileMemo) -> Result<(), (String, String, String)> {
+    /// [`Self::prepare`], the random profile built by `random` (a memo's, to share it).
+    pub fn prepare_with(&mut self, csv: Option<(&std::path::Path, &str)>, random: impl FnOnce(&RandomProfile) -> Arc<BuiltProfile>) -> Result<(), (String, String, String)> {
         self.tables.clear();
         if let Some(m) = &self.measured {
             let Some((path, text)) = csv else { return Err(("measured.file".into(), format!("\"{}\"", m.file), "cannot be read".into())) };
             self.tables.push(Arc::new(m.parse(text, path)?));
         }
         if let Some(r) = &self.random {
-            self.tables.push(memo.random(r));
+            self.tables.push(random(r));
         }
         Ok(())
     }

@@ -330,29 +330,13 @@ impl MeasuredProfile {
 
 /// The random profile as a one-track built profile.
 pub fn random_built(r: &RandomProfile) -> Arc<BuiltProfile> {
-    Arc::new(BuiltProfile { tracks: vec![(0.0, r.build())] })
+    Arc::new(r.built())
 }
 
-/// Random profiles built once and shared by the configurations read from one resolved
-/// document (a study's cases): the same data give the same profile, bit for bit, so a case
-/// that only changes the speed or the mass does not synthesise its 65 536 samples again.
-#[derive(Debug, Default)]
-pub struct ProfileMemo(std::sync::Mutex<Vec<(RandomProfile, Arc<BuiltProfile>)>>);
-
-/// Profiles a memo keeps (most recent first): a study sweeps a few runways.
-const MEMO_KEEP: usize = 4;
-
-impl ProfileMemo {
-    /// The built profile of `r`, from the memo or built now.
-    pub fn random(&self, r: &RandomProfile) -> Arc<BuiltProfile> {
-        if let Some(b) = self.0.lock().expect("memo lock").iter().find(|(q, _)| q == r).map(|(_, b)| b.clone()) {
-            return b;
-        }
-        let b = random_built(r);
-        let mut l = self.0.lock().expect("memo lock");
-        l.insert(0, (r.clone(), b.clone()));
-        l.truncate(MEMO_KEEP);
-        b
+impl RandomProfile {
+    /// The profile as a one-track built profile (the same everywhere across).
+    pub fn built(&self) -> BuiltProfile {
+        BuiltProfile { tracks: vec![(0.0, self.build())] }
     }
 }
 
@@ -422,22 +406,6 @@ mod tests {
     }
 
     /// The same seed gives the same bits; another seed another profile.
-    /// The memo gives the profile it built before for the same data (one allocation, the
-    /// same bits as a fresh build), another for another seed, and keeps the last four.
-    #[test]
-    fn memo_shares_a_profile_by_its_data() {
-        let m = ProfileMemo::default();
-        let a = m.random(&class_b());
-        assert!(Arc::ptr_eq(&a, &m.random(&class_b())));
-        assert_eq!(*a, *random_built(&class_b()));
-        let other = m.random(&RandomProfile { seed: 8, ..class_b() });
-        assert!(!Arc::ptr_eq(&a, &other) && *a != *other);
-        for seed in 9..13 {
-            m.random(&RandomProfile { seed, ..class_b() });
-        }
-        assert!(!Arc::ptr_eq(&a, &m.random(&class_b())), "the oldest is let go");
-    }
-
     #[test]
     fn random_profile_is_reproducible() {
         let a = class_b().build();
