@@ -1069,8 +1069,9 @@ fn aft_cg_unloads_the_nose_until_the_aircraft_tips() {
 /// nose is in the air, at the stability limit of the nose leg on its extension stop and of
 /// the mains on their strut friction (|λ| ≈ 850 and 1 000 s⁻¹). The step is not grown
 /// straight after a rejection (the rule of Hairer's `dopri5.f`), so the evaluations stay
-/// within 20 % over the six an accepted step takes: 15 031 in 2 136 steps; growing at once
-/// again after a rejection takes 15 871 in 2 138 (24 % over, 504 rejections against 366).
+/// within 20 % over the six an accepted step takes: 12 901 in 1 841 steps at the shipped
+/// atol 1e-5 (15 031 in 2 136 at the default 1e-8); growing at once again after a
+/// rejection took 15 871 in 2 138 at 1e-8 (24 % over, 504 rejections against 366).
 #[test]
 fn stability_limited_touchdown_steps_are_rarely_rejected() {
     let r = run(&load("single_aisle_rolled_landing_3p05", &[]));
