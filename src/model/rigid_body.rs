@@ -255,7 +255,11 @@ impl RigidBodyModel {
             let af = a.forces(&fs);
             let lat = a.lateral(speed, beta, w_b.x, w_b.z, u.aileron, u.rudder);
             let lift = if self.lift == LiftModel::Aerodynamic { af.lift } else { 0.0 };
-            let (ca, sa, cb, sb) = (alpha.cos(), alpha.sin(), beta.cos(), beta.sin());
+            // The wind axes' directions from the velocity itself (cos α = u/√(u² + w²),
+            // cos β = √(u² + w²)/V): the same angles, without four trigonometric calls.
+            let uw = (v_b.x * v_b.x + v_b.z * v_b.z).sqrt();
+            let (ca, sa) = if uw > 0.0 { (v_b.x / uw, v_b.z / uw) } else { (1.0, 0.0) };
+            let (cb, sb) = if speed > 0.0 { (uw / speed, (v_b.y / speed).clamp(-1.0, 1.0)) } else { (1.0, 0.0) };
             let (dr, y) = (af.drag, lat.side_force);
             let fa = Vector3::new(-dr * ca * cb - y * ca * sb + lift * sa, -dr * sb + y * cb, -dr * sa * cb - y * sa * sb - lift * ca);
             let m = Vector3::new(lat.roll_moment, af.moment, lat.yaw_moment) + self.aero_arm.cross(&fa);
