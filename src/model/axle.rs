@@ -77,7 +77,7 @@ impl Axle {
     }
 
     /// Position and velocity (earth axes) from the axle's state slice.
-    #[inline]
+    #[inline(always)]
     pub fn motion(&self, s: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
         if self.planar {
             (Vector3::new(s[0], 0.0, s[1]), Vector3::new(s[2], 0.0, s[3]))
@@ -106,7 +106,7 @@ impl Axle {
 
     /// Derivatives of the slice given the velocity and the total force on the axle (N,
     /// gravity excluded).
-    #[inline]
+    #[inline(always)]
     pub fn derivatives(&self, v: &Vector3<f64>, force: &Vector3<f64>, d: &mut [f64]) {
         let g = super::G;
         if self.planar {

@@ -1066,16 +1066,23 @@ impl Sim {
                 let v_fwd = pt.v_fwd - w.offset * yaw_rate;
                 let v_lat = pt.v_lat;
                 let lambda = if dry { pt.lambda } else { friction_input * m.runway.friction_for(pt.r.x, v_fwd, w.tyre.peak_friction(), &w.tyre.wet) };
-                let key = (Arc::as_ptr(&w.tyre), [delta, delta_rate, v_fwd, omega, x[w.slip], lambda]);
-                let twin = twin_key.is_some_and(|(t, a)| t == key.0 && same_bits(&a, &key.1));
-                let mut c = if twin { ev.tyres[i - 1] } else { w.tyre.contact(delta, delta_rate, v_fwd, omega, x[w.slip], lambda, m.fixed_step) };
-                // Only a contact left as evaluated (no side force added) is a twin's.
-                twin_key = w.lateral_slip.is_none().then_some(key);
+                // Only a contact left as evaluated (no side force added) is a twin's, so a
+                // wheel with a lateral slip state neither has nor is one.
+                let key = w.lateral_slip.is_none().then(|| (Arc::as_ptr(&w.tyre), [delta, delta_rate, v_fwd, omega, x[w.slip], lambda]));
+                let twin = matches!((twin_key, key), (Some((t, a)), Some((u, b))) if t == u && same_bits(&a, &b));
+                // The contact is evaluated in its place in the scratch record.
+                if twin {
+                    ev.tyres[i] = ev.tyres[i - 1];
+                } else {
+                    ev.tyres[i] = w.tyre.contact(delta, delta_rate, v_fwd, omega, x[w.slip], lambda, m.fixed_step);
+                }
+                twin_key = key;
+                let c = &mut ev.tyres[i];
                 if let Some(ls) = w.lateral_slip {
-                    w.tyre.side(&mut c, v_fwd, v_lat, yaw_rate, x[ls], lambda, m.fixed_step);
+                    w.tyre.side(c, v_fwd, v_lat, yaw_rate, x[ls], lambda, m.fixed_step);
                     d[ls] = c.lateral_slip_rate;
                     if let Some(tw) = w.tread_twist {
-                        w.tyre.twist(&mut c, v_fwd, x[tw], lambda);
+                        w.tyre.twist(c, v_fwd, x[tw], lambda);
                         d[tw] = c.twist_rate;
                     }
                     tyre_torque += -trail * c.side_force + c.aligning_moment + c.tread_moment + c.twist_moment;
@@ -1133,7 +1140,7 @@ impl Sim {
                 // The drag (aft) at the wheel's offset turns the group.
                 tyre_torque += w.offset * c.drag;
                 d[w.slip] = c.slip_rate;
-                feed::<TyreModel>(&w.ledger, &c, &mut d[lo..]);
+                feed::<TyreModel>(&w.ledger, c, &mut d[lo..]);
                 fz += c.vertical;
                 drag += c.drag;
                 side += c.side_force;
@@ -1147,7 +1154,6 @@ impl Sim {
                     couple += pt.rel.cross(&f);
                     axle_load[w.axle] += c.vertical;
                 }
-                ev.tyres[i] = c;
             }
             // The beam: the ground's and the brakes' moments, its restraint's and stops'
             // (which react on the strut, as does the ground's couple about the other axes).
