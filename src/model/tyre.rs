@@ -711,7 +711,7 @@ impl TyreModel {
         if my <= 0.0 {
             return;
         }
-        let fy = -my * (law.cornering * s * c.vertical / my).tanh();
+        let fy = -my * super::tanh(law.cornering * s * c.vertical / my);
         let mut mz = if law.trail > 0.0 && s.abs() < law.aligning_limit {
             let g = law.aligning_limit;
             law.trail * law.cornering * c.vertical * (g / std::f64::consts::PI) * (std::f64::consts::PI * s / g).sin()
