@@ -81,11 +81,15 @@ impl Table1 {
         Self::new(vec![0.0, 1.0], vec![value, value]).expect("valid constant table")
     }
 
+    /// The segment holding x, for x strictly inside the breakpoints (so the cell index is
+    /// at most the grid's 2¹⁶ cells, and its conversion through i32 is exact — and cheaper
+    /// than the saturating one to usize).
     #[inline(always)]
     fn segment(&self, x: f64) -> usize {
-        let k = ((x - self.x[0]) * self.inv_cell) as usize;
+        let k = ((x - self.x[0]) * self.inv_cell) as i32 as usize;
         let mut seg = self.cell[k.min(self.cell.len() - 1)] as usize;
-        while seg + 2 < self.x.len() && self.x[seg + 1] <= x {
+        let last = self.x.len() - 2;
+        while seg < last && self.x[seg + 1] <= x {
             seg += 1;
         }
         seg

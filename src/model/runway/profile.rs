@@ -115,7 +115,9 @@ impl Samples {
             }
         };
         let i = match self.uniform {
-            Some(inv) => (((x - self.x[0]) * inv) as usize).min(n - 2),
+            // Through i32 (a profile has far fewer than 2³¹ samples): cheaper than the
+            // saturating conversion to usize, and the same index.
+            Some(inv) => ((((x - self.x[0]) * inv) as i32).max(0) as usize).min(n - 2),
             None => self.x.partition_point(|&v| v <= x).clamp(1, n - 1) - 1,
         };
         let (x0, x1) = (self.x[i], if i + 1 < n { self.x[i + 1] } else { self.x[0] + self.period.unwrap_or(0.0) });
