@@ -693,7 +693,7 @@ impl TyreModel {
     /// - the tread-width moment M_κ = −κ·r/max(V, 1 m/s).
     #[inline]
     pub fn side(&self, c: &mut TyreContact, vx: f64, vy: f64, r: f64, s: f64, friction_scale: f64, step: f64) {
-        let Some(law) = self.lateral else { return };
+        let Some(law) = &self.lateral else { return };
         c.lateral_slip = s;
         c.lateral_velocity = vy;
         c.yaw_rate = r;
@@ -735,7 +735,7 @@ impl TyreModel {
     /// Half the contact length (m): as given, or half the chord of the deflected tyre.
     #[inline]
     fn half_length(&self, c: &TyreContact) -> f64 {
-        self.lateral.and_then(|l| l.half_length).unwrap_or_else(|| (c.deflection * (2.0 * self.radius - c.deflection)).max(0.0).sqrt())
+        self.lateral.as_ref().and_then(|l| l.half_length).unwrap_or_else(|| (c.deflection * (2.0 * self.radius - c.deflection)).max(0.0).sqrt())
     }
 
     /// The tread's twist φ on its patch, for a tyre with torsional stiffness: the moment
@@ -746,7 +746,7 @@ impl TyreModel {
     /// a tread-width moment). Off the ground the twist relaxes in 10 ms.
     #[inline]
     pub fn twist(&self, c: &mut TyreContact, vx: f64, phi: f64, friction_scale: f64) {
-        let Some(law) = self.lateral else { return };
+        let Some(law) = &self.lateral else { return };
         let Some(k) = law.torsion else { return };
         let r = c.yaw_rate;
         if c.vertical <= 0.0 {
