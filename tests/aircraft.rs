@@ -1069,7 +1069,7 @@ fn aft_cg_unloads_the_nose_until_the_aircraft_tips() {
 /// nose is in the air, at the stability limit of the nose leg on its extension stop and of
 /// the mains on their strut friction (|λ| ≈ 850 and 1 000 s⁻¹). The step is not grown
 /// straight after a rejection (the rule of Hairer's `dopri5.f`), so the evaluations stay
-/// within 20 % over the six an accepted step takes: 12 901 in 1 841 steps at the shipped
+/// within 20 % over the six an accepted step takes: 12 895 in 1 848 steps at the shipped
 /// atol 1e-5 (15 031 in 2 136 at the default 1e-8); growing at once again after a
 /// rejection took 15 871 in 2 138 at 1e-8 (24 % over, 504 rejections against 366).
 #[test]
