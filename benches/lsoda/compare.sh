@@ -15,13 +15,16 @@ out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 # Each side runs ROUNDS times, alternating, and keeps its best rate: on a shared machine
 # other work only ever adds time, so the best of a few runs is the least disturbed one.
+# Both run on the same core (the machine's cores are not equally disturbed: with only the
+# Python side pinned, the ratio moved between 33 and 51 from one run of this script to the
+# next on 2026-12-24).
 rounds="${ROUNDS:-3}"
 g=0
 p=0
 for _ in $(seq "$rounds"); do
   rm -rf "$out/mc"
   start=$(date +%s.%N)
-  "$bin" study run vertical_mc.toml --threads 1 --out "$out/mc" --quiet
+  taskset -c 0 "$bin" study run vertical_mc.toml --threads 1 --out "$out/mc" --quiet
   end=$(date +%s.%N)
   g=$(python3 -c "print(max($g, 2000 / ($end - $start)))")
   r=$(taskset -c 0 python3 drop_vertical.py 200 | tail -1 | awk '{print $(NF-3)}')
