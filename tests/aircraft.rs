@@ -307,6 +307,16 @@ fn the_approach_speed_can_be_a_multiple_of_the_stall_speed() {
     }
     let e = gearsim::config::load(&p, &["scenario.speed_over_stall=0.9".to_string()]).unwrap_err().to_string();
     assert!(e.contains("scenario.speed_over_stall") && e.contains("must lie in (1, 3]"), "{e}");
+    // An aircraft without a lift table has no stall speed: refused at load (so by `gearsim
+    // check`), naming the aircraft file, not at the trim.
+    let aircraft = std::fs::read_to_string(root().join("studies/components/aircraft/single_aisle.toml")).unwrap();
+    let (head, tail) = aircraft.split_once("[aero.cl_table]").unwrap();
+    let linear = dir.path().join("linear_lift.toml");
+    std::fs::write(&linear, format!("{head}{}", &tail[tail.find("\n[").unwrap()..])).unwrap();
+    let q = dir.path().join("linear.toml");
+    std::fs::write(&q, std::fs::read_to_string(&p).unwrap().replace(&root().join("studies/components/aircraft/single_aisle.toml").display().to_string(), &linear.display().to_string())).unwrap();
+    let e = gearsim::config::load(&q, &[]).unwrap_err().to_string();
+    assert!(e.contains("scenario.speed_over_stall") && e.contains("lift table") && e.contains("linear_lift.toml"), "{e}");
 }
 
 /// The sideslip approach (1.5 m/s side velocity at 70 m/s, no wind: about 1.2° of

@@ -1183,6 +1183,17 @@ fn cross_checks(legs: &[LegSpec], aircraft: &AirframeParams, scenario: &Scenario
             errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "scenario.steering".into(), value: t.steering.to_string(), rule: "steers nothing: give the nose leg a steering (steering = \"…\" in its [gear.<leg>] table)".into() });
         }
     }
+    if let crate::scenario::ScenarioSpec::Touchdown(t) | crate::scenario::ScenarioSpec::Rollout(t) = scenario {
+        let stalls = aircraft.aero().and_then(|a| a.lift_curve_peak()).is_some_and(|(_, top)| top > 0.0);
+        if let (Some(k), false) = (t.speed_over_stall, stalls) {
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: "scenario.speed_over_stall".into(),
+                value: k.to_string(),
+                rule: format!("needs the aircraft's 1-g stall speed, from a lift table with a peak (aero.cl_table), which {} does not give: give scenario.forward_speed instead", file("aircraft").display()),
+            });
+        }
+    }
     if let Some((roll, side)) = scenario.lateral_release() {
         let kind = aircraft.kind();
         if roll != 0.0 && kind != "rigid_body" {

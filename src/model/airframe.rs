@@ -82,6 +82,14 @@ impl AirframeParams {
             Self::FiveDof(_) => FiveDofModel::INPUTS,
         }
     }
+    /// The aerodynamic data of a whole aircraft, if its file gives them.
+    pub fn aero(&self) -> Option<&super::aero::AeroParams> {
+        match self {
+            Self::DropMass(_) => None,
+            Self::Longitudinal(a) => a.aero.as_ref(),
+            Self::RigidBody(a) | Self::FiveDof(a) => a.aero.as_ref(),
+        }
+    }
     /// The airframe's modes (a flexible whole aircraft).
     pub fn modes(&self) -> &[super::flexible::ModeParams] {
         match self {
