@@ -56,7 +56,9 @@ enum Command {
         out: Option<PathBuf>,
         /// Override a value by dotted path, e.g. --set gear.main.oleo.discharge_coefficient=0.72
         /// (a path starting oleo., tyre., wheel. or structure. applies to every leg; a path
-        /// under one leg does not reach the leg that mirrors it, and a note says so). Repeatable.
+        /// under one leg does not reach the leg that mirrors it, and a note says so; setting
+        /// scenario.speed_over_stall takes the file's scenario.forward_speed out, and the other
+        /// way round). Repeatable.
         #[arg(long = "set", value_name = "PATH=VALUE")]
         overrides: Vec<String>,
         /// Print nothing but errors.

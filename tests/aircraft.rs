@@ -307,6 +307,13 @@ fn the_approach_speed_can_be_a_multiple_of_the_stall_speed() {
     }
     let e = gearsim::config::load(&p, &["scenario.speed_over_stall=0.9".to_string()]).unwrap_err().to_string();
     assert!(e.contains("scenario.speed_over_stall") && e.contains("must lie in (1, 3]"), "{e}");
+    // An override of one of forward_speed and speed_over_stall takes the other out of the
+    // file: the example (forward_speed = 70) overridden to 1.23 V_S is the file above, and
+    // that file overridden back to 70 m/s is the example.
+    let over = run(&load(EXAMPLE, &["scenario.speed_over_stall=1.23"]));
+    assert_eq!(over.metric("left_main_peak_vertical_load").to_bits(), run(&base).metric("left_main_peak_vertical_load").to_bits());
+    let back = run(&gearsim::config::load(&p, &["scenario.forward_speed=70.0".to_string()]).unwrap());
+    assert_eq!(back.metric("left_main_peak_vertical_load").to_bits(), run(&load(EXAMPLE, &[])).metric("left_main_peak_vertical_load").to_bits());
     // An aircraft without a lift table has no stall speed: refused at load (so by `gearsim
     // check`), naming the aircraft file, not at the trim.
     let aircraft = std::fs::read_to_string(root().join("studies/components/aircraft/single_aisle.toml")).unwrap();

@@ -456,10 +456,22 @@ fn expand_path(doc: &Value, path: &str) -> Result<Vec<String>, PathError> {
     Ok(legs)
 }
 
+/// Fields that give one quantity two ways, which a configuration file may not both give
+/// (its checks refuse that): an override of one takes the other out, so a study can sweep
+/// the approach speed as a multiple of the stall speed on a configuration that gives it in
+/// m/s, or the other way round.
+const ALTERNATIVES: &[(&str, &str)] = &[("scenario.forward_speed", "scenario.speed_over_stall")];
+
 /// Applies one override, expanding the leg-component shorthand.
 fn apply_override(doc: &mut Value, path: &str, value: Value) -> Result<(), PathError> {
     for full in expand_path(doc, path)? {
         set_path(doc, &full, value.clone())?;
+        for other in ALTERNATIVES.iter().filter_map(|&(a, b)| if full == a { Some(b) } else if full == b { Some(a) } else { None }) {
+            let (parent, key) = other.rsplit_once('.').expect("a dotted path");
+            if let Some(t) = parent.split('.').try_fold(&mut *doc, |cur, part| cur.get_mut(part)).and_then(Value::as_table_mut) {
+                t.remove(key);
+            }
+        }
     }
     Ok(())
 }
