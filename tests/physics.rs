@@ -136,7 +136,7 @@ fn stop_converges(name: &str, cfg: &gearsim::config::Config, runs: [&crate::comm
 /// atol 1e-4 on the take-off rolls, the roll-out and the braking rig; the switching method at rtol 1e-5
 /// on the vertical drops; atol 1e-5 on the rolled 6-DOF landing and 1e-6 on the rough
 /// runway, where the default 1e-8 holds the step for nothing) — converged on every shipped
-/// configuration: a tenfold tighter tolerance (both, where a configuration sets atol) moves the peak vertical load by less than 0.01 % and the
+/// configuration: tenfold tighter tolerances (rtol and atol) move the peak vertical load by less than 0.01 % and the
 /// other metrics by less than 0.1 %. And fixed-step RK4 converges too: halving its 0.4 ms
 /// step (0.4 ms; 0.2 ms for the pre-spun drop) moves the peak by less than 0.1 % and the
 /// other metrics by less than 0.5 %.
@@ -152,13 +152,12 @@ fn metrics_converge_with_tolerance_and_step() {
         let switching = matches!(cfg.solver, gearsim::scenario::Solver::Auto { rtol, .. } if rtol == 1e-5);
         assert!(matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5) || (rolls && stiff) || (drop && switching), "{name} ships the default solver (the Rosenbrock one on a long roll, the switching one on a drop)");
         let shipped = run(&cfg);
-        // Both tolerances tenfold tighter where a configuration sets its own atol.
-        let own_atol = match cfg.solver {
-            gearsim::scenario::Solver::Dopri5 { atol, .. } if atol > 1e-8 => Some(format!("solver.atol={}", atol / 10.0)),
-            _ => None,
+        // Both tolerances tenfold tighter.
+        let atol = match cfg.solver {
+            gearsim::scenario::Solver::Dopri5 { atol, .. } | gearsim::scenario::Solver::Auto { atol, .. } | gearsim::scenario::Solver::Rosenbrock { atol, .. } => atol,
+            gearsim::scenario::Solver::Rk4 { .. } => unreachable!("checked above"),
         };
-        let tight_set: Vec<&str> = if stiff { vec!["solver.rtol=1e-6", "solver.atol=1e-5"] } else { std::iter::once("solver.rtol=1e-6").chain(own_atol.as_deref()).collect() };
-        let tight = run(&load(&name, &tight_set));
+        let tight = run(&load(&name, &["solver.rtol=1e-6", &format!("solver.atol={}", atol / 10.0)]));
         let h = rk4_step(&name);
         let coarse = run(&load(&name, &[&format!("solver={{method=\"rk4\", step={h}}}")]));
         let fine = run(&load(&name, &[&format!("solver={{method=\"rk4\", step={}}}", h / 2.0)]));

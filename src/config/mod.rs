@@ -466,14 +466,24 @@ const ALTERNATIVES: &[(&str, &str)] = &[("scenario.forward_speed", "scenario.spe
 fn apply_override(doc: &mut Value, path: &str, value: Value) -> Result<(), PathError> {
     for full in expand_path(doc, path)? {
         set_path(doc, &full, value.clone())?;
-        for other in ALTERNATIVES.iter().filter_map(|&(a, b)| if full == a { Some(b) } else if full == b { Some(a) } else { None }) {
-            let (parent, key) = other.rsplit_once('.').expect("a dotted path");
-            if let Some(t) = parent.split('.').try_fold(&mut *doc, |cur, part| cur.get_mut(part)).and_then(Value::as_table_mut) {
-                t.remove(key);
+        for &(a, b) in ALTERNATIVES {
+            if full == a {
+                remove_path(doc, b);
+            } else if full == b {
+                remove_path(doc, a);
             }
         }
     }
     Ok(())
+}
+
+/// Takes the key at dotted `path` out of the document, if it is there.
+fn remove_path(doc: &mut Value, path: &str) {
+    let (parent, key) = path.rsplit_once('.').unwrap_or(("", path));
+    let table = parent.split('.').filter(|p| !p.is_empty()).try_fold(doc, |cur, part| cur.get_mut(part));
+    if let Some(t) = table.and_then(Value::as_table_mut) {
+        t.remove(key);
+    }
 }
 
 /// A copy of a table with the entries under `opaque` replaced by a placeholder and the
@@ -1196,7 +1206,8 @@ fn cross_checks(legs: &[LegSpec], aircraft: &AirframeParams, scenario: &Scenario
         }
     }
     if let crate::scenario::ScenarioSpec::Touchdown(t) | crate::scenario::ScenarioSpec::Rollout(t) = scenario {
-        let stalls = aircraft.aero().and_then(|a| a.lift_curve_peak()).is_some_and(|(_, top)| top > 0.0);
+        // The trim's own test: a stall speed from the aero data (any weight gives one or none).
+        let stalls = aircraft.aero().and_then(|a| a.stall_speed(aircraft.mass() * crate::model::G)).is_some();
         if let (Some(k), false) = (t.speed_over_stall, stalls) {
             errors.push(ConfigError::Invalid {
                 file: path.to_path_buf(),

@@ -243,7 +243,8 @@ impl RigidBodyModel {
         e.airspeed = speed;
         e.lift_factor = u.lift_factor;
         let alpha = if speed > 0.0 { v_b.z.atan2(v_b.x) } else { 0.0 };
-        let beta = if speed > 0.0 { (v_b.y / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
+        let sin_beta = if speed > 0.0 { (v_b.y / speed).clamp(-1.0, 1.0) } else { 0.0 };
+        let beta = sin_beta.asin();
         (e.alpha, e.sideslip) = (alpha, beta);
         // External forces in body axes and moments about the CG in body axes.
         let mut f_b = Vector3::zeros();
@@ -259,7 +260,8 @@ impl RigidBodyModel {
             // cos β = √(u² + w²)/V): the same angles, without four trigonometric calls.
             let uw = (v_b.x * v_b.x + v_b.z * v_b.z).sqrt();
             let (ca, sa) = if uw > 0.0 { (v_b.x / uw, v_b.z / uw) } else { (1.0, 0.0) };
-            let (cb, sb) = if speed > 0.0 { (uw / speed, (v_b.y / speed).clamp(-1.0, 1.0)) } else { (1.0, 0.0) };
+            let cb = if speed > 0.0 { uw / speed } else { 1.0 };
+            let sb = sin_beta;
             let (dr, y) = (af.drag, lat.side_force);
             let fa = Vector3::new(-dr * ca * cb - y * ca * sb + lift * sa, -dr * sb + y * cb, -dr * sa * cb - y * sa * sb - lift * ca);
             let m = Vector3::new(lat.roll_moment, af.moment, lat.yaw_moment) + self.aero_arm.cross(&fa);
