@@ -5,20 +5,65 @@
 //! The cockpit, `arm` metres ahead of the CG on the centreline, feels the CG's load factor
 //! plus the pitch acceleration's share: n_c = n_cg + q̇·arm/g (a nose-up pitch acceleration
 //! lifts the nose); the centripetal terms of the body's rates are second order and left
-//! out. RMS is the standard deviation over the window in time, ∫(n − n̄)² dt / T with the
-//! load factor linear between rows: an adaptive integrator's rows crowd where the
-//! response is busiest, and a plain average over them would weight those stretches more.
+//! out. RMS is the standard deviation over the window in time, ∫(n − n̄)² dt / T: an
+//! adaptive integrator's rows crowd where the response is busiest, and a plain average over
+//! them would weight those stretches more. Between rows the load factor is the cubic
+//! through the four nearest rows (the two ends of the interval and one either side; one-
+//! sided at the window's ends), its integral and that of its square taken exactly by
+//! four-point Gauss–Legendre. A straight line between rows, as the trapezoidal rule takes
+//! it, cuts the peaks of every component the rows resolve only coarsely: its mean square
+//! of a sine is (2 + cos ωh)/3 of the sine's, and on a rough runway at 70 m/s, rows 2 ms
+//! apart read the RMS 0.5 % low where the cubic reads it within 0.1 %.
 
 use super::Recorder;
 use crate::system::Channel;
 
-/// One point's running time integrals, by the trapezoidal rule between rows.
+/// Four-point Gauss–Legendre nodes on [0, 1] and their weights: exact for the square of
+/// a cubic (degree 6).
+const GAUSS4: [(f64, f64); 4] = [
+    (0.069_431_844_202_973_71, 0.173_927_422_568_726_93),
+    (0.330_009_478_207_571_87, 0.326_072_577_431_273_07),
+    (0.669_990_521_792_428_1, 0.326_072_577_431_273_07),
+    (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
+];
+
+/// (∫n dt, ∫n² dt) over [a, b] = [p[k].0, p[k + 1].0] of the cubic through the four rows p.
+fn cubic_interval(p: &[(f64, f64); 4], k: usize) -> (f64, f64) {
+    let (a, b) = (p[k].0, p[k + 1].0);
+    let h = b - a;
+    let (mut s, mut ss) = (0.0, 0.0);
+    for (u, w) in GAUSS4 {
+        let x = a + u * h;
+        let mut v = 0.0;
+        for j in 0..4 {
+            let mut l = 1.0;
+            for m in (0..4).filter(|&m| m != j) {
+                l *= (x - p[m].0) / (p[j].0 - p[m].0);
+            }
+            v += l * p[j].1;
+        }
+        s += w * v;
+        ss += w * v * v;
+    }
+    (h * s, h * ss)
+}
+
+/// (∫n dt, ∫n² dt) over [t0, t1] of the straight line between two rows.
+fn linear_interval((t0, n0): (f64, f64), (t1, n1): (f64, f64)) -> (f64, f64) {
+    let dt = t1 - t0;
+    (0.5 * dt * (n0 + n1), dt * (n0 * n0 + n0 * n1 + n1 * n1) / 3.0)
+}
+
+/// One point's running time integrals over the rows in the window.
 #[derive(Debug, Clone, Copy, Default)]
 struct Point {
-    /// The previous row's time and load factor, once one is in the window.
-    last: Option<(f64, f64)>,
-    /// Window so far (s), ∫n dt and ∫n² dt.
-    span: f64,
+    /// The last four rows (time, load factor), oldest first; `rows` of them so far.
+    last: [(f64, f64); 4],
+    rows: usize,
+    /// The window's first row's time.
+    first: f64,
+    /// ∫n dt and ∫n² dt over the intervals closed so far: each interval once the row
+    /// after it is in (the window's first interval with it), the last one when read.
     sum: f64,
     sum_sq: f64,
     peak: f64,
@@ -26,25 +71,60 @@ struct Point {
 
 impl Point {
     fn add(&mut self, t: f64, nz: f64) {
-        if let Some((t0, n0)) = self.last {
-            let dt = t - t0;
-            self.span += dt;
-            self.sum += 0.5 * dt * (n0 + nz);
-            // ∫ of the linear interpolant's square over the interval, exactly.
-            self.sum_sq += dt * (n0 * n0 + n0 * nz + nz * nz) / 3.0;
-        }
-        self.last = Some((t, nz));
         self.peak = self.peak.max((nz - 1.0).abs());
+        // A row at the instant of the one before (an input stepping there) is the same point.
+        if self.rows > 0 && t <= self.last[3].0 {
+            return;
+        }
+        self.last.rotate_left(1);
+        self.last[3] = (t, nz);
+        self.rows += 1;
+        if self.rows == 1 {
+            self.first = t;
+        }
+        if self.rows >= 4 {
+            if self.rows == 4 {
+                self.close(0);
+            }
+            self.close(1);
+        }
+    }
+    fn close(&mut self, k: usize) {
+        let (s, ss) = cubic_interval(&self.last, k);
+        self.sum += s;
+        self.sum_sq += ss;
+    }
+    /// (window so far, ∫n dt, ∫n² dt).
+    fn integrals(&self) -> (f64, f64, f64) {
+        match self.rows {
+            0 | 1 => (0.0, 0.0, 0.0),
+            // Too few rows for a cubic: straight lines between them.
+            2 | 3 => {
+                let p = &self.last[4 - self.rows..];
+                let (mut s, mut ss) = (0.0, 0.0);
+                for w in p.windows(2) {
+                    let (a, b) = linear_interval(w[0], w[1]);
+                    s += a;
+                    ss += b;
+                }
+                (p[p.len() - 1].0 - p[0].0, s, ss)
+            }
+            _ => {
+                let (s, ss) = cubic_interval(&self.last, 2);
+                (self.last[3].0 - self.first, self.sum + s, self.sum_sq + ss)
+            }
+        }
     }
     fn rms(&self) -> f64 {
-        if self.span <= 0.0 {
+        let (span, sum, sum_sq) = self.integrals();
+        if span <= 0.0 {
             return f64::NAN;
         }
-        let mean = self.sum / self.span;
-        (self.sum_sq / self.span - mean * mean).max(0.0).sqrt()
+        let mean = sum / span;
+        (sum_sq / span - mean * mean).max(0.0).sqrt()
     }
     fn peak(&self) -> f64 {
-        if self.last.is_none() {
+        if self.rows == 0 {
             f64::NAN
         } else {
             self.peak
@@ -152,5 +232,38 @@ mod tests {
         let f = m.fields();
         let rms = f.iter().find(|x| x.0 == "cg_vertical_acceleration_rms").unwrap().2;
         assert!((rms - 0.1 / 2f64.sqrt()).abs() < 2e-4, "{rms}");
+    }
+
+    /// Rows 25 ms apart on a 2 Hz sine (ωh = 0.31, 20 rows a period, as a rough runway's
+    /// wheel-hop content is resolved): the straight line between rows reads the RMS
+    /// √((2 + cos ωh)/3) = 0.9918 of 0.1/√2, 0.8 % low; the cubic through four rows within
+    /// 0.02 %. Also exact on a cubic in time over uneven rows, whatever the window's ends.
+    #[test]
+    fn coarse_rows_keep_the_rms() {
+        let mut m = RideMetrics::new(0.0, None);
+        m.idx = [0, 1];
+        for k in 0..=400 {
+            let t = k as f64 * 0.025;
+            m.record(t, &[1.0 + 0.1 * (std::f64::consts::TAU * 2.0 * t).sin(), 0.0]);
+        }
+        let rms = m.cg.rms();
+        let exact = 0.1 / 2f64.sqrt();
+        assert!((rms / exact - 1.0).abs() < 2e-4, "{rms} against {exact}");
+        let wh = std::f64::consts::TAU * 2.0 * 0.025;
+        assert!(((2.0 + wh.cos()) / 3.0).sqrt() < 0.992, "the straight line would read it 0.8 % low");
+        // n(t) = 1 + t³ − t on uneven rows over [0, 2]: ∫n = 2 + 4 − 2 = 4, ∫n² exact.
+        let mut p = Point::default();
+        let mut t: f64 = 0.0;
+        let mut k = 0;
+        while t < 2.0 {
+            p.add(t, 1.0 + t.powi(3) - t);
+            t = (t + if k % 3 == 0 { 0.013 } else { 0.07 }).min(2.0);
+            k += 1;
+        }
+        p.add(2.0, 7.0);
+        let (span, sum, sum_sq) = p.integrals();
+        // ∫₀² (1 + t³ − t)² dt = 2 + 128/7 + 8/3 + 8 − 4 − 2·32/5 = 14.1524…
+        let sq = 2.0 + 128.0 / 7.0 + 8.0 / 3.0 + 8.0 - 4.0 - 64.0 / 5.0;
+        assert!((span - 2.0).abs() < 1e-15 && (sum - 4.0).abs() < 1e-12 && (sum_sq - sq).abs() < 1e-11, "{span} {sum} {sum_sq} against {sq}");
     }
 }
