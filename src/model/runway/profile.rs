@@ -95,12 +95,25 @@ pub struct Samples {
     uniform: Option<f64>,
     /// Period (m), for a random profile.
     period: Option<f64>,
+    /// For a periodic grid of 2^m points from 0 (a random profile): each cell's cubic
+    /// h = c₀ + c₁τ + c₂τ² + c₃τ³ in τ = (x − x_i)/dx, the same Hermite cubic, so the step
+    /// loop finds its cell by a floor and a mask instead of a floating-point remainder.
+    cells: Vec<[f64; 4]>,
 }
 
 impl Samples {
     /// Elevation and slope at x; held level beyond a measured profile's ends.
     #[inline]
     pub fn eval(&self, x: f64) -> (f64, f64) {
+        if !self.cells.is_empty() {
+            let inv = self.uniform.unwrap_or(0.0);
+            let u = x * inv;
+            let k = u.floor();
+            let tau = u - k;
+            // Two's complement: the mask is the remainder by 2^m for negative cells too.
+            let [c0, c1, c2, c3] = self.cells[(k as i64 as usize) & (self.cells.len() - 1)];
+            return (c0 + tau * (c1 + tau * (c2 + tau * c3)), (c1 + tau * (2.0 * c2 + 3.0 * tau * c3)) * inv);
+        }
         let n = self.x.len();
         let x = match self.period {
             Some(p) => x.rem_euclid(p),
@@ -224,7 +237,13 @@ impl RandomProfile {
         inverse_fft(&mut re, &mut im);
         inverse_fft(&mut dre, &mut dim);
         let dx = period / n as f64;
-        Samples { x: (0..n).map(|j| j as f64 * dx).collect(), h: re, dh: dre, uniform: Some(1.0 / dx), period: Some(period) }
+        let cells = (0..n)
+            .map(|i| {
+                let (h0, h1, d0, d1) = (re[i], re[(i + 1) % n], dx * dre[i], dx * dre[(i + 1) % n]);
+                [h0, d0, 3.0 * (h1 - h0) - 2.0 * d0 - d1, 2.0 * (h0 - h1) + d0 + d1]
+            })
+            .collect();
+        Samples { x: (0..n).map(|j| j as f64 * dx).collect(), h: re, dh: dre, uniform: Some(1.0 / dx), period: Some(period), cells }
     }
 }
 
@@ -305,7 +324,7 @@ impl MeasuredProfile {
                     (h[b] - h[a]) / (x[b] - x[a])
                 })
                 .collect();
-            Samples { x: x.clone(), h: h.clone(), dh, uniform: None, period: None }
+            Samples { x: x.clone(), h: h.clone(), dh, uniform: None, period: None, cells: Vec::new() }
         };
         let tracks = if self.tracks.is_empty() {
             if names.len() != 2 {
@@ -405,6 +424,32 @@ mod tests {
         let x = 12.345;
         let direct: f64 = r.components().iter().map(|&(k, a, phi)| a * (TAU * k as f64 / period * x + phi).cos()).sum();
         assert!((s.eval(x).0 - direct).abs() < 2e-3 * var.sqrt(), "{} against {direct}", s.eval(x).0);
+    }
+
+    /// The random profile's per-cell cubics are its Hermite interpolant: the same elevation
+    /// and slope as the general look-up (remainder by the period, then the cell's ends) to
+    /// roundoff, at points before the start, inside, on the grid and past the period, and
+    /// the samples themselves at the grid points.
+    #[test]
+    fn cell_cubics_are_the_hermite_interpolant() {
+        let s = class_b().build();
+        let mut plain = s.clone();
+        plain.cells.clear();
+        let (n, period) = class_b().grid();
+        let dx = period / n as f64;
+        let scale = s.h.iter().fold(0.0f64, |a, h| a.max(h.abs()));
+        let slope = s.dh.iter().fold(0.0f64, |a, h| a.max(h.abs()));
+        for k in -2000..2000 {
+            let x = k as f64 * 3.0717 + 0.37;
+            for x in [x, x + period, x - 7.0 * period] {
+                let (a, b) = (s.eval(x), plain.eval(x));
+                assert!((a.0 - b.0).abs() < 1e-9 * scale && (a.1 - b.1).abs() < 1e-7 * slope, "x {x}: {a:?} against {b:?}");
+            }
+        }
+        for j in [0, 1, 77, n - 1] {
+            let (h, dh) = s.eval(j as f64 * dx);
+            assert!((h - s.h[j]).abs() < 1e-15 * scale && (dh - s.dh[j]).abs() < 1e-12 * slope, "grid point {j}");
+        }
     }
 
     /// The same seed gives the same bits; another seed another profile.
