@@ -13,8 +13,11 @@
 //! four-point Gauss–Legendre. A straight line between rows, as the trapezoidal rule takes
 //! it, cuts the peaks of every component the rows resolve only coarsely: its mean square
 //! of a sine is (2 + cos ωh)/3 of the sine's, and on a rough runway at 70 m/s, rows 2 ms
-//! apart read the RMS 0.5 % low where the cubic reads it within 0.1 %.
+//! apart read the RMS 0.5 % low where the cubic reads it within 0.1 %. The largest
+//! excursion is refined between rows as the legs' peak loads are, by the parabola through
+//! the crest and its neighbours.
 
+use super::peak::Peak;
 use super::Recorder;
 use crate::system::Channel;
 
@@ -27,21 +30,21 @@ const GAUSS4: [(f64, f64); 4] = [
     (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
 ];
 
-/// (∫n dt, ∫n² dt) over [a, b] = [p[k].0, p[k + 1].0] of the cubic through the four rows p.
+/// (∫n dt, ∫n² dt) over [a, b] = [p[k].0, p[k + 1].0] of the cubic through the four rows p
+/// (Lagrange's form, its four denominators once an interval).
 fn cubic_interval(p: &[(f64, f64); 4], k: usize) -> (f64, f64) {
+    let [(t0, n0), (t1, n1), (t2, n2), (t3, n3)] = *p;
+    let w0 = n0 / ((t0 - t1) * (t0 - t2) * (t0 - t3));
+    let w1 = n1 / ((t1 - t0) * (t1 - t2) * (t1 - t3));
+    let w2 = n2 / ((t2 - t0) * (t2 - t1) * (t2 - t3));
+    let w3 = n3 / ((t3 - t0) * (t3 - t1) * (t3 - t2));
     let (a, b) = (p[k].0, p[k + 1].0);
     let h = b - a;
     let (mut s, mut ss) = (0.0, 0.0);
     for (u, w) in GAUSS4 {
         let x = a + u * h;
-        let mut v = 0.0;
-        for j in 0..4 {
-            let mut l = 1.0;
-            for m in (0..4).filter(|&m| m != j) {
-                l *= (x - p[m].0) / (p[j].0 - p[m].0);
-            }
-            v += l * p[j].1;
-        }
+        let (d0, d1, d2, d3) = (x - t0, x - t1, x - t2, x - t3);
+        let v = w0 * d1 * d2 * d3 + w1 * d0 * d2 * d3 + w2 * d0 * d1 * d3 + w3 * d0 * d1 * d2;
         s += w * v;
         ss += w * v * v;
     }
@@ -55,7 +58,7 @@ fn linear_interval((t0, n0): (f64, f64), (t1, n1): (f64, f64)) -> (f64, f64) {
 }
 
 /// One point's running time integrals over the rows in the window.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 struct Point {
     /// The last four rows (time, load factor), oldest first; `rows` of them so far.
     last: [(f64, f64); 4],
@@ -66,12 +69,22 @@ struct Point {
     /// after it is in (the window's first interval with it), the last one when read.
     sum: f64,
     sum_sq: f64,
-    peak: f64,
+    /// The largest excursions above and below 1 g, each refined between rows by the
+    /// parabola through its crest ([`Peak`]).
+    up: Peak,
+    down: Peak,
+}
+
+impl Default for Point {
+    fn default() -> Self {
+        Self { last: [(0.0, 0.0); 4], rows: 0, first: 0.0, sum: 0.0, sum_sq: 0.0, up: Peak::new(0.0), down: Peak::new(0.0) }
+    }
 }
 
 impl Point {
     fn add(&mut self, t: f64, nz: f64) {
-        self.peak = self.peak.max((nz - 1.0).abs());
+        self.up.push(t, nz - 1.0);
+        self.down.push(t, 1.0 - nz);
         // A row at the instant of the one before (an input stepping there) is the same point.
         if self.rows > 0 && t <= self.last[3].0 {
             return;
@@ -127,7 +140,7 @@ impl Point {
         if self.rows == 0 {
             f64::NAN
         } else {
-            self.peak
+            self.up.value.max(self.down.value)
         }
     }
 }
@@ -265,5 +278,29 @@ mod tests {
         // ∫₀² (1 + t³ − t)² dt = 2 + 128/7 + 8/3 + 8 − 4 − 2·32/5 = 14.1524…
         let sq = 2.0 + 128.0 / 7.0 + 8.0 / 3.0 + 8.0 - 4.0 - 64.0 / 5.0;
         assert!((span - 2.0).abs() < 1e-15 && (sum - 4.0).abs() < 1e-12 && (sum_sq - sq).abs() < 1e-11, "{span} {sum} {sum_sq} against {sq}");
+    }
+
+    /// A ringing of 22 rows a period (15.2 Hz on rows 3 ms apart, as a bump's response on
+    /// long steps) with every crest midway between two rows: the largest row misses the
+    /// 0.1 g crest by 1 − cos(ωh/2) = 1 %; the parabola through the crest and its
+    /// neighbours is within 0.05 %, above 1 g and below it.
+    #[test]
+    fn peak_is_refined_between_rows() {
+        let h = 0.003;
+        let w = std::f64::consts::TAU / (22.0 * h);
+        for sign in [1.0, -1.0] {
+            let mut m = RideMetrics::new(0.0, None);
+            m.idx = [0, 1];
+            let mut largest = 0.0f64;
+            for k in 0..200 {
+                let t = k as f64 * h;
+                let n = 1.0 + sign * 0.1 * (w * (t - 5.5 * h)).cos();
+                largest = largest.max((n - 1.0).abs());
+                m.record(t, &[n, 0.0]);
+            }
+            assert!(largest < 0.099, "the rows miss the crests: {largest}");
+            let p = m.cg.peak();
+            assert!((p / 0.1 - 1.0).abs() < 5e-4, "{sign}: {p}");
+        }
     }
 }
