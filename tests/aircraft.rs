@@ -75,7 +75,7 @@ fn momenta(m: &Model, x: &[f64]) -> (f64, f64, f64) {
 #[test]
 fn free_flight_conserves_momentum() {
     let (_d, mut cfg) = bare("[scenario]\nkind = \"touchdown\"\nsink_rate = 0.0\nforward_speed = 70.0\npitch = 3.0\ninitial_clearance = 5.0\nlift_factor = 0.0\nduration = 0.9\n");
-    cfg.solver = Solver::Dopri5 { rtol: 1e-12, atol: 1e-12, max_step: 1e-2, max_steps: 10_000_000 };
+    cfg.solver = Solver::Dopri5 { rtol: 1e-12, atol: 1e-12, max_step: 1e-2, max_steps: 10_000_000, rows_per_step: 1 };
     let model = assemble(&cfg).unwrap();
     let mut sim = Sim::new(model.clone());
     let ScenarioSpec::Touchdown(s) = &cfg.scenario else { unreachable!() };

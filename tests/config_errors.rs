@@ -133,6 +133,17 @@ fn out_of_range_counts_are_refused_before_any_allocation() {
     assert!(e.contains("solver.step") && e.contains("1e-12") && e.contains("solver.max_steps"), "{e}");
 }
 
+/// `rows_per_step` outside 1..=8 is refused, naming the field, the value and the range.
+#[test]
+fn rows_per_step_out_of_range_is_refused() {
+    for bad in ["0", "9"] {
+        let o = gearsim().args(["check", example("single_aisle_rough_runway").to_str().unwrap(), "--set", &format!("solver.rows_per_step={bad}")]).output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{e}");
+        assert!(e.contains("solver.rows_per_step") && e.contains(bad) && e.contains("1..=8"), "{e}");
+    }
+}
+
 /// A single run that diverges still writes its results but exits with code 5, so a script
 /// can tell it from success.
 #[test]

@@ -134,8 +134,8 @@ fn stop_converges(name: &str, cfg: &gearsim::config::Config, runs: [&crate::comm
 
 /// The shipped default — Dormand–Prince at rtol 1e-5 (the Rosenbrock–W method at rtol 1e-5,
 /// atol 1e-4 on the take-off rolls, the roll-out and the braking rig; the switching method at rtol 1e-5
-/// on the vertical drops; atol 1e-5 on the rolled 6-DOF landing and 1e-6 on the rough
-/// runway, where the default 1e-8 holds the step for nothing) — converged on every shipped
+/// on the vertical drops; atol 1e-5 on the rolled 6-DOF landing and 5e-5 on the rough
+/// runway, with three rows a step, where the default 1e-8 holds the step for nothing) — converged on every shipped
 /// configuration: tenfold tighter tolerances (rtol and atol) move the peak vertical load by less than 0.01 % and the
 /// other metrics by less than 0.1 %. And fixed-step RK4 converges too: halving its 0.4 ms
 /// step (0.4 ms; 0.2 ms for the pre-spun drop) moves the peak by less than 0.1 % and the
@@ -395,7 +395,7 @@ fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
         let name = p.file_stem().unwrap().to_string_lossy().into_owned();
         let fixed = run(&load(&name, &[&format!("solver={{method=\"rk4\", step={}}}", rk4_step(&name))]));
         let mut cfg = load(&name, &[]);
-        cfg.solver = gearsim::scenario::Solver::Dopri5 { rtol: 1e-9, atol: 1e-9, max_step: 2e-4, max_steps: 10_000_000 };
+        cfg.solver = gearsim::scenario::Solver::Dopri5 { rtol: 1e-9, atol: 1e-9, max_step: 2e-4, max_steps: 10_000_000, rows_per_step: 1 };
         let tight = run(&cfg);
         if stop_converges(&name, &cfg, [&fixed, &tight, &fixed, &tight]) {
             continue;
@@ -443,6 +443,41 @@ fn twin_wheels_sharing_a_tyre_evaluation_give_the_same_bits() {
         assert_eq!(a.evaluations, b.evaluations, "{name}");
         assert!(a.evaluations > 1000);
         assert_eq!(a.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{name}");
+    }
+}
+
+/// `rows_per_step = 3` adds two rows evenly between each Dormand–Prince step's ends, from
+/// the continuous extension, and leaves the integration untouched: over 2 s of the rough
+/// runway the same steps and final state to the bit, every third row the one-row run's
+/// row to the bit, two more evaluations a step, the rows between evenly spaced and on the
+/// solution — the aircraft's distance within 0.1 mm of the line between the ends (it
+/// rolls at a held 40 m/s, so a row from a stale or a wrong step would be off by tenths of
+/// a metre).
+#[test]
+fn rows_between_steps_leave_the_integration_untouched() {
+    let o = ["scenario.duration=2", "scenario.window=1", "output.every=1", "output.channels=[\"aircraft.x\", \"gear.nose.vertical_load\"]"];
+    let one = run(&load("single_aisle_rough_runway", &[&o[..], &["solver.rows_per_step=1"]].concat()));
+    let three = run(&load("single_aisle_rough_runway", &[&o[..], &["solver.rows_per_step=3"]].concat()));
+    let (a, b) = (&one.result.outcome, &three.result.outcome);
+    assert_eq!(a.steps, b.steps);
+    assert!(a.steps > 100);
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&a.final_state), bits(&b.final_state));
+    let (t1, t3) = (column(&one, "time"), column(&three, "time"));
+    assert_eq!(t3.len(), 3 * (t1.len() - 1) + 1, "three rows a step");
+    assert_eq!(b.evaluations, a.evaluations + 2 * (t1.len() - 1), "one evaluation a row between");
+    for name in ["time", "aircraft.x", "gear.nose.vertical_load"] {
+        let (c1, c3) = (column(&one, name), column(&three, name));
+        assert_eq!(bits(&c1), bits(&c3.iter().step_by(3).copied().collect::<Vec<_>>()), "{name} at the steps' ends");
+    }
+    let x = column(&three, "aircraft.x");
+    for k in 0..t1.len() - 1 {
+        let (i, h) = (3 * k, t3[3 * k + 3] - t3[3 * k]);
+        for j in 1..3 {
+            assert!((t3[i + j] - (t3[i] + h * j as f64 / 3.0)).abs() < 1e-12, "row {} at {}", i + j, t3[i + j]);
+            let line = x[i] + (x[i + 3] - x[i]) * j as f64 / 3.0;
+            assert!((x[i + j] - line).abs() < 1e-4, "row {}: x {} against {line}", i + j, x[i + j]);
+        }
     }
 }
 

@@ -10,7 +10,7 @@ use crate::common::{gearsim, load, run, RK4};
 /// fixed-step runs below.
 fn reference(name: &str, overrides: &[&str]) -> crate::common::Ran {
     let mut cfg = load(name, overrides);
-    cfg.solver = Solver::Dopri5 { rtol: 1e-9, atol: 1e-9, max_step: 1e-4, max_steps: 10_000_000 };
+    cfg.solver = Solver::Dopri5 { rtol: 1e-9, atol: 1e-9, max_step: 1e-4, max_steps: 10_000_000, rows_per_step: 1 };
     run(&cfg)
 }
 

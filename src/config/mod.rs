@@ -1096,6 +1096,12 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
             value: format!("rtol {rtol}, atol {atol}, max_step {max_step}"),
             rule: "tolerances and the step limit must be greater than 0".into(),
         }),
+        Some(Solver::Dopri5 { rows_per_step, .. }) if !(1..=crate::scenario::MAX_ROWS_PER_STEP).contains(rows_per_step) => errors.push(ConfigError::Invalid {
+            file: path.to_path_buf(),
+            field: "solver.rows_per_step".into(),
+            value: rows_per_step.to_string(),
+            rule: format!("must lie in 1..={}", crate::scenario::MAX_ROWS_PER_STEP),
+        }),
         Some(Solver::Auto { stiff_atol, .. }) if !(*stiff_atol > 0.0) => errors.push(ConfigError::Invalid {
             file: path.to_path_buf(),
             field: "solver.stiff_atol".into(),

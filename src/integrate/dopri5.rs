@@ -270,6 +270,11 @@ impl Dopri5 {
     }
 
 
+    /// The last accepted step's interval [t_old, t_old + h_old], once there is one.
+    pub fn dense_span(&self) -> Option<(f64, f64)> {
+        (self.stats.accepted > 0 && self.h_old > 0.0).then_some((self.t_old, self.t_old + self.h_old))
+    }
+
     /// The dense-output state at time `t` inside the last accepted step (call before the
     /// next step).
     pub fn dense(&mut self, t: f64, out: &mut [f64]) {

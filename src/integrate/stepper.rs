@@ -31,6 +31,15 @@ pub trait Stepper {
     fn state(&self) -> &[f64];
     /// Whether the end time has been reached.
     fn at_end(&self) -> bool;
+    /// The last accepted step's interval, where the stepper has a continuous extension
+    /// over it that [`Stepper::dense_state`] reads (Dormand–Prince); none by default.
+    fn dense_span(&self) -> Option<(f64, f64)> {
+        None
+    }
+    /// The state at `t` inside [`Stepper::dense_span`], by the continuous extension.
+    fn dense_state(&mut self, _t: f64, _out: &mut [f64]) {
+        unreachable!("a stepper without a dense span has no dense state")
+    }
     /// Accepted steps so far.
     fn steps(&self) -> usize;
     /// Derivative evaluations so far.
@@ -119,7 +128,20 @@ impl Stepper for FixedStep {
 /// The adaptive integrators' [`Stepper`]: each owns its time, state and statistics under
 /// the same inherent names (`init`, `resume`, `refresh`, `step`, `end_time`, `stats`).
 macro_rules! adaptive_stepper {
+    ($t:ident, dense) => {
+        adaptive_stepper!($t, {
+            fn dense_span(&self) -> Option<(f64, f64)> {
+                $t::dense_span(self)
+            }
+            fn dense_state(&mut self, t: f64, out: &mut [f64]) {
+                self.dense(t, out);
+            }
+        });
+    };
     ($t:ident) => {
+        adaptive_stepper!($t, {});
+    };
+    ($t:ident, { $($extra:item)* }) => {
         impl Stepper for $t {
             const EXACT_STOPS: bool = true;
             fn start<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t: f64, x: &[f64], t_end: f64) {
@@ -149,9 +171,10 @@ macro_rules! adaptive_stepper {
             fn evaluations(&self) -> usize {
                 self.stats().evaluations
             }
+            $($extra)*
         }
     };
 }
 
-adaptive_stepper!(Dopri5);
+adaptive_stepper!(Dopri5, dense);
 adaptive_stepper!(Rosenbrock);

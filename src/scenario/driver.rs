@@ -16,9 +16,9 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use super::Solver;
-use crate::integrate::{AdaptiveOptions, Direction, Dopri5, EventFunctions, FixedStep, NoEvents, Rosenbrock, Stepper, Switching};
+use crate::integrate::{AdaptiveOptions, Direction, Dopri5, EventFunctions, FixedStep, NoEvents, OdeSystem, Rosenbrock, Stepper, Switching};
 use crate::record::Recorder;
-use crate::system::{Channel, Model, Sim, Source, Trigger};
+use crate::system::{Channel, Model, Scratch, Sim, Source, Trigger};
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -38,6 +38,7 @@ pub struct RunOutcome {
     pub final_time: f64,
     pub final_state: Vec<f64>,
     pub steps: usize,
+    /// Derivative evaluations, the rows between steps' ends (`rows_per_step`) included.
     pub evaluations: usize,
 }
 
@@ -66,21 +67,21 @@ const SAMPLE_TOLERANCE: f64 = 1e-9;
 pub fn simulate<R: Recorder>(sim: &mut Sim, x0: &[f64], t0: f64, duration: f64, solver: &Solver, channels: &[Channel], rec: &mut R, observer: &mut dyn Observer) -> RunOutcome {
     let n = x0.len();
     match *solver {
-        Solver::Rk4 { step, .. } => drive(sim, FixedStep::new(n, step), &mut NoEvents, x0, t0, duration, channels, rec, observer),
-        Solver::Dopri5 { rtol, atol, max_step, max_steps } => {
+        Solver::Rk4 { step, .. } => drive(sim, FixedStep::new(n, step), &mut NoEvents, x0, t0, duration, channels, 1, rec, observer),
+        Solver::Dopri5 { rtol, atol, max_step, max_steps, rows_per_step } => {
             let opts = adaptive(rtol, atol, max_step, max_steps);
             let mut events = Located::new(sim);
-            drive(sim, Dopri5::new(n, opts), &mut events, x0, t0, duration, channels, rec, observer)
+            drive(sim, Dopri5::new(n, opts), &mut events, x0, t0, duration, channels, rows_per_step, rec, observer)
         }
         Solver::Auto { rtol, atol, stiff_atol, max_step, max_steps } => {
             let opts = adaptive(rtol, atol, max_step, max_steps);
             let mut events = Located::new(sim);
-            drive(sim, Switching::new(n, opts, stiff_atol), &mut events, x0, t0, duration, channels, rec, observer)
+            drive(sim, Switching::new(n, opts, stiff_atol), &mut events, x0, t0, duration, channels, 1, rec, observer)
         }
         Solver::Rosenbrock { rtol, atol, max_step, max_steps } => {
             let opts = adaptive(rtol, atol, max_step, max_steps);
             let mut events = Located::new(sim);
-            drive(sim, Rosenbrock::new(n, opts), &mut events, x0, t0, duration, channels, rec, observer)
+            drive(sim, Rosenbrock::new(n, opts), &mut events, x0, t0, duration, channels, 1, rec, observer)
         }
     }
 }
@@ -106,11 +107,13 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
     t0: f64,
     duration: f64,
     channels: &[Channel],
+    rows_per_step: usize,
     rec: &mut R,
     observer: &mut dyn Observer,
 ) -> RunOutcome {
     let sources: Vec<Source> = channels.iter().map(|c| c.source.clone()).collect();
     let mut row = vec![0.0; sources.len()];
+    let mut between = (rows_per_step > 1).then(|| Between::new(sim, x0.len()));
     let mut restart = vec![0.0; x0.len()];
     let t_end = t0 + duration;
     sim.ws.inputs.reset();
@@ -152,6 +155,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
             *v = sim.channel_value(s, x);
         }
         rec.record(t, &row);
+        let t_row = t;
         if (stepper.at_end() && (!S::EXACT_STOPS || t >= t_end)) || sim.stop_reached(t, x) {
             break;
         }
@@ -164,9 +168,55 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
             status = RunStatus::Diverged { time: stepper.time(), reason: e.to_string() };
             break;
         }
+        if let Some(b) = &mut between {
+            b.rows(sim, &mut stepper, t_row, rows_per_step, &sources, &mut row, rec);
+        }
     }
     rec.finish();
-    RunOutcome { status, final_time: stepper.time(), final_state: stepper.state().to_vec(), steps: stepper.steps(), evaluations: stepper.evaluations() }
+    let evaluations = stepper.evaluations() + between.map_or(0, |b| b.evaluations);
+    RunOutcome { status, final_time: stepper.time(), final_state: stepper.state().to_vec(), steps: stepper.steps(), evaluations }
+}
+
+/// The rows between a step's ends (`rows_per_step` > 1): the state from the stepper's
+/// continuous extension, the outputs from one derivative evaluation each, and the
+/// system's scratch record put back as the step left it, so the integration goes on with
+/// the same bits as without them.
+struct Between {
+    x: Vec<f64>,
+    d: Vec<f64>,
+    saved: Scratch,
+    /// Derivative evaluations so far.
+    evaluations: usize,
+}
+
+impl Between {
+    fn new(sim: &Sim, n: usize) -> Self {
+        Self { x: vec![0.0; n], d: vec![0.0; n], saved: sim.ws.scratch.clone(), evaluations: 0 }
+    }
+
+    /// Rows evenly between the last row at `t_row` and the stepper's present time, where
+    /// the step just taken covers them.
+    #[allow(clippy::too_many_arguments)]
+    fn rows<S: Stepper, R: Recorder>(&mut self, sim: &mut Sim, stepper: &mut S, t_row: f64, rows_per_step: usize, sources: &[Source], row: &mut [f64], rec: &mut R) {
+        let t_new = stepper.time();
+        let Some((a, b)) = stepper.dense_span() else { return };
+        let slack = 1e-12 * t_new.abs().max(1.0);
+        if !(t_new > t_row && a <= t_row + slack && t_new <= b + slack) {
+            return;
+        }
+        self.saved.copy_from(&sim.ws.scratch);
+        for j in 1..rows_per_step {
+            let t = t_row + (t_new - t_row) * j as f64 / rows_per_step as f64;
+            stepper.dense_state(t, &mut self.x);
+            sim.rhs(t, &self.x, &mut self.d);
+            self.evaluations += 1;
+            for (v, s) in row.iter_mut().zip(sources) {
+                *v = sim.channel_value(s, &self.x);
+            }
+            rec.record(t, row);
+        }
+        sim.ws.scratch.copy_from(&self.saved);
+    }
 }
 
 /// The event functions the adaptive integrator locates: the pending triggers of the event

@@ -63,6 +63,14 @@ pub enum Solver {
         /// Most steps a run may take before it stops as diverged.
         #[serde(default = "default_max_steps")]
         max_steps: u64,
+        /// Rows each step gives the metrics and the time history (1 to 8): at 1 the step's
+        /// end; at n also n − 1 evenly between, the state there from the method's
+        /// continuous extension and the outputs from one derivative evaluation each, which
+        /// leaves the integration itself untouched. Peaks and RMS figures of a response
+        /// broadband beyond what the steps resolve (a rough runway's at speed) are then
+        /// sampled finely without holding the integrator to short steps.
+        #[serde(default = "one_row")]
+        rows_per_step: usize,
     },
     /// Adaptive Dormand–Prince 5(4) that hands over to the Rosenbrock–W method where it
     /// finds the problem stiff — its steps held at the stability limit, as by a wheel
@@ -119,6 +127,11 @@ pub fn default_max_steps() -> u64 {
 pub fn default_step() -> f64 {
     4.0e-4
 }
+fn one_row() -> usize {
+    1
+}
+/// The most rows a step may give ([`Solver::Dopri5`]'s `rows_per_step`).
+pub const MAX_ROWS_PER_STEP: usize = 8;
 fn default_rtol() -> f64 {
     1e-5
 }
@@ -142,7 +155,7 @@ fn default_stiff_hmax() -> f64 {
 
 impl Default for Solver {
     fn default() -> Self {
-        Solver::Dopri5 { rtol: default_rtol(), atol: default_atol(), max_step: default_hmax(), max_steps: default_max_steps() }
+        Solver::Dopri5 { rtol: default_rtol(), atol: default_atol(), max_step: default_hmax(), max_steps: default_max_steps(), rows_per_step: one_row() }
     }
 }
 

@@ -328,6 +328,22 @@ pub struct Scratch {
     pub modes: Vec<ModeEval>,
 }
 
+impl Scratch {
+    /// Copies another record of the same model in place, without allocating (a derived
+    /// `clone_from` would allocate each leg's wheel lists afresh).
+    pub fn copy_from(&mut self, other: &Scratch) {
+        self.t = other.t;
+        self.airframe = other.airframe;
+        self.modes.copy_from_slice(&other.modes);
+        for (a, b) in self.legs.iter_mut().zip(&other.legs) {
+            let LegEval { oleo, structure, axle, tyres, brakes, steering, bogie, shaker } = b;
+            (a.oleo, a.structure, a.axle, a.steering, a.bogie, a.shaker) = (*oleo, *structure, *axle, *steering, *bogie, *shaker);
+            a.tyres.copy_from_slice(tyres);
+            a.brakes.copy_from_slice(brakes);
+        }
+    }
+}
+
 /// What one evaluation found for a leg.
 #[derive(Debug, Clone, Default)]
 pub struct LegEval {
