@@ -2,7 +2,9 @@
 //!
 //! Each pass: fire the events due at the present point (an input that jumps restarts the
 //! stepper, so no step straddles it), make the system's scratch record current, check for
-//! divergence, push one row of channel values to the recorder, then step. With the
+//! divergence, push one row of channel values to the recorder, then step (with
+//! Dormand–Prince's `rows_per_step` above 1, also push the rows between the step's ends,
+//! from its continuous extension, before the next pass). With the
 //! adaptive integrator the event triggers (time, distance, speed) and the contact changes
 //! (each tyre touching or leaving the ground, each strut reaching an end stop) are event
 //! functions located in time on the dense output, so a step ends where the force law
@@ -155,7 +157,6 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
             *v = sim.channel_value(s, x);
         }
         rec.record(t, &row);
-        let t_row = t;
         if (stepper.at_end() && (!S::EXACT_STOPS || t >= t_end)) || sim.stop_reached(t, x) {
             break;
         }
@@ -169,7 +170,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
             break;
         }
         if let Some(b) = &mut between {
-            b.rows(sim, &mut stepper, t_row, rows_per_step, &sources, &mut row, rec);
+            b.rows(sim, &mut stepper, t, rows_per_step, &sources, &mut row, rec);
         }
     }
     rec.finish();
