@@ -115,7 +115,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
 ) -> RunOutcome {
     let sources: Vec<Source> = channels.iter().map(|c| c.source.clone()).collect();
     let mut row = vec![0.0; sources.len()];
-    let mut between = (rows_per_step > 1).then(|| Between::new(sim, x0.len()));
+    let mut between = (rows_per_step > 1).then(|| Between::new(sim, x0.len(), rows_per_step));
     let mut restart = vec![0.0; x0.len()];
     let t_end = t0 + duration;
     sim.ws.inputs.reset();
@@ -170,7 +170,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
             break;
         }
         if let Some(b) = &mut between {
-            b.rows(sim, &mut stepper, t, rows_per_step, &sources, &mut row, rec);
+            b.rows(sim, &mut stepper, t, &sources, &mut row, rec);
         }
     }
     rec.finish();
@@ -183,6 +183,8 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
 /// system's scratch record put back as the step left it, so the integration goes on with
 /// the same bits as without them.
 struct Between {
+    /// Rows a step gives, its end's included.
+    per_step: usize,
     x: Vec<f64>,
     d: Vec<f64>,
     saved: Scratch,
@@ -191,14 +193,13 @@ struct Between {
 }
 
 impl Between {
-    fn new(sim: &Sim, n: usize) -> Self {
-        Self { x: vec![0.0; n], d: vec![0.0; n], saved: sim.ws.scratch.clone(), evaluations: 0 }
+    fn new(sim: &Sim, n: usize, per_step: usize) -> Self {
+        Self { per_step, x: vec![0.0; n], d: vec![0.0; n], saved: sim.ws.scratch.clone(), evaluations: 0 }
     }
 
     /// Rows evenly between the last row at `t_row` and the stepper's present time, where
     /// the step just taken covers them.
-    #[allow(clippy::too_many_arguments)]
-    fn rows<S: Stepper, R: Recorder>(&mut self, sim: &mut Sim, stepper: &mut S, t_row: f64, rows_per_step: usize, sources: &[Source], row: &mut [f64], rec: &mut R) {
+    fn rows<S: Stepper, R: Recorder>(&mut self, sim: &mut Sim, stepper: &mut S, t_row: f64, sources: &[Source], row: &mut [f64], rec: &mut R) {
         let t_new = stepper.time();
         let Some((a, b)) = stepper.dense_span() else { return };
         let slack = 1e-12 * t_new.abs().max(1.0);
@@ -206,8 +207,8 @@ impl Between {
             return;
         }
         self.saved.copy_from(&sim.ws.scratch);
-        for j in 1..rows_per_step {
-            let t = t_row + (t_new - t_row) * j as f64 / rows_per_step as f64;
+        for j in 1..self.per_step {
+            let t = t_row + (t_new - t_row) * j as f64 / self.per_step as f64;
             stepper.dense_state(t, &mut self.x);
             sim.rhs(t, &self.x, &mut self.d);
             self.evaluations += 1;

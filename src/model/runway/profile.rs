@@ -91,56 +91,58 @@ pub struct Samples {
     x: Vec<f64>,
     h: Vec<f64>,
     dh: Vec<f64>,
-    /// Uniform spacing (1/dx), if the grid is uniform from x[0].
-    uniform: Option<f64>,
-    /// Period (m), for a random profile.
-    period: Option<f64>,
-    /// For a periodic grid of 2^m points from 0 (a random profile): each cell's cubic
-    /// h = c₀ + c₁τ + c₂τ² + c₃τ³ in τ = (x − x_i)/dx, the same Hermite cubic, so the step
-    /// loop finds its cell by a floor and a mask instead of a floating-point remainder.
+    /// Each cell's Hermite cubic h = c₀ + c₁τ + c₂τ² + c₃τ³ in τ = (x − x_i)/(x_{i+1} − x_i),
+    /// built once; a periodic profile's last cell closes the period back to x₀.
     cells: Vec<[f64; 4]>,
+    /// For a periodic grid of 2^m points from 0 (a random profile), 1/dx: the step loop
+    /// finds its cell by a floor and a mask instead of a floating-point remainder.
+    periodic: Option<f64>,
 }
 
 impl Samples {
+    /// A measured track (held level beyond its ends) or, with `periodic` = 1/dx, a random
+    /// profile's 2^m-point grid from 0 that repeats after it.
+    fn new(x: Vec<f64>, h: Vec<f64>, dh: Vec<f64>, periodic: Option<f64>) -> Self {
+        let n = x.len();
+        let cell = |i: usize, j: usize, dx: f64| {
+            let (h0, h1, d0, d1) = (h[i], h[j], dx * dh[i], dx * dh[j]);
+            [h0, d0, 3.0 * (h1 - h0) - 2.0 * d0 - d1, 2.0 * (h0 - h1) + d0 + d1]
+        };
+        let cells = match periodic {
+            Some(inv) => {
+                debug_assert!(n.is_power_of_two() && x[0] == 0.0);
+                (0..n).map(|i| cell(i, (i + 1) % n, 1.0 / inv)).collect()
+            }
+            None => (0..n - 1).map(|i| cell(i, i + 1, x[i + 1] - x[i])).collect(),
+        };
+        Self { x, h, dh, cells, periodic }
+    }
+
     /// Elevation and slope at x; held level beyond a measured profile's ends.
     #[inline]
     pub fn eval(&self, x: f64) -> (f64, f64) {
-        if !self.cells.is_empty() {
-            let inv = self.uniform.unwrap_or(0.0);
-            let u = x * inv;
-            let k = u.floor();
-            let tau = u - k;
-            // Two's complement: the mask is the remainder by 2^m for negative cells too.
-            let [c0, c1, c2, c3] = self.cells[(k as i64 as usize) & (self.cells.len() - 1)];
-            return (c0 + tau * (c1 + tau * (c2 + tau * c3)), (c1 + tau * (2.0 * c2 + 3.0 * tau * c3)) * inv);
-        }
-        let n = self.x.len();
-        let x = match self.period {
-            Some(p) => x.rem_euclid(p),
+        let (i, tau, inv) = match self.periodic {
+            Some(inv) => {
+                let u = x * inv;
+                let k = u.floor();
+                // Two's complement: the mask is the remainder by 2^m for negative cells too.
+                ((k as i64 as usize) & (self.cells.len() - 1), u - k, inv)
+            }
             None => {
+                let n = self.x.len();
                 if x <= self.x[0] {
                     return (self.h[0], 0.0);
                 }
                 if x >= self.x[n - 1] {
                     return (self.h[n - 1], 0.0);
                 }
-                x
+                let i = self.x.partition_point(|&v| v <= x).clamp(1, n - 1) - 1;
+                let inv = 1.0 / (self.x[i + 1] - self.x[i]);
+                (i, (x - self.x[i]) * inv, inv)
             }
         };
-        let i = match self.uniform {
-            // Through i32 (a profile has far fewer than 2³¹ samples): cheaper than the
-            // saturating conversion to usize, and the same index.
-            Some(inv) => ((((x - self.x[0]) * inv) as i32).max(0) as usize).min(n - 2),
-            None => self.x.partition_point(|&v| v <= x).clamp(1, n - 1) - 1,
-        };
-        let (x0, x1) = (self.x[i], if i + 1 < n { self.x[i + 1] } else { self.x[0] + self.period.unwrap_or(0.0) });
-        let (h0, h1, d0, d1) = if i + 1 < n { (self.h[i], self.h[i + 1], self.dh[i], self.dh[i + 1]) } else { (self.h[i], self.h[0], self.dh[i], self.dh[0]) };
-        let dx = x1 - x0;
-        let t = (x - x0) / dx;
-        let (t2, t3) = (t * t, t * t * t);
-        let h = (2.0 * t3 - 3.0 * t2 + 1.0) * h0 + (t3 - 2.0 * t2 + t) * dx * d0 + (-2.0 * t3 + 3.0 * t2) * h1 + (t3 - t2) * dx * d1;
-        let dh = ((6.0 * t2 - 6.0 * t) * h0 + (3.0 * t2 - 4.0 * t + 1.0) * dx * d0 + (-6.0 * t2 + 6.0 * t) * h1 + (3.0 * t2 - 2.0 * t) * dx * d1) / dx;
-        (h, dh)
+        let [c0, c1, c2, c3] = self.cells[i];
+        (c0 + tau * (c1 + tau * (c2 + tau * c3)), (c1 + tau * (2.0 * c2 + 3.0 * tau * c3)) * inv)
     }
 }
 
@@ -237,13 +239,7 @@ impl RandomProfile {
         inverse_fft(&mut re, &mut im);
         inverse_fft(&mut dre, &mut dim);
         let dx = period / n as f64;
-        let cells = (0..n)
-            .map(|i| {
-                let (h0, h1, d0, d1) = (re[i], re[(i + 1) % n], dx * dre[i], dx * dre[(i + 1) % n]);
-                [h0, d0, 3.0 * (h1 - h0) - 2.0 * d0 - d1, 2.0 * (h0 - h1) + d0 + d1]
-            })
-            .collect();
-        Samples { x: (0..n).map(|j| j as f64 * dx).collect(), h: re, dh: dre, uniform: Some(1.0 / dx), period: Some(period), cells }
+Samples::new((0..n).map(|j| j as f64 * dx).collect(), re, dre, Some(1.0 / dx))
     }
 }
 
@@ -324,7 +320,7 @@ impl MeasuredProfile {
                     (h[b] - h[a]) / (x[b] - x[a])
                 })
                 .collect();
-            Samples { x: x.clone(), h: h.clone(), dh, uniform: None, period: None, cells: Vec::new() }
+            Samples::new(x.clone(), h.clone(), dh, None)
         };
         let tracks = if self.tracks.is_empty() {
             if names.len() != 2 {
@@ -426,23 +422,32 @@ mod tests {
         assert!((s.eval(x).0 - direct).abs() < 2e-3 * var.sqrt(), "{} against {direct}", s.eval(x).0);
     }
 
-    /// The random profile's per-cell cubics are its Hermite interpolant: the same elevation
-    /// and slope as the general look-up (remainder by the period, then the cell's ends) to
-    /// roundoff, at points before the start, inside, on the grid and past the period, and
-    /// the samples themselves at the grid points.
+    /// The random profile's look-up by floor and mask is its Hermite interpolant through
+    /// the samples and slopes, written out here in the Hermite basis: the same elevation
+    /// and slope to roundoff before the start, inside and several periods on (the cell
+    /// found by the remainder of x by the period), and the samples at the grid points.
     #[test]
-    fn cell_cubics_are_the_hermite_interpolant() {
+    fn periodic_look_up_is_the_hermite_interpolant() {
         let s = class_b().build();
-        let mut plain = s.clone();
-        plain.cells.clear();
         let (n, period) = class_b().grid();
         let dx = period / n as f64;
+        let hermite = |x: f64| {
+            let r = x.rem_euclid(period);
+            let i = ((r / dx) as usize).min(n - 1);
+            let t = (r - i as f64 * dx) / dx;
+            let j = (i + 1) % n;
+            let (h0, h1, d0, d1) = (s.h[i], s.h[j], s.dh[i] * dx, s.dh[j] * dx);
+            let (t2, t3) = (t * t, t * t * t);
+            let h = (2.0 * t3 - 3.0 * t2 + 1.0) * h0 + (t3 - 2.0 * t2 + t) * d0 + (3.0 * t2 - 2.0 * t3) * h1 + (t3 - t2) * d1;
+            let dh = ((6.0 * t2 - 6.0 * t) * h0 + (3.0 * t2 - 4.0 * t + 1.0) * d0 + (6.0 * t - 6.0 * t2) * h1 + (3.0 * t2 - 2.0 * t) * d1) / dx;
+            (h, dh)
+        };
         let scale = s.h.iter().fold(0.0f64, |a, h| a.max(h.abs()));
         let slope = s.dh.iter().fold(0.0f64, |a, h| a.max(h.abs()));
         for k in -2000..2000 {
             let x = k as f64 * 3.0717 + 0.37;
             for x in [x, x + period, x - 7.0 * period] {
-                let (a, b) = (s.eval(x), plain.eval(x));
+                let (a, b) = (s.eval(x), hermite(x));
                 assert!((a.0 - b.0).abs() < 1e-9 * scale && (a.1 - b.1).abs() < 1e-7 * slope, "x {x}: {a:?} against {b:?}");
             }
         }
