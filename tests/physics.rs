@@ -188,7 +188,12 @@ fn metrics_converge_with_tolerance_and_step() {
             let m = |what: &str| format!("{leg}_{what}");
             // A taxi starts on its gear at rest: no impact, so no spin-up, spring-back or
             // first-compression efficiency to converge.
-            let others: Vec<String> = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Taxi(_)) { vec![m("max_stroke")] } else { vec![m("spin_up_load"), m("spring_back_load"), m("max_stroke"), m("strut_efficiency")] };
+            let mut others: Vec<String> = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Taxi(_)) { vec![m("max_stroke")] } else { vec![m("spin_up_load"), m("spring_back_load"), m("max_stroke"), m("strut_efficiency")] };
+            // A drop's load factor peaks where the strut's friction reverses, a kink the
+            // peak refinement must not lift (it did by 0.23 % on the vertical drop).
+            if drop {
+                others.push(m("peak_load_factor"));
+            }
             let peak = m("peak_vertical_load");
             let (a, b) = (shipped.metric(&peak), tight.metric(&peak));
             assert!(rel(a, b) < loose.max(1e-4), "{name}: {peak} {a} vs {b}");

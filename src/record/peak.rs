@@ -7,12 +7,27 @@
 //! it and its two neighbours gives the peak between them, with an error of third order in
 //! the spacing; the refinement never lowers the largest sample and is bounded by the
 //! parabola's vertex within the bracket.
+//!
+//! A parabola is only a crest's model where the crest is smooth on the scale of the
+//! samples. At a kink — a strut's friction reversing as its stroke rate passes zero, a
+//! contact made — the integrator shortens its step, and the parabola through a long
+//! interval and a short steep one extrapolates the short one's slope over the long one:
+//! on the shipped vertical drop it lifted the peak load factor 0.23 % above a 10⁻⁹
+//! solution's, from samples that held it to 0.003 %. So a crest is refined only where the
+//! parabola through the three samples before the new one bends the same way, with a
+//! curvature within a factor [`CURVATURE_RATIO`] of it: a smooth crest's second
+//! derivative changes little over one sample, a kink's does not show in one of the two.
+
+/// Largest ratio of the curvatures of two consecutive sample triples at which a crest is
+/// still taken as smooth and refined. A sampled cosine's ratio is 1/cos(ωh) (1.04 at 20
+/// samples a period); a kink's is ten or more, or of the other sign.
+pub const CURVATURE_RATIO: f64 = 2.0;
 
 /// Running maximum of y(t) with the time it occurs.
 #[derive(Debug, Clone, Copy)]
 pub struct Peak {
-    /// The last two samples, oldest first.
-    last: [(f64, f64); 2],
+    /// The last three samples, oldest first.
+    last: [(f64, f64); 3],
     n: u8,
     pub value: f64,
     pub time: f64,
@@ -27,7 +42,7 @@ impl Default for Peak {
 impl Peak {
     /// A maximum starting from `floor` (reported if no sample exceeds it), at time 0.
     pub fn new(floor: f64) -> Self {
-        Self { last: [(0.0, 0.0); 2], n: 0, value: floor, time: 0.0 }
+        Self { last: [(0.0, 0.0); 3], n: 0, value: floor, time: 0.0 }
     }
 
     #[inline]
@@ -36,19 +51,33 @@ impl Peak {
             self.value = y;
             self.time = t;
         }
-        if self.n == 2 {
-            let [(t0, y0), (t1, y1)] = self.last;
+        if self.n >= 2 {
+            let [(tm, ym), (t0, y0), (t1, y1)] = self.last;
             if y1 >= y0 && y1 >= y && (y1 > y0 || y1 > y) && t1 > t0 && t > t1 {
-                let (vt, vy) = vertex(t0, y0, t1, y1, t, y);
-                if vy > self.value {
-                    self.value = vy;
-                    self.time = vt;
+                // With a sample before the bracket, the crest must be smooth there too.
+                let smooth = self.n < 3 || !(t0 > tm) || {
+                    let (b, b_before) = (curvature(t0, y0, t1, y1, t, y), curvature(tm, ym, t0, y0, t1, y1));
+                    b < 0.0 && b_before < 0.0 && b <= b_before / CURVATURE_RATIO && b >= b_before * CURVATURE_RATIO
+                };
+                if smooth {
+                    let (vt, vy) = vertex(t0, y0, t1, y1, t, y);
+                    if vy > self.value {
+                        self.value = vy;
+                        self.time = vt;
+                    }
                 }
             }
         }
-        self.last = [self.last[1], (t, y)];
-        self.n = (self.n + 1).min(2);
+        self.last = [self.last[1], self.last[2], (t, y)];
+        self.n = (self.n + 1).min(3);
     }
+}
+
+/// The second divided difference of three points with t0 < t1 < t2: half the curvature
+/// of the parabola through them.
+#[inline]
+fn curvature(t0: f64, y0: f64, t1: f64, y1: f64, t2: f64, y2: f64) -> f64 {
+    ((y2 - y1) / (t2 - t1) - (y1 - y0) / (t1 - t0)) / (t2 - t0)
 }
 
 /// The vertex of the parabola through three points with t0 < t1 < t2 and y1 a maximum of
@@ -57,8 +86,7 @@ impl Peak {
 pub(crate) fn vertex(t0: f64, y0: f64, t1: f64, y1: f64, t2: f64, y2: f64) -> (f64, f64) {
     // Divided differences: p(t) = y1 + a·(t − t1) + b·(t − t1)².
     let d01 = (y1 - y0) / (t1 - t0);
-    let d12 = (y2 - y1) / (t2 - t1);
-    let b = (d12 - d01) / (t2 - t0);
+    let b = curvature(t0, y0, t1, y1, t2, y2);
     if b >= 0.0 {
         return (t1, y1);
     }
@@ -87,6 +115,25 @@ mod tests {
         }
         assert!(1.0 - raw > 3e-3, "{raw}");
         assert!((p.value - 1.0).abs() < 5e-4 && (p.time - 0.1005).abs() < 2e-4, "{} at {}", p.value, p.time);
+    }
+
+    /// A kinked crest — a gentle rise and a steep fall, as a strut's force at its friction
+    /// reversal, sampled the way an adaptive integrator samples it (4.4 ms steps up to it,
+    /// 0.74 ms past it) — is not lifted above its kink. The parabola through the crest's
+    /// three samples would put it 0.2 % above (on the shipped vertical drop's load factor
+    /// it did); the samples before show a straight rise, no crest to refine.
+    #[test]
+    fn a_kink_is_not_refined_as_a_crest() {
+        let tc = 0.2838;
+        let f = |t: f64| if t < tc { 1.0 - 0.5 * (tc - t) } else { 1.0 - 6.4 * (t - tc) };
+        let ts = [tc - 13.6e-3, tc - 9.2e-3, tc - 4.8e-3, tc - 0.4e-3, tc + 0.34e-3, tc + 0.8e-3, tc + 1.3e-3];
+        let (_, lifted) = vertex(ts[2], f(ts[2]), ts[3], f(ts[3]), ts[4], f(ts[4]));
+        assert!(lifted > 1.0 + 1e-3, "the bare parabola overshoots: {lifted}");
+        let mut p = Peak::default();
+        for &t in &ts {
+            p.push(t, f(t));
+        }
+        assert!(p.value <= 1.0 && p.value == f(ts[3]), "{} at {}", p.value, p.time);
     }
 
     /// A parabola is refined exactly; a monotone signal keeps its last sample; a flat top
