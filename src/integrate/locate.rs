@@ -99,11 +99,18 @@ impl EventTracker {
 /// Hairer's `hinit`: a first step whose explicit-Euler error is about the tolerance, for a
 /// method of the given order; `f0` is the derivative at (t, x), `tmp` and `f1` scratch.
 /// Returns the step; it costs one derivative evaluation.
+///
+/// The norms run over the states the derivative depends on ([`OdeSystem::feedback_dim`]).
+/// A running integral (an energy ledger) starts at zero with its rate already large — the
+/// weight's work at the sink rate, 10⁶ W on a drop — so its ratio ‖x‖/‖f‖ is its absolute
+/// tolerance over that rate, which says nothing of the dynamics' time scale: counted, it
+/// set a drop's first step to 2 ns, and six steps went to growing it back to 0.1 ms.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn initial_step<S: OdeSystem + ?Sized>(sys: &mut S, opts: &AdaptiveOptions, order: i32, h_max: f64, t: f64, x: &[f64], f0: &[f64], tmp: &mut [f64], f1: &mut [f64]) -> f64 {
     let n = x.len();
+    let nd = sys.feedback_dim().min(n);
     let (mut dnf, mut dny) = (0.0, 0.0);
-    for i in 0..n {
+    for i in 0..nd {
         let sk = opts.atol + opts.rtol * x[i].abs();
         dnf += (f0[i] / sk).powi(2);
         dny += (x[i] / sk).powi(2);
@@ -115,7 +122,7 @@ pub(crate) fn initial_step<S: OdeSystem + ?Sized>(sys: &mut S, opts: &AdaptiveOp
     }
     sys.rhs(t + h, tmp, f1);
     let mut der2 = 0.0;
-    for i in 0..n {
+    for i in 0..nd {
         let sk = opts.atol + opts.rtol * x[i].abs();
         der2 += ((f1[i] - f0[i]) / sk).powi(2);
     }
@@ -152,4 +159,53 @@ pub(crate) fn restart_step(kept: Option<f64>, opts: &AdaptiveOptions, h_max: f64
 /// left–right antisymmetric mode), and the same problem gives the same bits.
 pub(crate) fn power_start(i: usize) -> f64 {
     0.5 + (i as f64 * 0.618_033_988_749_895).fract()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A mass falling onto a spring (10 Hz) at 3 m/s, with and without a running integral
+    /// of the weight's work appended as a state (10⁶ W from zero, as a drop's energy
+    /// ledger): the first step is the same, and it is a fraction of the oscillation's
+    /// period, not the nanoseconds the integral's ‖x‖/‖f‖ = atol/10⁶ gave when counted.
+    #[test]
+    fn a_running_integral_does_not_set_the_first_step() {
+        struct Drop {
+            ledger: bool,
+        }
+        impl OdeSystem for Drop {
+            fn dim(&self) -> usize {
+                if self.ledger {
+                    3
+                } else {
+                    2
+                }
+            }
+            fn feedback_dim(&self) -> usize {
+                2
+            }
+            fn rhs(&mut self, _t: f64, x: &[f64], d: &mut [f64]) {
+                let w = 2.0 * std::f64::consts::PI * 10.0;
+                d[0] = x[1];
+                d[1] = -9.81 - w * w * x[0].min(0.0);
+                if self.ledger {
+                    d[2] = 34_000.0 * 9.81 * -x[1];
+                }
+            }
+        }
+        let opts = AdaptiveOptions { rtol: 1e-5, atol: 1e-8, ..Default::default() };
+        let first = |ledger: bool| {
+            let mut sys = Drop { ledger };
+            let n = sys.dim();
+            let x: Vec<f64> = [0.0, -3.0, 0.0][..n].to_vec();
+            let mut f0 = vec![0.0; n];
+            sys.rhs(0.0, &x, &mut f0);
+            let (mut tmp, mut f1) = (vec![0.0; n], vec![0.0; n]);
+            initial_step(&mut sys, &opts, 5, 1e-2, 0.0, &x, &f0, &mut tmp, &mut f1)
+        };
+        let (bare, with_ledger) = (first(false), first(true));
+        assert_eq!(bare.to_bits(), with_ledger.to_bits(), "{bare} vs {with_ledger}");
+        assert!(bare > 1e-5 && bare < 1e-2, "{bare}");
+    }
 }
