@@ -68,13 +68,19 @@ enum Command {
     /// Check a configuration and every file it names, without running anything.
     /// Reports every problem with its file, field, value and rule; exit code 2 if any.
     Check {
+        /// Configuration file, e.g. studies/configs/main_gear_drop_3p05_spinup.toml
         config: PathBuf,
+        /// Override a value by dotted path before the command, as for `gearsim run`, e.g.
+        /// --set gear.main.oleo.discharge_coefficient=0.72. Repeatable.
         #[arg(long = "set", value_name = "PATH=VALUE")]
         overrides: Vec<String>,
     },
     /// List every output channel of a configuration with its unit.
     Channels {
+        /// Configuration file, e.g. studies/configs/main_gear_drop_3p05_spinup.toml
         config: PathBuf,
+        /// Override a value by dotted path before the command, as for `gearsim run`, e.g.
+        /// --set gear.main.oleo.discharge_coefficient=0.72. Repeatable.
         #[arg(long = "set", value_name = "PATH=VALUE")]
         overrides: Vec<String>,
     },
@@ -84,6 +90,7 @@ enum Command {
     /// taking part. Prints the modes; writes results/<name>/linearisation/
     /// (linearisation.json, modes.parquet).
     Linearise {
+        /// Configuration file, e.g. studies/configs/main_gear_drop_3p05_spinup.toml
         config: PathBuf,
         /// Time (s) of the point, integrated from the trimmed start; 0: the trim itself.
         #[arg(long, conflicts_with = "trim")]
@@ -97,6 +104,8 @@ enum Command {
         /// Results folder (default results/<name>/linearisation).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Override a value by dotted path before the command, as for `gearsim run`, e.g.
+        /// --set gear.main.oleo.discharge_coefficient=0.72. Repeatable.
         #[arg(long = "set", value_name = "PATH=VALUE")]
         overrides: Vec<String>,
     },
@@ -148,14 +157,21 @@ enum Command {
 #[derive(Subcommand)]
 enum StudyCommand {
     /// Check a study file, its base configuration and a sample of its cases.
-    Check { study: PathBuf },
+    Check {
+        /// Study file, e.g. studies/drop_envelope.toml
+        study: PathBuf,
+    },
     /// Print how many cases the study has and what they vary, without running them.
-    Plan { study: PathBuf },
+    Plan {
+        /// Study file, e.g. studies/drop_envelope.toml
+        study: PathBuf,
+    },
     /// Run the cases in parallel into results/<study>/ (a hive-partitioned Parquet dataset
     /// cases/shard=K/part-*.parquet, one row per case), then write the envelopes, sensitivity
     /// indices and critical-case time histories. Ctrl-C stops after the running cases,
     /// keeping every finished batch; --resume finishes an interrupted run.
     Run {
+        /// Study file, e.g. studies/drop_envelope.toml
         study: PathBuf,
         /// Results folder (default: results/<study name>).
         #[arg(long)]
@@ -186,11 +202,17 @@ enum StudyCommand {
         report: bool,
     },
     /// Check that every case of the plan is in the dataset exactly once (after sharded runs).
-    Verify { dir: PathBuf },
+    Verify {
+        /// The study's results folder, e.g. results/drop_envelope
+        dir: PathBuf,
+    },
     /// Compute envelopes, sensitivity indices and critical histories of a complete dataset
     /// (after the shards of a sharded run are all in).
     Envelope {
+        /// Study file, e.g. studies/drop_envelope.toml
         study: PathBuf,
+        /// Results folder holding the dataset; the envelopes are written there too (default:
+        /// results/<study name>).
         #[arg(long)]
         out: Option<PathBuf>,
     },

@@ -172,3 +172,46 @@ fn channel_names_are_unique() {
         }
     }
 }
+
+/// Every command's `--help` explains each of its arguments and options: no line under
+/// "Arguments:" or "Options:" is a bare name (a configuration path or a `--set` without a
+/// word of what it takes was what `check`, `channels` and `linearise` showed).
+#[test]
+fn every_help_explains_every_argument() {
+    let commands: &[&[&str]] = &[
+        &["run"],
+        &["check"],
+        &["channels"],
+        &["linearise"],
+        &["optimize"],
+        &["report"],
+        &["study", "check"],
+        &["study", "plan"],
+        &["study", "run"],
+        &["study", "verify"],
+        &["study", "envelope"],
+    ];
+    for cmd in commands {
+        let o = gearsim().args(*cmd).arg("--help").output().unwrap();
+        assert!(o.status.success(), "{cmd:?}");
+        let help = String::from_utf8_lossy(&o.stdout);
+        let mut section = false;
+        for line in help.lines() {
+            if line == "Arguments:" || line == "Options:" {
+                section = true;
+                continue;
+            }
+            if line.is_empty() || !line.starts_with(' ') {
+                section = false;
+                continue;
+            }
+            if section {
+                // "  <CONFIG>  text" or "      --set <PATH=VALUE>  text": the name, then at
+                // least two spaces, then its explanation.
+                let trimmed = line.trim_start();
+                let explained = trimmed.split_once("  ").is_some_and(|(_, text)| !text.trim().is_empty());
+                assert!(explained, "gearsim {} --help: {line:?} has no explanation", cmd.join(" "));
+            }
+        }
+    }
+}
