@@ -16,10 +16,11 @@
 //! solution's, from samples that held it to 0.003 %. So a crest is refined only where the
 //! parabola through the three samples before the new one bends the same way, with a
 //! curvature within a factor [`CURVATURE_RATIO`] of it: a smooth crest's second
-//! derivative changes little over one sample, a kink's does not show in one of the two.
+//! derivative changes little over one sample, while at a kink one of the two triples
+//! straddles it and the other does not.
 
 /// Largest ratio of the curvatures of two consecutive sample triples at which a crest is
-/// still taken as smooth and refined. A sampled cosine's ratio is 1/cos(ωh) (1.04 at 20
+/// still taken as smooth and refined. A sampled cosine's ratio is 1/cos(ωh) (1.05 at 20
 /// samples a period); a kink's is ten or more, or of the other sign.
 pub const CURVATURE_RATIO: f64 = 2.0;
 
@@ -120,8 +121,9 @@ mod tests {
     /// A kinked crest — a gentle rise and a steep fall, as a strut's force at its friction
     /// reversal, sampled the way an adaptive integrator samples it (4.4 ms steps up to it,
     /// 0.74 ms past it) — is not lifted above its kink. The parabola through the crest's
-    /// three samples would put it 0.2 % above (on the shipped vertical drop's load factor
-    /// it did); the samples before show a straight rise, no crest to refine.
+    /// three samples would put it 0.18 % above (on the shipped vertical drop's load
+    /// factor it put it 0.23 % above); the samples before show a straight rise, no crest
+    /// to refine.
     #[test]
     fn a_kink_is_not_refined_as_a_crest() {
         let tc = 0.2838;
