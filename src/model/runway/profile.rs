@@ -90,7 +90,6 @@ pub struct Track {
 pub struct Samples {
     x: Vec<f64>,
     h: Vec<f64>,
-    dh: Vec<f64>,
     /// Each cell's Hermite cubic h = c₀ + c₁τ + c₂τ² + c₃τ³ in τ = (x − x_i)/(x_{i+1} − x_i),
     /// built once; a periodic profile's last cell closes the period back to x₀.
     cells: Vec<[f64; 4]>,
@@ -101,7 +100,8 @@ pub struct Samples {
 
 impl Samples {
     /// A measured track (held level beyond its ends) or, with `periodic` = 1/dx, a random
-    /// profile's 2^m-point grid from 0 that repeats after it.
+    /// profile's 2^m-point grid from 0 that repeats after it; `dh` is the slope at each
+    /// sample, kept in the cells (c₁ = dx·dh).
     fn new(x: Vec<f64>, h: Vec<f64>, dh: Vec<f64>, periodic: Option<f64>) -> Self {
         let n = x.len();
         let cell = |i: usize, j: usize, dx: f64| {
@@ -115,7 +115,7 @@ impl Samples {
             }
             None => (0..n - 1).map(|i| cell(i, i + 1, x[i + 1] - x[i])).collect(),
         };
-        Self { x, h, dh, cells, periodic }
+        Self { x, h, cells, periodic }
     }
 
     /// Elevation and slope at x; held level beyond a measured profile's ends.
@@ -239,7 +239,7 @@ impl RandomProfile {
         inverse_fft(&mut re, &mut im);
         inverse_fft(&mut dre, &mut dim);
         let dx = period / n as f64;
-Samples::new((0..n).map(|j| j as f64 * dx).collect(), re, dre, Some(1.0 / dx))
+        Samples::new((0..n).map(|j| j as f64 * dx).collect(), re, dre, Some(1.0 / dx))
     }
 }
 
@@ -431,19 +431,21 @@ mod tests {
         let s = class_b().build();
         let (n, period) = class_b().grid();
         let dx = period / n as f64;
+        // The samples' slopes, as the cells keep them (c₁ = dx·h′ᵢ).
+        let dh: Vec<f64> = s.cells.iter().map(|c| c[1] / dx).collect();
         let hermite = |x: f64| {
             let r = x.rem_euclid(period);
             let i = ((r / dx) as usize).min(n - 1);
             let t = (r - i as f64 * dx) / dx;
             let j = (i + 1) % n;
-            let (h0, h1, d0, d1) = (s.h[i], s.h[j], s.dh[i] * dx, s.dh[j] * dx);
+            let (h0, h1, d0, d1) = (s.h[i], s.h[j], dh[i] * dx, dh[j] * dx);
             let (t2, t3) = (t * t, t * t * t);
             let h = (2.0 * t3 - 3.0 * t2 + 1.0) * h0 + (t3 - 2.0 * t2 + t) * d0 + (3.0 * t2 - 2.0 * t3) * h1 + (t3 - t2) * d1;
             let dh = ((6.0 * t2 - 6.0 * t) * h0 + (3.0 * t2 - 4.0 * t + 1.0) * d0 + (6.0 * t - 6.0 * t2) * h1 + (3.0 * t2 - 2.0 * t) * d1) / dx;
             (h, dh)
         };
         let scale = s.h.iter().fold(0.0f64, |a, h| a.max(h.abs()));
-        let slope = s.dh.iter().fold(0.0f64, |a, h| a.max(h.abs()));
+        let slope = dh.iter().fold(0.0f64, |a, h| a.max(h.abs()));
         for k in -2000..2000 {
             let x = k as f64 * 3.0717 + 0.37;
             for x in [x, x + period, x - 7.0 * period] {
@@ -452,8 +454,8 @@ mod tests {
             }
         }
         for j in [0, 1, 77, n - 1] {
-            let (h, dh) = s.eval(j as f64 * dx);
-            assert!((h - s.h[j]).abs() < 1e-15 * scale && (dh - s.dh[j]).abs() < 1e-12 * slope, "grid point {j}");
+            let (h, dh_j) = s.eval(j as f64 * dx);
+            assert!((h - s.h[j]).abs() < 1e-15 * scale && (dh_j - dh[j]).abs() < 1e-12 * slope, "grid point {j}");
         }
     }
 
