@@ -268,21 +268,34 @@ impl EventFunctions for Located {
     }
     fn eval(&mut self, t: f64, x: &[f64], g: &mut [f64]) {
         let m = &*self.model;
-        let s = m.trigger_state(t, x, self.x_start, self.triggers.iter(), &mut self.deflection, &mut self.stroke);
-        for (gi, tr) in g.iter_mut().zip(&self.triggers) {
-            *gi = tr.value(&s);
-        }
-        let mut k = self.triggers.len();
+        // The contact functions first; the legs' kinematics found for them are what the
+        // touchdown and weight-on-wheels triggers read (deepest tyre, stroke per leg).
+        let (g_triggers, g_contacts) = g.split_at_mut(self.triggers.len());
+        let mut k = 0;
         let body = m.airframe.motion(&x[m.airframe_offset..]);
-        for leg in &m.legs {
+        for (j, leg) in m.legs.iter().enumerate() {
             let kin = m.leg_kinematics(leg, &body, x);
-            g[k] = kin.stroke;
-            g[k + 1] = kin.stroke - leg.oleo.stroke;
+            g_contacts[k] = kin.stroke;
+            g_contacts[k + 1] = kin.stroke - leg.oleo.stroke;
             k += 2;
+            let mut deepest = f64::NEG_INFINITY;
             for w in &leg.wheels {
-                g[k] = m.tyre_deflection(leg, w, &body, &kin, x);
+                let d = m.tyre_deflection(leg, w, &body, &kin, x);
+                g_contacts[k] = d;
+                deepest = deepest.max(d);
                 k += 1;
             }
+            self.deflection[j] = deepest;
+            self.stroke[j] = kin.stroke;
+        }
+        if g_triggers.is_empty() {
+            return;
+        }
+        let (distance, speed) = m.distance_and_speed(x, self.x_start);
+        let pitch = self.triggers.iter().any(Trigger::reads_pitch);
+        let s = m.trigger_state_from(t, x, distance, speed, pitch, &self.deflection, &self.stroke);
+        for (gi, tr) in g_triggers.iter_mut().zip(&self.triggers) {
+            *gi = tr.value(&s);
         }
     }
 }

@@ -830,6 +830,14 @@ impl Model {
         if legs {
             self.leg_contacts(x, deflection, stroke);
         }
+        self.trigger_state_from(t, x, distance, speed, pitch, deflection, stroke)
+    }
+
+    /// As [`Model::trigger_state`], with the legs' contacts already in `deflection` and
+    /// `stroke` (an event evaluation has their kinematics at hand) and the distance and
+    /// speed found; `pitch`: whether a trigger reads it.
+    #[allow(clippy::too_many_arguments)]
+    pub fn trigger_state_from<'a>(&self, t: f64, x: &[f64], distance: f64, speed: f64, pitch: bool, deflection: &'a [f64], stroke: &'a [f64]) -> TriggerState<'a> {
         let pitch = if pitch { self.airframe.pitch(&x[self.airframe_offset..]) } else { 0.0 };
         TriggerState { time: t, distance, speed, pitch, deflection, stroke }
     }
