@@ -23,6 +23,10 @@ fn config(name: &str, overrides: &[&str]) -> gearsim::config::Config {
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("ground_roll");
     g.sample_size(10);
+    // Ten samples of the rough runway (criterion's linear sampling: 55 iterations) take 4 s
+    // at 70 ms a case and 7–15 s on a slower or busier machine (130–270 ms seen): room
+    // for them, so criterion need not stretch its sampling.
+    g.measurement_time(std::time::Duration::from_secs(20));
     let wide = config("wide_body_takeoff", &[]);
     g.bench_function("takeoff_wide_body_case", |b| {
         b.iter(|| {
