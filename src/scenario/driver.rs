@@ -229,6 +229,8 @@ struct Located {
     /// Pending triggers, in schedule order, then the stop condition. (The controllers'
     /// sample instants are the stepper's ends, not events.)
     triggers: Vec<Trigger>,
+    /// Whether one of them reads the airframe's pitch.
+    reads_pitch: bool,
     /// Contact functions: per leg, stroke and stroke − S; per wheel, tyre deflection.
     contacts: usize,
     /// Per leg, what the touchdown and weight-on-wheels triggers read.
@@ -240,7 +242,7 @@ impl Located {
     fn new(sim: &Sim) -> Self {
         let contacts = sim.model.legs.iter().map(|l| 2 + l.wheels.len()).sum();
         let n = sim.model.legs.len();
-        Self { model: sim.model.clone(), x_start: 0.0, triggers: Vec::new(), contacts, deflection: vec![0.0; n], stroke: vec![0.0; n] }
+        Self { model: sim.model.clone(), x_start: 0.0, triggers: Vec::new(), reads_pitch: false, contacts, deflection: vec![0.0; n], stroke: vec![0.0; n] }
     }
 }
 
@@ -252,6 +254,7 @@ impl Refresh for Located {
         self.triggers.extend(sim.ws.inputs.events.iter().filter(|e| e.fired_at.is_none()).map(|e| e.trigger));
         // The stop condition too, so the run ends at its instant.
         self.triggers.extend(sim.ws.stop);
+        self.reads_pitch = self.triggers.iter().any(Trigger::reads_pitch);
     }
 }
 
@@ -292,8 +295,7 @@ impl EventFunctions for Located {
             return;
         }
         let (distance, speed) = m.distance_and_speed(x, self.x_start);
-        let pitch = self.triggers.iter().any(Trigger::reads_pitch);
-        let s = m.trigger_state_from(t, x, distance, speed, pitch, &self.deflection, &self.stroke);
+        let s = m.trigger_state_from(t, x, distance, speed, self.reads_pitch, &self.deflection, &self.stroke);
         for (gi, tr) in g_triggers.iter_mut().zip(&self.triggers) {
             *gi = tr.value(&s);
         }
