@@ -29,7 +29,9 @@ fn bench(c: &mut Criterion) {
             black_box(run_metrics(&cfg, &model, &[]).unwrap().1[0])
         })
     });
-    c.bench_function("drop_case_with_history", |b| b.iter(|| black_box(run_case::<gearsim::record::Discard>(&cfg, None, &mut Quiet).unwrap().metrics[0].value)));
+    c.bench_function("drop_case_with_history", |b| {
+        b.iter(|| black_box(run_case::<gearsim::record::Discard>(&cfg, None, &mut Quiet).unwrap().metrics[0].value))
+    });
 
     // A state mid-impact, where every force is active.
     let model = Arc::new(Model::build(&cfg.system, &cfg.events).unwrap());

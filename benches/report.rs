@@ -17,7 +17,9 @@ fn bench(c: &mut Criterion) {
     post_process(&s, &out).unwrap();
     let mut g = c.benchmark_group("report");
     g.sample_size(10);
-    g.bench_function("drop_envelope_600_cases", |b| b.iter(|| black_box(gearsim::report::write(&out, Some(&dir.path().join("r.html"))).unwrap().bytes)));
+    g.bench_function("drop_envelope_600_cases", |b| {
+        b.iter(|| black_box(gearsim::report::write(&out, Some(&dir.path().join("r.html"))).unwrap().bytes))
+    });
     g.finish();
 }
 

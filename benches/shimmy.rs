@@ -38,7 +38,10 @@ fn bench(c: &mut Criterion) {
             let least: f64 = points
                 .par_iter()
                 .map(|&(v, damper)| {
-                    let o = vec![("speed".to_string(), "scenario.speed".to_string(), num(v)), ("damper".to_string(), "gear.nose.steering.shimmy_damper.linear".to_string(), num(damper))];
+                    let o = vec![
+                        ("speed".to_string(), "scenario.speed".to_string(), num(v)),
+                        ("damper".to_string(), "gear.nose.steering.shimmy_damper.linear".to_string(), num(damper)),
+                    ];
                     let case = cfg.patched(&o).expect("fast path");
                     let lin = linearise_case(&case, None, &[]).unwrap();
                     lin.modes.iter().filter(|m| m.imag > 0.0).map(|m| m.damping_ratio).fold(f64::INFINITY, f64::min)

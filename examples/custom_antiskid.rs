@@ -57,7 +57,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     })?;
     for (name, r) in [("Mark II (configured)", &configured), ("slip threshold (this example)", &mine)] {
         let m = |n: &str| r.metric(n).unwrap_or(f64::NAN);
-        println!("{name:32} stop {:7.1} m in {:5.2} s, friction used {:5.1} %, {} skids", m("stopping_distance"), m("stopping_time"), 100.0 * m("wheel_antiskid_efficiency"), m("wheel_skids"));
+        println!(
+            "{name:32} stop {:7.1} m in {:5.2} s, friction used {:5.1} %, {} skids",
+            m("stopping_distance"),
+            m("stopping_time"),
+            100.0 * m("wheel_antiskid_efficiency"),
+            m("wheel_skids")
+        );
     }
     Ok(())
 }

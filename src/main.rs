@@ -260,7 +260,10 @@ impl gearsim::scenario::driver::Observer for RunProgress {
     fn progress(&mut self, t: f64, t_end: f64) -> bool {
         if self.bar.is_none() && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
             let b = indicatif::ProgressBar::new(1000);
-            b.set_style(indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} simulated {msg}  ETA {eta}").expect("template"));
+            b.set_style(
+                indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} simulated {msg}  ETA {eta}")
+                    .expect("template"),
+            );
             self.bar = Some(b);
         }
         if let Some(b) = &self.bar {
@@ -357,7 +360,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             let lin = gearsim::scenario::linearise::linearise_case(&cfg, at, &channels)?;
             let dir = out.unwrap_or_else(|| PathBuf::from("results").join(&cfg.name).join("linearisation"));
             let files = gearsim::output::linearisation::write(&lin, &dir)?;
-            say!("{}: linearised at t = {} s: {} states, {} inputs, {} outputs", cfg.name, lin.time, lin.states.len(), lin.inputs.len(), lin.outputs.len());
+            say!(
+                "{}: linearised at t = {} s: {} states, {} inputs, {} outputs",
+                cfg.name,
+                lin.time,
+                lin.states.len(),
+                lin.inputs.len(),
+                lin.outputs.len()
+            );
             say!("  {:>12} {:>12} {:>9}  {}", "f_n (Hz)", "f_d (Hz)", "ζ", "states taking part");
             for m in &lin.modes {
                 let part: Vec<String> = m.participation.iter().take(3).map(|(s, v)| format!("{s} {v:.2}")).collect();
@@ -426,7 +436,15 @@ fn print_post(pp: &gearsim::study::PostProcess, dir: &std::path::Path) {
     if !pp.sensitivity.is_empty() {
         say!("Sobol' indices (95 % bootstrap intervals):");
         for (m, p, i) in &pp.sensitivity {
-            say!("  {m:<30} {p:<12} S1 {:6.3} [{:6.3}, {:6.3}]  ST {:6.3} [{:6.3}, {:6.3}]", i.first_order, i.first_order_low, i.first_order_high, i.total, i.total_low, i.total_high);
+            say!(
+                "  {m:<30} {p:<12} S1 {:6.3} [{:6.3}, {:6.3}]  ST {:6.3} [{:6.3}, {:6.3}]",
+                i.first_order,
+                i.first_order_low,
+                i.first_order_high,
+                i.total,
+                i.total_low,
+                i.total_high
+            );
         }
     }
     for h in &pp.histories {
@@ -468,7 +486,9 @@ fn study(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
         StudyCommand::Verify { dir } => {
             let total = runner::recorded_cases(&dir)?;
             let v = gearsim::study::dataset::verify(&dir, total)?;
-            let show = |ids: &[u64]| ids.iter().take(20).map(|i| i.to_string()).collect::<Vec<_>>().join(", ") + if ids.len() > 20 { ", …" } else { "" };
+            let show = |ids: &[u64]| {
+                ids.iter().take(20).map(|i| i.to_string()).collect::<Vec<_>>().join(", ") + if ids.len() > 20 { ", …" } else { "" }
+            };
             say!("{}: {} parts, {} cases planned", dir.display(), v.parts, total);
             if v.is_complete() {
                 say!("complete: every case is present exactly once");
@@ -493,7 +513,13 @@ fn study(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
             let dir = out.unwrap_or_else(|| PathBuf::from("results").join(&s.file.name));
             let v = gearsim::study::dataset::verify(&dir, s.cases())?;
             if !v.is_complete() {
-                eprintln!("error: {} is incomplete ({} missing, {} duplicated): run `gearsim study verify {}`", dir.display(), v.missing.len(), v.duplicated.len(), dir.display());
+                eprintln!(
+                    "error: {} is incomplete ({} missing, {} duplicated): run `gearsim study verify {}`",
+                    dir.display(),
+                    v.missing.len(),
+                    v.duplicated.len(),
+                    dir.display()
+                );
                 return Ok(ExitCode::from(4));
             }
             let pp = post_process(&s, &dir)?;
@@ -519,9 +545,11 @@ fn study(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
             let bar = if !quiet && std::io::stderr().is_terminal() {
                 let b = indicatif::ProgressBar::new(0);
                 b.set_style(
-                    indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} cases  {per_sec}  ETA {eta}  {msg}")
-                        .expect("template")
-                        .progress_chars("=> "),
+                    indicatif::ProgressStyle::with_template(
+                        "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} cases  {per_sec}  ETA {eta}  {msg}",
+                    )
+                    .expect("template")
+                    .progress_chars("=> "),
                 );
                 b
             } else {
@@ -568,7 +596,11 @@ fn study(cmd: StudyCommand) -> anyhow::Result<ExitCode> {
                     write_report(&dir, None, quiet)?;
                 }
             } else if !quiet {
-                say!("shard done; when every shard is in: gearsim study verify {0} && gearsim study envelope {1} --out {0}", dir.display(), study.display());
+                say!(
+                    "shard done; when every shard is in: gearsim study verify {0} && gearsim study envelope {1} --out {0}",
+                    dir.display(),
+                    study.display()
+                );
             }
             if fail_on_case_error && report.failed > 0 {
                 return Ok(ExitCode::from(3));
@@ -593,7 +625,14 @@ fn print_summary(cfg: &gearsim::config::Config, w: &gearsim::output::Written) {
     say!("  wrote {}/", w.dir.display());
 }
 
-fn optimize(path: PathBuf, out: Option<PathBuf>, threads: Option<usize>, check: bool, quiet: bool, html_report: bool) -> anyhow::Result<ExitCode> {
+fn optimize(
+    path: PathBuf,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    check: bool,
+    quiet: bool,
+    html_report: bool,
+) -> anyhow::Result<ExitCode> {
     let problem = match gearsim::optimise::DesignProblem::load(&path) {
         Ok(p) => p,
         Err(e) => {
@@ -620,11 +659,29 @@ fn optimize(path: PathBuf, out: Option<PathBuf>, threads: Option<usize>, check: 
         return Ok(ExitCode::SUCCESS);
     }
     let dir = out.unwrap_or_else(|| PathBuf::from("results").join(&problem.file.name));
-    let opts = gearsim::optimise::OptimiseOptions { out: dir.clone(), threads, progress: if quiet { None } else { Some(|line: &str| eprintln!("{line}")) } };
+    let opts = gearsim::optimise::OptimiseOptions {
+        out: dir.clone(),
+        threads,
+        progress: if quiet { None } else { Some(|line: &str| eprintln!("{line}")) },
+    };
     let r = gearsim::optimise::run(&problem, &opts).with_context(|| format!("optimising {}", path.display()))?;
     if !quiet {
-        say!("{}: {} after {} iterations, {} simulations, {:.1} s", problem.file.name, r.termination, r.iterations, r.simulations, r.wall_time_s);
-        say!("objective {} ({}): baseline {:.6} → optimum {:.6} ({:+.2} %)", problem.file.objective.metric, r.objective_unit, r.baseline_objective, r.optimum_objective, 100.0 * (r.optimum_objective / r.baseline_objective - 1.0));
+        say!(
+            "{}: {} after {} iterations, {} simulations, {:.1} s",
+            problem.file.name,
+            r.termination,
+            r.iterations,
+            r.simulations,
+            r.wall_time_s
+        );
+        say!(
+            "objective {} ({}): baseline {:.6} → optimum {:.6} ({:+.2} %)",
+            problem.file.objective.metric,
+            r.objective_unit,
+            r.baseline_objective,
+            r.optimum_objective,
+            100.0 * (r.optimum_objective / r.baseline_objective - 1.0)
+        );
         say!("  {:<28} {:>14} {:>14}", "variable", "baseline", "optimum");
         for (n, a, b) in &r.variables {
             say!("  {n:<28} {a:>14.6e} {b:>14.6e}");
@@ -650,7 +707,15 @@ fn write_report(dir: &std::path::Path, out: Option<&std::path::Path>, quiet: boo
     let t0 = std::time::Instant::now();
     let w = gearsim::report::write(dir, out)?;
     if !quiet {
-        say!("report of the {} in {}: {} ({:.0} kB, {} charts, {:.1} s)", w.kind, dir.display(), w.path.display(), w.bytes as f64 / 1e3, w.charts, t0.elapsed().as_secs_f64());
+        say!(
+            "report of the {} in {}: {} ({:.0} kB, {} charts, {:.1} s)",
+            w.kind,
+            dir.display(),
+            w.path.display(),
+            w.bytes as f64 / 1e3,
+            w.charts,
+            t0.elapsed().as_secs_f64()
+        );
     }
     Ok(())
 }

@@ -298,10 +298,7 @@ mod tests {
     #[test]
     fn rejects_bad_tables() {
         assert_eq!(Table1::new(vec![0.0], vec![1.0]).unwrap_err(), TableError::TooShort(1));
-        assert!(matches!(
-            Table1::new(vec![0.0, 0.0], vec![1.0, 2.0]),
-            Err(TableError::NotIncreasing { index: 1, .. })
-        ));
+        assert!(matches!(Table1::new(vec![0.0, 0.0], vec![1.0, 2.0]), Err(TableError::NotIncreasing { index: 1, .. })));
         assert!(Table1::new(vec![0.0, 1.0], vec![1.0]).is_err());
         assert!(Table1::new(vec![0.0, f64::NAN], vec![1.0, 2.0]).is_err());
     }

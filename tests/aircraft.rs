@@ -28,7 +28,10 @@ fn variant(name: &str, aircraft: &str, scenario: &str) -> (tempfile::TempDir, Co
     let src = std::fs::read_to_string(root().join(format!("studies/configs/{name}.toml"))).unwrap();
     let head = &src[..src.find("[scenario]").unwrap()];
     let line = head.lines().find(|l| l.starts_with("aircraft = ")).unwrap();
-    let text = head.replace(line, &format!("aircraft = \"{}\"", a.display())).replace("../components", &root().join("studies/components").display().to_string()) + scenario;
+    let text = head
+        .replace(line, &format!("aircraft = \"{}\"", a.display()))
+        .replace("../components", &root().join("studies/components").display().to_string())
+        + scenario;
     let p = dir.path().join("case.toml");
     std::fs::write(&p, text).unwrap();
     let cfg = gearsim::config::load(&p, &[]).unwrap_or_else(|e| panic!("{e}"));
@@ -147,7 +150,8 @@ fn symmetric_landing_is_bit_identical() {
         }
     }
     for q in ["vertical_load", "drag_load", "oleo.stroke"] {
-        let (a, b) = (r.history.column(&format!("gear.left_main.{q}")).unwrap(), r.history.column(&format!("gear.right_main.{q}")).unwrap());
+        let (a, b) =
+            (r.history.column(&format!("gear.left_main.{q}")).unwrap(), r.history.column(&format!("gear.right_main.{q}")).unwrap());
         assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()), "{q} differs between the mains");
     }
     assert!(r.metric("left_main_peak_vertical_load") > 0.0 && r.metric("nose_peak_vertical_load") > 0.0);
@@ -182,7 +186,12 @@ fn energy_ledger_closes_on_a_touchdown() {
     let r = run(&load(EXAMPLE, &[]));
     assert!(r.energy_balance_error < 1e-6, "{:e}", r.energy_balance_error);
     let tight = run(&load(EXAMPLE, &["solver.rtol=1e-8"]));
-    assert!(tight.energy_balance_error < r.energy_balance_error, "{:e} at 1e-8 vs {:e}", tight.energy_balance_error, r.energy_balance_error);
+    assert!(
+        tight.energy_balance_error < r.energy_balance_error,
+        "{:e} at 1e-8 vs {:e}",
+        tight.energy_balance_error,
+        r.energy_balance_error
+    );
 }
 
 /// The approach trim reproduces the given sink rate and speed (and, in the other form, the
@@ -191,7 +200,9 @@ fn energy_ledger_closes_on_a_touchdown() {
 fn approach_trim_is_steady() {
     for pitch_form in [false, true] {
         let dir = tempfile::tempdir().unwrap();
-        let mut text = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml"))).unwrap().replace("../components", &root().join("studies/components").display().to_string());
+        let mut text = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml")))
+            .unwrap()
+            .replace("../components", &root().join("studies/components").display().to_string());
         text = text.replace("initial_clearance = 0.0", "initial_clearance = 2.0");
         if pitch_form {
             text = text.replace("forward_speed = 70.0", "pitch = 6.0");
@@ -218,7 +229,13 @@ fn approach_trim_is_steady() {
         }
         for leg in &model.legs {
             let o = leg.axle_offset + 2;
-            assert!((d[o] - d[a + ac::U]).abs() < 1e-5 && (d[o + 1] - d[a + ac::W]).abs() < 1e-5, "gear.{} axle accelerates off the airframe: {} {}", leg.name, d[o], d[o + 1]);
+            assert!(
+                (d[o] - d[a + ac::U]).abs() < 1e-5 && (d[o + 1] - d[a + ac::W]).abs() < 1e-5,
+                "gear.{} axle accelerates off the airframe: {} {}",
+                leg.name,
+                d[o],
+                d[o + 1]
+            );
         }
     }
 }
@@ -267,7 +284,8 @@ fn a_touchdown_reports_its_least_tail_clearance() {
         let r = run(&load(EXAMPLE, &[&format!("scenario.forward_speed={speed}")]));
         let least = r.metric("aircraft_min_tail_clearance");
         let (z, pitch) = (column(&r, "aircraft.z"), column(&r, "aircraft.pitch"));
-        let rows = z.iter().zip(pitch).map(|(z, p)| -z - 15.9 * p.to_radians().sin() + 0.6 * p.to_radians().cos()).fold(f64::INFINITY, f64::min);
+        let rows =
+            z.iter().zip(pitch).map(|(z, p)| -z - 15.9 * p.to_radians().sin() + 0.6 * p.to_radians().cos()).fold(f64::INFINITY, f64::min);
         assert!(rows >= least - 1e-12 && rows - least < 0.01, "{speed} m/s: {least} against the rows' {rows}");
         let max_pitch = r.metric("aircraft_max_pitch");
         // At 62 m/s the nose is held off all the way: the summary says so instead of
@@ -291,7 +309,9 @@ fn a_touchdown_reports_its_least_tail_clearance() {
 #[test]
 fn the_approach_speed_can_be_a_multiple_of_the_stall_speed() {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml"))).unwrap().replace("../components", &root().join("studies/components").display().to_string());
+    let text = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml")))
+        .unwrap()
+        .replace("../components", &root().join("studies/components").display().to_string());
     let p = dir.path().join("case.toml");
     std::fs::write(&p, text.replace("forward_speed = 70.0", "speed_over_stall = 1.23")).unwrap();
     let base = gearsim::config::load(&p, &[]).unwrap();
@@ -301,8 +321,15 @@ fn the_approach_speed_can_be_a_multiple_of_the_stall_speed() {
         let w = (mass + 1200.0) * G;
         let vs = (2.0 * w / (1.225 * 122.35 * 2.40)).sqrt();
         assert!((r.result.model.drop_weight() - w).abs() < 1e-6 * w);
-        assert!((r.metric("aircraft_approach_speed") - 1.23 * vs).abs() < 1e-9, "{mass} kg: {} against {}", r.metric("aircraft_approach_speed"), 1.23 * vs);
-        let fast = base.patched(&[("mass".to_string(), "aircraft.mass".to_string(), toml::Value::Float(mass))]).expect("a number the fast path sets");
+        assert!(
+            (r.metric("aircraft_approach_speed") - 1.23 * vs).abs() < 1e-9,
+            "{mass} kg: {} against {}",
+            r.metric("aircraft_approach_speed"),
+            1.23 * vs
+        );
+        let fast = base
+            .patched(&[("mass".to_string(), "aircraft.mass".to_string(), toml::Value::Float(mass))])
+            .expect("a number the fast path sets");
         assert_eq!(run(&fast).metric("left_main_peak_vertical_load").to_bits(), r.metric("left_main_peak_vertical_load").to_bits());
     }
     let e = gearsim::config::load(&p, &["scenario.speed_over_stall=0.9".to_string()]).unwrap_err().to_string();
@@ -313,7 +340,10 @@ fn the_approach_speed_can_be_a_multiple_of_the_stall_speed() {
     let over = run(&load(EXAMPLE, &["scenario.speed_over_stall=1.23"]));
     assert_eq!(over.metric("left_main_peak_vertical_load").to_bits(), run(&base).metric("left_main_peak_vertical_load").to_bits());
     let back = run(&gearsim::config::load(&p, &["scenario.forward_speed=70.0".to_string()]).unwrap());
-    assert_eq!(back.metric("left_main_peak_vertical_load").to_bits(), run(&load(EXAMPLE, &[])).metric("left_main_peak_vertical_load").to_bits());
+    assert_eq!(
+        back.metric("left_main_peak_vertical_load").to_bits(),
+        run(&load(EXAMPLE, &[])).metric("left_main_peak_vertical_load").to_bits()
+    );
     // An aircraft without a lift table has no stall speed: refused at load (so by `gearsim
     // check`), naming the aircraft file, not at the trim.
     let aircraft = std::fs::read_to_string(root().join("studies/components/aircraft/single_aisle.toml")).unwrap();
@@ -321,7 +351,13 @@ fn the_approach_speed_can_be_a_multiple_of_the_stall_speed() {
     let linear = dir.path().join("linear_lift.toml");
     std::fs::write(&linear, format!("{head}{}", &tail[tail.find("\n[").unwrap()..])).unwrap();
     let q = dir.path().join("linear.toml");
-    std::fs::write(&q, std::fs::read_to_string(&p).unwrap().replace(&root().join("studies/components/aircraft/single_aisle.toml").display().to_string(), &linear.display().to_string())).unwrap();
+    std::fs::write(
+        &q,
+        std::fs::read_to_string(&p)
+            .unwrap()
+            .replace(&root().join("studies/components/aircraft/single_aisle.toml").display().to_string(), &linear.display().to_string()),
+    )
+    .unwrap();
     let e = gearsim::config::load(&q, &[]).unwrap_err().to_string();
     assert!(e.contains("scenario.speed_over_stall") && e.contains("lift table") && e.contains("linear_lift.toml"), "{e}");
 }
@@ -337,7 +373,8 @@ fn sideslip_approach_trims_rudder_aileron_and_roll() {
     use gearsim::model::five_dof::state as fd;
     use gearsim::model::rigid_body::{state as rb, RigidBodyModel};
     let src = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml"))).unwrap();
-    let scenario = src[src.find("[scenario]").unwrap()..].replace("initial_clearance = 0.0", "initial_clearance = 2.0\nside_velocity = 1.5");
+    let scenario =
+        src[src.find("[scenario]").unwrap()..].replace("initial_clearance = 0.0", "initial_clearance = 2.0\nside_velocity = 1.5");
     for kind in ["rigid_body", "five_dof"] {
         let (_dir, cfg) = variant(EXAMPLE, &lateral_aircraft(kind), &scenario);
         let model = assemble(&cfg).unwrap();
@@ -379,7 +416,11 @@ fn touchdown_and_weight_on_wheels_triggers_fire_at_their_instants() {
     let extra = "\n[[events]]\ninput = \"reverse\"\nwhen = { touchdown = \"nose\" }\nset = 1.0\n";
     let (_d, cfg) = crate::common::load_with(EXAMPLE, extra, &["output.every=1", "output.channels=[\"all\"]"]);
     let r = run(&cfg);
-    let (t, s, sp) = (r.history.column("time").unwrap(), r.history.column("gear.left_main.oleo.stroke").unwrap(), r.history.column("input.spoiler").unwrap());
+    let (t, s, sp) = (
+        r.history.column("time").unwrap(),
+        r.history.column("gear.left_main.oleo.stroke").unwrap(),
+        r.history.column("input.spoiler").unwrap(),
+    );
     let k = sp.iter().position(|v| *v > 0.0).expect("the spoilers deploy");
     let t_on = t[k - 1];
     let i = s.iter().position(|v| *v >= gearsim::system::inputs::WOW_STROKE).unwrap();
@@ -442,7 +483,9 @@ fn six_and_five_dof_with_no_lateral_input_equal_three_dof() {
 fn five_dof_drift_landing_holds_roll_and_closes_energy() {
     let src = std::fs::read_to_string(root().join(format!("studies/configs/{EXAMPLE}.toml"))).unwrap();
     let own = &src[src.find("[scenario]").unwrap()..];
-    let scenario = own.replace("initial_clearance = 0.0", "initial_clearance = 0.0\nside_velocity = 1.5").replace("[output]", "[output]\nchannels = [\"aircraft.roll\", \"aircraft.roll_constraint_moment\", \"aircraft.heading\"]\n#");
+    let scenario = own
+        .replace("initial_clearance = 0.0", "initial_clearance = 0.0\nside_velocity = 1.5")
+        .replace("[output]", "[output]\nchannels = [\"aircraft.roll\", \"aircraft.roll_constraint_moment\", \"aircraft.heading\"]\n#");
     let (_dir, cfg) = variant(EXAMPLE, &lateral_aircraft("five_dof"), &scenario);
     let r = run(&cfg);
     assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
@@ -465,7 +508,13 @@ fn roll_on_a_five_dof_aircraft_is_refused() {
     let head = &src[..src.find("[scenario]").unwrap()];
     let line = head.lines().find(|l| l.starts_with("aircraft = ")).unwrap();
     let p = dir.path().join("case.toml");
-    std::fs::write(&p, head.replace(line, &format!("aircraft = \"{}\"", a.display())).replace("../components", &root().join("studies/components").display().to_string()) + own).unwrap();
+    std::fs::write(
+        &p,
+        head.replace(line, &format!("aircraft = \"{}\"", a.display()))
+            .replace("../components", &root().join("studies/components").display().to_string())
+            + own,
+    )
+    .unwrap();
     let e = gearsim::config::load(&p, &[]).unwrap_err().to_string();
     assert!(e.contains("scenario.roll") && e.contains("rigid_body"), "{e}");
 }
@@ -592,16 +641,20 @@ fn ground_start_is_static() {
 #[test]
 fn engine_failure_halves_thrust_and_yaws() {
     for kind in ["rigid_body", "five_dof"] {
-    let scenario = "[scenario]\nkind = \"touchdown\"\nstart = \"ground\"\nsink_rate = 0.0\nforward_speed = 40.0\nthrottle = 1.0\nduration = 3.0\n\n[[events]]\ninput = \"failed_engine\"\nwhen = { time = 1.0 }\nset = 1.0\n\n[output]\nevery = 1\nchannels = [\"aircraft.thrust\", \"aircraft.yaw_rate\"]\n";
-    let (_dir, cfg) = on_airframe(kind, Some(scenario));
-    let r = run(&cfg);
-    let (t, thrust, yaw) = (r.history.column("time").unwrap(), r.history.column("aircraft.thrust").unwrap(), r.history.column("aircraft.yaw_rate").unwrap());
-    let before = thrust[t.iter().position(|v| *v >= 0.99).unwrap()];
-    let k = t.iter().position(|v| *v >= 1.0).unwrap();
-    let after = thrust[k + 1];
-    assert!((after / before - 0.5).abs() < 0.02, "thrust {before} → {after}");
-    assert!(yaw[..k].iter().all(|v| v.abs() < 1e-9), "no yaw before the failure");
-    assert!(*yaw.last().unwrap() < -1e-3, "{kind}: yaw rate {} deg/s after the failure", yaw.last().unwrap());
+        let scenario = "[scenario]\nkind = \"touchdown\"\nstart = \"ground\"\nsink_rate = 0.0\nforward_speed = 40.0\nthrottle = 1.0\nduration = 3.0\n\n[[events]]\ninput = \"failed_engine\"\nwhen = { time = 1.0 }\nset = 1.0\n\n[output]\nevery = 1\nchannels = [\"aircraft.thrust\", \"aircraft.yaw_rate\"]\n";
+        let (_dir, cfg) = on_airframe(kind, Some(scenario));
+        let r = run(&cfg);
+        let (t, thrust, yaw) = (
+            r.history.column("time").unwrap(),
+            r.history.column("aircraft.thrust").unwrap(),
+            r.history.column("aircraft.yaw_rate").unwrap(),
+        );
+        let before = thrust[t.iter().position(|v| *v >= 0.99).unwrap()];
+        let k = t.iter().position(|v| *v >= 1.0).unwrap();
+        let after = thrust[k + 1];
+        assert!((after / before - 0.5).abs() < 0.02, "thrust {before} → {after}");
+        assert!(yaw[..k].iter().all(|v| v.abs() < 1e-9), "no yaw before the failure");
+        assert!(*yaw.last().unwrap() < -1e-3, "{kind}: yaw rate {} deg/s after the failure", yaw.last().unwrap());
     }
 }
 
@@ -622,7 +675,12 @@ fn drift_landing_loads_the_legs_sideways() {
     let r = run(&cfg);
     assert!(r.energy_balance_error < 1e-6, "{:e}", r.energy_balance_error);
     let col = |n: &str| r.history.column(n).unwrap_or_else(|| panic!("{n}"));
-    let (fy, fz, vy, u) = (col("gear.left_main.wheel[0].tyre.side_force"), col("gear.left_main.wheel[0].tyre.vertical_force"), col("gear.left_main.wheel[0].tyre.lateral_velocity"), col("aircraft.u"));
+    let (fy, fz, vy, u) = (
+        col("gear.left_main.wheel[0].tyre.side_force"),
+        col("gear.left_main.wheel[0].tyre.vertical_force"),
+        col("gear.left_main.wheel[0].tyre.lateral_velocity"),
+        col("aircraft.u"),
+    );
     let k = (0..fz.len()).max_by(|&a, &b| fz[a].total_cmp(&fz[b])).unwrap();
     let expect = -7.0 * fz[k] * vy[k] / u[k];
     assert!((fy[k] / expect - 1.0).abs() < 0.1, "side force {} N against −C·F_z·V_y/V = {expect} N", fy[k]);
@@ -645,9 +703,15 @@ fn linearised_flexible_aircraft_has_its_airframe_modes() {
     let (x0, _) = s.initial_state(&mut sim).unwrap();
     let lin = gearsim::scenario::linearise::linearise(&mut sim, 0.0, &x0, &[]);
     assert_eq!(lin.a.nrows(), model.ledger_offset);
-    let mu: f64 = model.legs.iter().filter(|l| l.name.contains("main")).map(|l| l.axle.mass * 0.15f64.powi(2)).sum::<f64>() + model.legs.iter().find(|l| l.name == "nose").unwrap().axle.mass * 0.05f64.powi(2);
+    let mu: f64 = model.legs.iter().filter(|l| l.name.contains("main")).map(|l| l.axle.mass * 0.15f64.powi(2)).sum::<f64>()
+        + model.legs.iter().find(|l| l.name == "nose").unwrap().axle.mass * 0.05f64.powi(2);
     let expect = 2.8 * (3000.0 / (3000.0 + mu)).sqrt();
-    let wing = lin.modes.iter().filter(|m| m.imag > 0.0).min_by(|a, b| (a.natural_frequency - expect).abs().total_cmp(&(b.natural_frequency - expect).abs())).unwrap();
+    let wing = lin
+        .modes
+        .iter()
+        .filter(|m| m.imag > 0.0)
+        .min_by(|a, b| (a.natural_frequency - expect).abs().total_cmp(&(b.natural_frequency - expect).abs()))
+        .unwrap();
     eprintln!("wing {:.4} Hz (expected {expect:.4}), ζ {:.4}, {:?}", wing.natural_frequency, wing.damping_ratio, &wing.participation[..2]);
     assert!((wing.natural_frequency / expect - 1.0).abs() < 1e-2, "wing mode at {:.4} Hz, expected {expect:.4} Hz", wing.natural_frequency);
     assert!((wing.damping_ratio - 0.02).abs() < 5e-3, "ζ = {}", wing.damping_ratio);
@@ -718,7 +782,14 @@ fn steady_turn_side_loads_are_the_lateral_acceleration() {
 /// closed form leaves that out.
 #[test]
 fn aircraft_on_its_gear_has_the_rigid_body_heave_and_pitch_modes() {
-    let o = ["scenario.start=\"ground\"", "scenario.sink_rate=0", "scenario.forward_speed=0.01", "oleo.friction.seal_coefficient=0", "oleo.friction.bearing_coefficient=0", "tyre.vertical_damping=0"];
+    let o = [
+        "scenario.start=\"ground\"",
+        "scenario.sink_rate=0",
+        "scenario.forward_speed=0.01",
+        "oleo.friction.seal_coefficient=0",
+        "oleo.friction.bearing_coefficient=0",
+        "tyre.vertical_damping=0",
+    ];
     let cfg = load(EXAMPLE, &o);
     let lin = gearsim::scenario::linearise::linearise_case(&cfg, None, &[]).unwrap();
     let model = assemble(&cfg).unwrap();
@@ -745,7 +816,14 @@ fn aircraft_on_its_gear_has_the_rigid_body_heave_and_pitch_modes() {
     let disc = (b * b - 4.0 * a * c).sqrt();
     let hz = |w2: f64| w2.sqrt() / (2.0 * std::f64::consts::PI);
     let (low, high) = (hz((-b - disc) / (2.0 * a)), hz((-b + disc) / (2.0 * a)));
-    let near = |f: f64| lin.modes.iter().filter(|m| m.imag > 0.0).map(|m| m.natural_frequency).min_by(|p, q| (p - f).abs().total_cmp(&(q - f).abs())).unwrap();
+    let near = |f: f64| {
+        lin.modes
+            .iter()
+            .filter(|m| m.imag > 0.0)
+            .map(|m| m.natural_frequency)
+            .min_by(|p, q| (p - f).abs().total_cmp(&(q - f).abs()))
+            .unwrap()
+    };
     eprintln!("heave/pitch closed form {low:.4} and {high:.4} Hz, linearised {:.4} and {:.4} Hz", near(low), near(high));
     assert!((near(high) / high - 1.0).abs() < 1e-3, "heave: closed form {high} Hz, linearised {} Hz", near(high));
     assert!((near(low) / low - 1.0).abs() < 6e-2, "pitch: closed form {low} Hz, linearised {} Hz", near(low));
@@ -759,13 +837,24 @@ fn aircraft_on_its_gear_has_the_rigid_body_heave_and_pitch_modes() {
 /// carrying the leg is what differs.
 #[test]
 fn whole_aircraft_shimmy_matches_the_rig_with_the_same_leg() {
-    let o = ["scenario.steering=0", "scenario.speed=60", "scenario.kick_torque=2000", "scenario.duration=4", "scenario.window=1", "output.every=1"];
+    let o = [
+        "scenario.steering=0",
+        "scenario.speed=60",
+        "scenario.kick_torque=2000",
+        "scenario.duration=4",
+        "scenario.window=1",
+        "output.every=1",
+    ];
     let air = run(&load("single_aisle_taxi_turn", &o));
     let load_n = *crate::common::column(&air, "gear.nose.vertical_load").last().unwrap();
     let cfg = load("single_aisle_taxi_turn", &[]);
     let leg = &cfg.system.legs.iter().find(|l| l.name == "nose").unwrap().structure;
     let (k, c) = (leg.side_stiffness.unwrap_or(leg.fore_aft_stiffness), leg.side_damping.unwrap_or(leg.fore_aft_damping));
-    let o = [format!("scenario.vertical_load={load_n}"), format!("gear.nose.structure.side_stiffness={k}"), format!("gear.nose.structure.side_damping={c}")];
+    let o = [
+        format!("scenario.vertical_load={load_n}"),
+        format!("gear.nose.structure.side_stiffness={k}"),
+        format!("gear.nose.structure.side_damping={c}"),
+    ];
     let refs: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
     let rig = run(&load("nose_gear_shimmy_rig", &refs));
     let (za, zr) = (air.metric("nose_shimmy_damping"), rig.metric("nose_shimmy_damping"));
@@ -835,11 +924,24 @@ fn parked_on_a_slope_the_locked_brakes_hold_the_slope_force() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("sloped.toml"), "friction_scale = 1.0\nslope = 0.02\ncrown = 0.015\n").unwrap();
     let src = std::fs::read_to_string(crate::common::example("single_aisle_pivot")).unwrap();
-    let text = src.replace("../components/runway/dry_runway.toml", &dir.path().join("sloped.toml").display().to_string()).replace("../components", &root().join("studies/components").display().to_string());
-    let locks: String = (0..2).map(|w| format!("\n[[events]]\ninput = \"gear.right_main.wheel[{w}].brake_lock\"\nwhen = {{ time = 0.0 }}\nset = 1.0\n")).collect();
+    let text = src
+        .replace("../components/runway/dry_runway.toml", &dir.path().join("sloped.toml").display().to_string())
+        .replace("../components", &root().join("studies/components").display().to_string());
+    let locks: String = (0..2)
+        .map(|w| format!("\n[[events]]\ninput = \"gear.right_main.wheel[{w}].brake_lock\"\nwhen = {{ time = 0.0 }}\nset = 1.0\n"))
+        .collect();
     let p = dir.path().join("parked.toml");
     std::fs::write(&p, text + &locks).unwrap();
-    let o: Vec<String> = ["scenario.speed=0.01", "scenario.steering=0", "scenario.throttle=0", "scenario.duration=20", "output.every=1", "output.channels=[\"all\"]"].map(String::from).to_vec();
+    let o: Vec<String> = [
+        "scenario.speed=0.01",
+        "scenario.steering=0",
+        "scenario.throttle=0",
+        "scenario.duration=20",
+        "output.every=1",
+        "output.channels=[\"all\"]",
+    ]
+    .map(String::from)
+    .to_vec();
     let cfg = gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"));
     let r = run(&cfg);
     let t = crate::common::column(&r, "time");
@@ -856,7 +958,9 @@ fn parked_on_a_slope_the_locked_brakes_hold_the_slope_force() {
         s / w
     };
     let model = assemble(&cfg).unwrap();
-    let tyres = |q: &str| -> Vec<String> { model.legs.iter().flat_map(|l| (0..l.wheels.len()).map(move |w| format!("gear.{}.wheel[{w}].tyre.{q}", l.name))).collect() };
+    let tyres = |q: &str| -> Vec<String> {
+        model.legs.iter().flat_map(|l| (0..l.wheels.len()).map(move |w| format!("gear.{}.wheel[{w}].tyre.{q}", l.name))).collect()
+    };
     let (drag, fz) = (mean(&tyres("drag")), mean(&tyres("vertical_force")));
     assert!((drag / (-0.02 * fz) - 1.0).abs() < 2e-2, "Σ drag {drag} N against −s·ΣF_z {}", -0.02 * fz);
     let u = crate::common::column(&r, "aircraft.u");
@@ -921,17 +1025,25 @@ fn measured_profile_is_the_bump_it_samples() {
     }
     std::fs::write(dir.path().join("bump.csv"), csv).unwrap();
     std::fs::write(dir.path().join("measured.toml"), "friction_scale = 1.0\n[measured]\nfile = \"bump.csv\"\n").unwrap();
-    std::fs::write(dir.path().join("analytic.toml"), format!("friction_scale = 1.0\n[[bumps]]\nstart = {start}\nlength = {length}\nheight = {height}\n")).unwrap();
+    std::fs::write(
+        dir.path().join("analytic.toml"),
+        format!("friction_scale = 1.0\n[[bumps]]\nstart = {start}\nlength = {length}\nheight = {height}\n"),
+    )
+    .unwrap();
     let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
     let ran = |runway: &str| {
-        let text = src.replace("../components/runway/rough_runway_class_a.toml", &dir.path().join(runway).display().to_string()).replace("../components", &root().join("studies/components").display().to_string());
+        let text = src
+            .replace("../components/runway/rough_runway_class_a.toml", &dir.path().join(runway).display().to_string())
+            .replace("../components", &root().join("studies/components").display().to_string());
         let p = dir.path().join(format!("case_{runway}"));
         std::fs::write(&p, text).unwrap();
         let o: Vec<String> = ["scenario.speed=20", "scenario.duration=8", "scenario.window=7"].map(String::from).to_vec();
         run(&gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}")))
     };
     let (m, a) = (ran("measured.toml"), ran("analytic.toml"));
-    for name in ["nose_peak_vertical_load", "left_main_peak_vertical_load", "cg_vertical_acceleration_peak", "cockpit_vertical_acceleration_peak"] {
+    for name in
+        ["nose_peak_vertical_load", "left_main_peak_vertical_load", "cg_vertical_acceleration_peak", "cockpit_vertical_acceleration_peak"]
+    {
         let (x, y) = (m.metric(name), a.metric(name));
         assert!((x / y - 1.0).abs() < 1e-3, "{name}: measured {x}, analytic {y}");
     }
@@ -953,7 +1065,12 @@ fn takeoff_lifts_off_where_lift_carries_the_weight() {
     assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
     let (vlof, xlof) = (r.metric("liftoff_speed"), r.metric("liftoff_distance"));
     assert!(vlof > 70.0 && (1000.0..2200.0).contains(&xlof), "lift-off at {vlof} m/s, {xlof} m");
-    assert!(r.metric("screen_distance") > xlof && r.metric("min_tail_clearance") > 0.0, "screen {}, tail {}", r.metric("screen_distance"), r.metric("min_tail_clearance"));
+    assert!(
+        r.metric("screen_distance") > xlof && r.metric("min_tail_clearance") > 0.0,
+        "screen {}, tail {}",
+        r.metric("screen_distance"),
+        r.metric("min_tail_clearance")
+    );
     let t = crate::common::column(&r, "time");
     let k = t.iter().position(|&x| x >= r.metric("liftoff_time")).unwrap();
     let model = assemble(&cfg).unwrap();
@@ -979,7 +1096,12 @@ fn rejected_takeoff_stops_on_its_brakes() {
     let cfg = load("single_aisle_rto", &[]);
     let r = run(&cfg);
     assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
-    assert!(r.metric("final_speed") <= 0.25 && r.metric("liftoff_time").is_nan(), "final speed {}, lift-off {}", r.metric("final_speed"), r.metric("liftoff_time"));
+    assert!(
+        r.metric("final_speed") <= 0.25 && r.metric("liftoff_time").is_nan(),
+        "final speed {}, lift-off {}",
+        r.metric("final_speed"),
+        r.metric("liftoff_time")
+    );
     let model = assemble(&cfg).unwrap();
     let mass = model.airframe.mass() + model.legs.iter().map(|l| l.axle.mass).sum::<f64>();
     let kinetic = 0.5 * mass * 65.0 * 65.0;
@@ -999,7 +1121,9 @@ fn measured_profile_file_errors_name_the_file_and_row() {
     let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
     let try_runway = |runway: &str| {
         std::fs::write(dir.path().join("runway.toml"), runway).unwrap();
-        let text = src.replace("../components/runway/rough_runway_class_a.toml", &dir.path().join("runway.toml").display().to_string()).replace("../components", &root().join("studies/components").display().to_string());
+        let text = src
+            .replace("../components/runway/rough_runway_class_a.toml", &dir.path().join("runway.toml").display().to_string())
+            .replace("../components", &root().join("studies/components").display().to_string());
         let p = dir.path().join("case.toml");
         std::fs::write(&p, text).unwrap();
         gearsim::config::load(&p, &[]).err().map(|e| e.to_string()).unwrap_or_default()
@@ -1078,7 +1202,9 @@ fn aft_cg_unloads_the_nose_until_the_aircraft_tips() {
         last = (share, angle);
     }
     let cfg = load("single_aisle_takeoff", &["aircraft.cg=[-17.8, 0.0, 0.907]", "scenario.throttle=0.0", "scenario.duration=1.0"]);
-    let e = gearsim::scenario::run_case(&cfg, None::<&mut gearsim::record::History>, &mut Quiet).err().expect("a CG behind the mains has no standing trim");
+    let e = gearsim::scenario::run_case(&cfg, None::<&mut gearsim::record::History>, &mut Quiet)
+        .err()
+        .expect("a CG behind the mains has no standing trim");
     assert!(e.to_string().contains("trim"), "{e}");
 }
 

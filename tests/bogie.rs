@@ -84,7 +84,12 @@ fn wide_body_takes_off_on_its_bogies() {
         let a = column(&r, &format!("gear.{leg}.bogie.axle[1].vertical_load"))[0];
         assert!((f / a - 1.0).abs() < 0.05, "{leg}: front {f} N, aft {a} N at the start");
         let p = column(&r, &format!("gear.{leg}.bogie.pitch"));
-        assert!(p[0].abs() < 0.05 && (p.last().unwrap() - 0.2).abs() < 0.03, "{leg}: pitch {} at the start, {} at the end", p[0], p.last().unwrap());
+        assert!(
+            p[0].abs() < 0.05 && (p.last().unwrap() - 0.2).abs() < 0.03,
+            "{leg}: pitch {} at the start, {} at the end",
+            p[0],
+            p.last().unwrap()
+        );
     }
     let (vlof, xlof) = (r.metric("liftoff_speed"), r.metric("liftoff_distance"));
     assert!((80.0..95.0).contains(&vlof) && (1200.0..2600.0).contains(&xlof), "lift-off at {vlof} m/s, {xlof} m");
@@ -101,7 +106,11 @@ fn wide_body_takes_off_on_its_bogies() {
     let w = column(&r, "aircraft.w");
     let climb = -(w[k + 1] - w[k - 1]) / (t[k + 1] - t[k - 1]);
     let mass = weight / G;
-    assert!(carried > weight && ((carried - weight - mass * climb) / weight).abs() < 1e-2, "L + T·sin θ = {carried} N against the weight {weight} N and m·a = {} N", mass * climb);
+    assert!(
+        carried > weight && ((carried - weight - mass * climb) / weight).abs() < 1e-2,
+        "L + T·sin θ = {carried} N against the weight {weight} N and m·a = {} N",
+        mass * climb
+    );
 }
 
 /// The damper bogie braked on the forward-moving drop (sunk at 1 m/s with no lift so the
@@ -114,14 +123,26 @@ fn wide_body_takes_off_on_its_bogies() {
 fn brake_torque_pitches_a_bogie_without_brake_rods() {
     let src = std::fs::read_to_string(crate::common::example(DAMPER)).unwrap();
     let components = crate::common::root().join("studies/components").display().to_string();
-    let text = src.replace("../components", &components).replace("wheel_count = 4", &format!("wheel_count = 4\nbrake = \"{components}/brake/single_aisle_carbon.toml\""))
+    let text = src
+        .replace("../components", &components)
+        .replace("wheel_count = 4", &format!("wheel_count = 4\nbrake = \"{components}/brake/single_aisle_carbon.toml\""))
         + "\n[[events]]\ninput = \"brake_command\"\nwhen = { time = 0.3 }\nramp_to = 12.0e6\nramp_time = 0.05\n";
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("braked.toml");
     std::fs::write(&p, text).unwrap();
     let mut ratios = Vec::new();
     for rods in [false, true] {
-        let o: Vec<String> = ["scenario.lift_factor=0", "scenario.sink_rate=1.0", "scenario.duration=1.6", "output.every=1", "output.channels=[\"all\"]", &format!("gear.main.bogie.brake_rods={rods}")].iter().map(|s| s.to_string()).collect();
+        let o: Vec<String> = [
+            "scenario.lift_factor=0",
+            "scenario.sink_rate=1.0",
+            "scenario.duration=1.6",
+            "output.every=1",
+            "output.channels=[\"all\"]",
+            &format!("gear.main.bogie.brake_rods={rods}"),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
         let cfg = gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"));
         let r = run(&cfg);
         assert!(r.energy_balance_error < 1e-6, "rods {rods}: {:e}", r.energy_balance_error);
@@ -149,7 +170,10 @@ fn brake_torque_pitches_a_bogie_without_brake_rods() {
 /// closes its ledger with the platform's work.
 #[test]
 fn bogie_on_the_shaker_trims_level_and_closes_its_ledger() {
-    let cfg = load(DAMPER, &["scenario={kind=\"shaker\", amplitude=1e-3, frequency=2.0, duration=3.0}", "output.every=1", "output.channels=[\"all\"]"]);
+    let cfg = load(
+        DAMPER,
+        &["scenario={kind=\"shaker\", amplitude=1e-3, frequency=2.0, duration=3.0}", "output.every=1", "output.channels=[\"all\"]"],
+    );
     let r = run(&cfg);
     assert!(r.trim.converged);
     let (f, a) = (column(&r, "gear.main.bogie.axle[0].vertical_load")[0], column(&r, "gear.main.bogie.axle[1].vertical_load")[0]);

@@ -47,13 +47,22 @@ fn constant_torque_stop_matches_its_closed_form() {
     let i = cfg.system.legs[0].wheels[0].1.inertia;
     let u = column(&r, "aircraft.u");
     let k = u.iter().position(|v| *v < 30.0).unwrap();
-    let (rl, re, kappa) = (column(&r, "gear.main.wheel[0].tyre.loaded_radius")[k], column(&r, "gear.main.wheel[0].tyre.rolling_radius")[k], column(&r, "gear.main.wheel[0].tyre.slip")[k]);
+    let (rl, re, kappa) = (
+        column(&r, "gear.main.wheel[0].tyre.loaded_radius")[k],
+        column(&r, "gear.main.wheel[0].tyre.rolling_radius")[k],
+        column(&r, "gear.main.wheel[0].tyre.slip")[k],
+    );
     let a = 2.0 * t / (m * rl + 2.0 * i * (1.0 - kappa) / re);
     let (v0, v1) = (60.0, 5.0);
     let (s, time) = ((v0 * v0 - v1 * v1) / (2.0 * a), (v0 - v1) / a);
     let (ds, dt) = (r.metric("stopping_distance") / s - 1.0, r.metric("stopping_time") / time - 1.0);
     eprintln!("closed form: distance {ds:+.3e}, time {dt:+.3e}");
-    assert!(ds.abs() < 1e-4 && dt.abs() < 1e-4, "distance {} vs {s} ({ds:+.2e}), time {} vs {time} ({dt:+.2e})", r.metric("stopping_distance"), r.metric("stopping_time"));
+    assert!(
+        ds.abs() < 1e-4 && dt.abs() < 1e-4,
+        "distance {} vs {s} ({ds:+.2e}), time {} vs {time} ({dt:+.2e})",
+        r.metric("stopping_distance"),
+        r.metric("stopping_time")
+    );
     assert!((r.metric("main_peak_brake_torque") - t).abs() < 1e-9 * t);
 }
 
@@ -94,7 +103,10 @@ fn stop_closes_its_energy_with_the_brake_heat() {
 /// to rest on the tyres' sliding friction.
 #[test]
 fn too_much_pressure_locks_the_wheels_and_they_stay_locked() {
-    let (_d, cfg) = rig(&[("brake_pressure = 10.0e6", "brake_pressure = 20.7e6")], &["runway.friction_scale=0.4", "output.every=1", "output.channels=[\"gear.main.wheel[0].omega\", \"aircraft.u\", \"time\"]"]);
+    let (_d, cfg) = rig(
+        &[("brake_pressure = 10.0e6", "brake_pressure = 20.7e6")],
+        &["runway.friction_scale=0.4", "output.every=1", "output.channels=[\"gear.main.wheel[0].omega\", \"aircraft.u\", \"time\"]"],
+    );
     let r = run(&cfg);
     let (t, w, u) = (column(&r, "time"), column(&r, "gear.main.wheel[0].omega"), column(&r, "aircraft.u"));
     let locked = t.iter().zip(w).position(|(_, w)| w.abs() < 1e-3).expect("the wheel locks");
@@ -163,9 +175,15 @@ fn antiskid_laws_rank_by_efficiency_on_a_wet_runway() {
 /// deceleration beats 25.735's 3.05 m/s² design landing stop.
 #[test]
 fn dry_to_flooded_transition_gives_a_deep_skid_and_recovery() {
-    let (_d, cfg) = dyno("dynamometer_wet_patch", Some("mark2_pbm"), "", &["output.every=1", "output.channels=[\"gear.wheel.wheel[0].tyre.peripheral_speed\", \"aircraft.u\", \"aircraft.x\"]"]);
+    let (_d, cfg) = dyno(
+        "dynamometer_wet_patch",
+        Some("mark2_pbm"),
+        "",
+        &["output.every=1", "output.channels=[\"gear.wheel.wheel[0].tyre.peripheral_speed\", \"aircraft.u\", \"aircraft.x\"]"],
+    );
     let r = run(&cfg);
-    let (t, w, u, x) = (column(&r, "time"), column(&r, "gear.wheel.wheel[0].tyre.peripheral_speed"), column(&r, "aircraft.u"), column(&r, "aircraft.x"));
+    let (t, w, u, x) =
+        (column(&r, "time"), column(&r, "gear.wheel.wheel[0].tyre.peripheral_speed"), column(&r, "aircraft.u"), column(&r, "aircraft.x"));
     let ratio = |k: usize| w[k] / u[k];
     let on_patch: Vec<usize> = (0..t.len()).filter(|&k| x[k] >= 300.0 && x[k] < 400.0).collect();
     let deepest = on_patch.iter().map(|&k| ratio(k)).fold(f64::INFINITY, f64::min);
@@ -234,7 +252,11 @@ fn a_user_law_replaces_the_configured_one() {
 fn braking_transfers_load_to_the_nose_by_the_lever_arms() {
     let dir = tempfile::tempdir().unwrap();
     let bare = dir.path().join("bare.toml");
-    std::fs::write(&bare, "kind = \"longitudinal\"\nmass = 62757.0\npitch_inertia = 3.781e6\ncg = [-16.680, 0.0, 0.907]\nlift = \"prescribed\"\n").unwrap();
+    std::fs::write(
+        &bare,
+        "kind = \"longitudinal\"\nmass = 62757.0\npitch_inertia = 3.781e6\ncg = [-16.680, 0.0, 0.907]\nlift = \"prescribed\"\n",
+    )
+    .unwrap();
     let src = std::fs::read_to_string(root().join("studies/configs/single_aisle_touchdown_3p05.toml")).unwrap();
     let head = &src[..src.find("[scenario]").unwrap()];
     let line = head.lines().find(|l| l.starts_with("aircraft = ")).unwrap();
@@ -261,7 +283,11 @@ fn braking_transfers_load_to_the_nose_by_the_lever_arms() {
     let k = (a + b) / 2;
     let unsprung = |leg: &str| m.legs.iter().find(|l| l.name == leg).unwrap().axle.mass;
     let ma = m.airframe.mass();
-    let bodies = [(ma, column(&r, "aircraft.x")[k], column(&r, "aircraft.z")[k]), (unsprung("nose"), column(&r, "gear.nose.axle.x")[k], column(&r, "gear.nose.axle.z")[k]), (2.0 * unsprung("left_main"), column(&r, "gear.left_main.axle.x")[k], column(&r, "gear.left_main.axle.z")[k])];
+    let bodies = [
+        (ma, column(&r, "aircraft.x")[k], column(&r, "aircraft.z")[k]),
+        (unsprung("nose"), column(&r, "gear.nose.axle.x")[k], column(&r, "gear.nose.axle.z")[k]),
+        (2.0 * unsprung("left_main"), column(&r, "gear.left_main.axle.x")[k], column(&r, "gear.left_main.axle.z")[k]),
+    ];
     let mt: f64 = bodies.iter().map(|b| b.0).sum();
     let xc = bodies.iter().map(|b| b.0 * b.1).sum::<f64>() / mt;
     let h = -bodies.iter().map(|b| b.0 * b.2).sum::<f64>() / mt;
@@ -269,7 +295,10 @@ fn braking_transfers_load_to_the_nose_by_the_lever_arms() {
     let w = m.drop_weight();
     let expect = (w * (xc - xm) + mt * decel * h) / (xn - xm);
     assert!(decel > 1.0, "it brakes: {decel} m/s²");
-    assert!((f_n / expect - 1.0).abs() < 1e-2, "nose {f_n:.0} N against the moment balance {expect:.0} N (a = {decel:.3} m/s², h = {h:.3} m)");
+    assert!(
+        (f_n / expect - 1.0).abs() < 1e-2,
+        "nose {f_n:.0} N against the moment balance {expect:.0} N (a = {decel:.3} m/s², h = {h:.3} m)"
+    );
 }
 
 /// Brakes hold the aircraft: standing on the runway at half throttle with the main brakes
@@ -292,7 +321,8 @@ fn brakes_hold_the_aircraft_at_thrust_without_creep() {
     std::fs::write(&p, text).unwrap();
     let cfg = gearsim::config::load(&p, &[]).unwrap_or_else(|e| panic!("{e}"));
     let r = run(&cfg);
-    let (t, x, w, thrust) = (column(&r, "time"), column(&r, "aircraft.x"), column(&r, "gear.left_main.wheel[0].omega"), column(&r, "aircraft.thrust"));
+    let (t, x, w, thrust) =
+        (column(&r, "time"), column(&r, "aircraft.x"), column(&r, "gear.left_main.wheel[0].omega"), column(&r, "aircraft.thrust"));
     assert!(thrust.iter().all(|f| *f > 1e4), "the engines push: {} N", thrust[0]);
     let mean = |a: f64, b: f64| {
         let (i, j) = (t.iter().position(|v| *v >= a).unwrap(), t.iter().rposition(|v| *v <= b).unwrap());
@@ -304,7 +334,8 @@ fn brakes_hold_the_aircraft_at_thrust_without_creep() {
     assert!(settled < 0.1, "settled {settled} m forward");
     // Relative to its axle: ω is about −y, the airframe's pitch about +y.
     let pitch = column(&r, "aircraft.pitch");
-    let turned: f64 = (1..t.len()).map(|k| 0.5 * (w[k] + w[k - 1]) * (t[k] - t[k - 1])).sum::<f64>() + (pitch[pitch.len() - 1] - pitch[0]).to_radians();
+    let turned: f64 =
+        (1..t.len()).map(|k| 0.5 * (w[k] + w[k - 1]) * (t[k] - t[k - 1])).sum::<f64>() + (pitch[pitch.len() - 1] - pitch[0]).to_radians();
     assert!(turned.abs() < 1e-3, "the wheel turned {turned} rad on its axle");
 }
 
@@ -317,28 +348,54 @@ fn brakes_hold_the_aircraft_at_thrust_without_creep() {
 #[test]
 fn stator_mode_rings_at_its_natural_frequency() {
     let dir = tempfile::tempdir().unwrap();
-    let brake = std::fs::read_to_string(root().join("studies/components/brake/single_aisle_carbon.toml")).unwrap() + "\n[stator]\ninertia = 2.0\nstiffness = 2.0e6\ndamping = 0.0\n";
+    let brake = std::fs::read_to_string(root().join("studies/components/brake/single_aisle_carbon.toml")).unwrap()
+        + "\n[stator]\ninertia = 2.0\nstiffness = 2.0e6\ndamping = 0.0\n";
     let bp = dir.path().join("brake.toml");
     std::fs::write(&bp, brake).unwrap();
     let (_d, cfg) = dyno(
         "dry_runway",
         None,
         "",
-        &["scenario.brake_pressure=6e6", "scenario.brake_at=0.1", "scenario.duration=0.3", "solver.rtol=1e-8", "output.every=1", "output.channels=[\"gear.wheel.wheel[0].brake.reaction_torque\", \"gear.wheel.wheel[0].brake.torque\"]"],
+        &[
+            "scenario.brake_pressure=6e6",
+            "scenario.brake_at=0.1",
+            "scenario.duration=0.3",
+            "solver.rtol=1e-8",
+            "output.every=1",
+            "output.channels=[\"gear.wheel.wheel[0].brake.reaction_torque\", \"gear.wheel.wheel[0].brake.torque\"]",
+        ],
     );
     // The same case with the stator's brake and no brake line (the pressure steps).
-    let text = std::fs::read_to_string(&cfg.path).unwrap().replace(&root().join("studies/components/brake/single_aisle_carbon.toml").display().to_string(), &bp.display().to_string());
+    let text = std::fs::read_to_string(&cfg.path)
+        .unwrap()
+        .replace(&root().join("studies/components/brake/single_aisle_carbon.toml").display().to_string(), &bp.display().to_string());
     let text = text.lines().filter(|l| !l.starts_with("brake_hydraulics")).collect::<Vec<_>>().join("\n");
     let p = dir.path().join("stator.toml");
     std::fs::write(&p, text).unwrap();
-    let cfg = gearsim::config::load(&p, &["scenario.brake_pressure=6e6", "scenario.brake_at=0.1", "scenario.duration=0.3", "solver.rtol=1e-8", "output.every=1", "output.channels=[\"gear.wheel.wheel[0].brake.reaction_torque\", \"gear.wheel.wheel[0].brake.torque\"]"].map(String::from)).unwrap_or_else(|e| panic!("{e}"));
+    let cfg = gearsim::config::load(
+        &p,
+        &[
+            "scenario.brake_pressure=6e6",
+            "scenario.brake_at=0.1",
+            "scenario.duration=0.3",
+            "solver.rtol=1e-8",
+            "output.every=1",
+            "output.channels=[\"gear.wheel.wheel[0].brake.reaction_torque\", \"gear.wheel.wheel[0].brake.torque\"]",
+        ]
+        .map(String::from),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     let r = run(&cfg);
     assert!(r.energy_balance_error < 1e-7, "{:e}", r.energy_balance_error);
-    let (t, tube, tb) = (column(&r, "time"), column(&r, "gear.wheel.wheel[0].brake.reaction_torque"), column(&r, "gear.wheel.wheel[0].brake.torque"));
+    let (t, tube, tb) =
+        (column(&r, "time"), column(&r, "gear.wheel.wheel[0].brake.reaction_torque"), column(&r, "gear.wheel.wheel[0].brake.torque"));
     let k0 = t.iter().position(|v| *v > 0.1 + 1e-6).unwrap();
     let t_b = tb[k0 + 5];
     // Upward crossings of the mean T_b: the ringing's period.
-    let ups: Vec<f64> = (k0..t.len() - 1).filter(|&k| tube[k] < t_b && tube[k + 1] >= t_b).map(|k| t[k] + (t_b - tube[k]) / (tube[k + 1] - tube[k]) * (t[k + 1] - t[k])).collect();
+    let ups: Vec<f64> = (k0..t.len() - 1)
+        .filter(|&k| tube[k] < t_b && tube[k + 1] >= t_b)
+        .map(|k| t[k] + (t_b - tube[k]) / (tube[k + 1] - tube[k]) * (t[k + 1] - t[k]))
+        .collect();
     assert!(ups.len() >= 10, "{} crossings", ups.len());
     let f = (ups.len() - 1) as f64 / (ups[ups.len() - 1] - ups[0]);
     let f_n = (2.0e6f64 / 2.0).sqrt() / (2.0 * std::f64::consts::PI);

@@ -14,7 +14,11 @@ pub fn root() -> PathBuf {
 /// The shipped configurations (`studies/configs/*.toml`), in name order; anything else in
 /// the folder — a `results/` a command run from there wrote, say — is not one.
 pub fn shipped_configs() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("studies/configs")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "toml")).collect();
+    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("studies/configs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "toml"))
+        .collect();
     v.sort();
     v
 }

@@ -122,12 +122,18 @@ fn bad_events_are_refused() {
 #[test]
 fn out_of_range_counts_are_refused_before_any_allocation() {
     let t = std::time::Instant::now();
-    let o = gearsim().args(["check", example("main_gear_drop_3p05_spinup").to_str().unwrap(), "--set", "gear.main.wheel_count=100000000"]).output().unwrap();
+    let o = gearsim()
+        .args(["check", example("main_gear_drop_3p05_spinup").to_str().unwrap(), "--set", "gear.main.wheel_count=100000000"])
+        .output()
+        .unwrap();
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(e.contains("wheel_count") && e.contains("100000000") && e.contains("1..=8"), "{e}");
     assert!(t.elapsed().as_secs_f64() < 30.0, "refused without allocating");
-    let o = gearsim().args(["check", example("main_gear_drop_3p05_spinup").to_str().unwrap(), "--set", "solver={method=\"rk4\", step=1e-12}"]).output().unwrap();
+    let o = gearsim()
+        .args(["check", example("main_gear_drop_3p05_spinup").to_str().unwrap(), "--set", "solver={method=\"rk4\", step=1e-12}"])
+        .output()
+        .unwrap();
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(e.contains("solver.step") && e.contains("1e-12") && e.contains("solver.max_steps"), "{e}");
@@ -137,7 +143,10 @@ fn out_of_range_counts_are_refused_before_any_allocation() {
 #[test]
 fn rows_per_step_out_of_range_is_refused() {
     for bad in ["0", "9"] {
-        let o = gearsim().args(["check", example("single_aisle_rough_runway").to_str().unwrap(), "--set", &format!("solver.rows_per_step={bad}")]).output().unwrap();
+        let o = gearsim()
+            .args(["check", example("single_aisle_rough_runway").to_str().unwrap(), "--set", &format!("solver.rows_per_step={bad}")])
+            .output()
+            .unwrap();
         let e = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{e}");
         assert!(e.contains("solver.rows_per_step") && e.contains(bad) && e.contains("1..=8"), "{e}");
@@ -152,7 +161,16 @@ fn a_diverged_run_has_its_own_exit_code() {
     let out = dir.path().join("runaway");
     let o = gearsim()
         .args(["run", example("main_gear_drop_3p05_vertical").to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .args(["--set", "scenario.sink_rate=9.5", "--set", "oleo.end_stops.compression_stiffness=1e3", "--set", "oleo.orifice.net_area=[0.019,0.019,0.019,0.019]", "--set", "oleo.recoil_area=0.018"])
+        .args([
+            "--set",
+            "scenario.sink_rate=9.5",
+            "--set",
+            "oleo.end_stops.compression_stiffness=1e3",
+            "--set",
+            "oleo.orifice.net_area=[0.019,0.019,0.019,0.019]",
+            "--set",
+            "oleo.recoil_area=0.018",
+        ])
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(5), "{}", String::from_utf8_lossy(&o.stderr));
@@ -247,7 +265,10 @@ fn braking_errors_name_file_field_value_and_rule() {
     let d = scratch_studies();
     edit(&comp(&d, "hydraulics/single_aisle_brake_line_pipe.toml"), "reaches = 20", "reaches = 3");
     let e = check_broken(&d, "dynamometer_wet_patch_pbm");
-    assert!(e.contains("single_aisle_brake_line_pipe.toml") && e.contains("pipe.reaches") && e.contains("3") && e.contains("wave speed"), "{e}");
+    assert!(
+        e.contains("single_aisle_brake_line_pipe.toml") && e.contains("pipe.reaches") && e.contains("3") && e.contains("wave speed"),
+        "{e}"
+    );
 
     let d = scratch_studies();
     edit(&d.path().join("studies/configs/main_gear_braking_dry.toml"), "brake = \"../components/brake/single_aisle_carbon.toml\"\n", "");
@@ -256,7 +277,11 @@ fn braking_errors_name_file_field_value_and_rule() {
 
     let d = scratch_studies();
     edit(&d.path().join("studies/configs/main_gear_braking_dry.toml"), "brake = \"../components/brake/single_aisle_carbon.toml\"\nbrake_hydraulics = \"../components/hydraulics/single_aisle_brake_line.toml\"\n", "");
-    edit(&d.path().join("studies/configs/main_gear_braking_dry.toml"), "runway = \"../components/runway/dry_runway.toml\"", "runway = \"../components/runway/dry_runway.toml\"\nantiskid = \"../components/antiskid/on_off.toml\"");
+    edit(
+        &d.path().join("studies/configs/main_gear_braking_dry.toml"),
+        "runway = \"../components/runway/dry_runway.toml\"",
+        "runway = \"../components/runway/dry_runway.toml\"\nantiskid = \"../components/antiskid/on_off.toml\"",
+    );
     let e = check_broken(&d, "main_gear_braking_dry");
     assert!(e.contains("antiskid") && e.contains("give at least one leg a brake"), "{e}");
 }
@@ -280,7 +305,11 @@ fn one_leg_of_a_mirrored_pair_is_noted() {
     let r = gearsim::config::resolve(&cfg).unwrap();
     let notes = r.mirror_notes(&["gear.left_main.oleo.discharge_coefficient"]);
     assert_eq!(notes.len(), 1, "{notes:?}");
-    assert!(notes[0].contains("gear.right_main.oleo.discharge_coefficient") && notes[0].contains("`right_main` mirrors `left_main`"), "{}", notes[0]);
+    assert!(
+        notes[0].contains("gear.right_main.oleo.discharge_coefficient") && notes[0].contains("`right_main` mirrors `left_main`"),
+        "{}",
+        notes[0]
+    );
     // From the mirror's side, the source is named.
     let notes = r.mirror_notes(&["gear.right_main.tyre.inflation_pressure"]);
     assert!(notes.len() == 1 && notes[0].contains("gear.left_main.tyre.inflation_pressure"), "{notes:?}");
@@ -290,7 +319,11 @@ fn one_leg_of_a_mirrored_pair_is_noted() {
     let o = gearsim().args(["check"]).arg(&cfg).args(["--set", "gear.left_main.oleo.discharge_coefficient=0.7"]).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
-    assert!(err.contains("note: --set `gear.left_main.oleo.discharge_coefficient` sets leg `left_main` only") && err.contains("gear.right_main.oleo.discharge_coefficient"), "{err}");
+    assert!(
+        err.contains("note: --set `gear.left_main.oleo.discharge_coefficient` sets leg `left_main` only")
+            && err.contains("gear.right_main.oleo.discharge_coefficient"),
+        "{err}"
+    );
 
     // A study: the shipped one sets both mains; a copy without `also` is noted.
     let dir = scratch_studies();
@@ -302,7 +335,11 @@ fn one_leg_of_a_mirrored_pair_is_noted() {
     let o = gearsim().args(["study", "check"]).arg(&study).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
-    assert!(err.contains("parameter `main_tyre_pressure`: `gear.left_main.tyre.inflation_pressure` sets leg `left_main` only") && err.contains("gear.right_main.tyre.inflation_pressure"), "{err}");
+    assert!(
+        err.contains("parameter `main_tyre_pressure`: `gear.left_main.tyre.inflation_pressure` sets leg `left_main` only")
+            && err.contains("gear.right_main.tyre.inflation_pressure"),
+        "{err}"
+    );
 }
 
 /// A taxi's steering and kick instants are checked only where there is a steering command
@@ -311,7 +348,9 @@ fn one_leg_of_a_mirrored_pair_is_noted() {
 /// gave; a kick set past the end of the run is still refused by name.
 #[test]
 fn a_taxi_checks_only_the_instants_it_uses() {
-    let o = |extra: &[&str]| -> Vec<String> { ["scenario.duration=1", "scenario.window=0.5"].iter().chain(extra).map(|s| s.to_string()).collect() };
+    let o = |extra: &[&str]| -> Vec<String> {
+        ["scenario.duration=1", "scenario.window=0.5"].iter().chain(extra).map(|s| s.to_string()).collect()
+    };
     gearsim::config::load(&example("single_aisle_rough_runway"), &o(&[])).unwrap_or_else(|e| panic!("{e}"));
     let e = gearsim::config::load(&example("single_aisle_rough_runway"), &o(&["scenario.kick_torque=500"])).unwrap_err().to_string();
     assert!(e.contains("scenario.kick_at") && e.contains("must lie in [0, 1]") && !e.contains("steer_at"), "{e}");

@@ -16,7 +16,15 @@ fn run_writes_parquet_summary_manifest_and_plots() {
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(stdout.contains("peak vertical load") && stdout.contains("spin-up"), "{stdout}");
-    for f in ["time_history.parquet", "summary.json", "manifest.json", "time_history.png", "time_history.svg", "load_stroke.png", "load_stroke.svg"] {
+    for f in [
+        "time_history.parquet",
+        "summary.json",
+        "manifest.json",
+        "time_history.png",
+        "time_history.svg",
+        "load_stroke.png",
+        "load_stroke.svg",
+    ] {
         assert!(out.join(f).is_file(), "missing {f}");
     }
     assert!(std::fs::read_dir(&out).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().contains("partial")));
@@ -71,7 +79,14 @@ fn run_writes_parquet_summary_manifest_and_plots() {
 #[test]
 fn quiet_run_prints_nothing() {
     let dir = tempfile::tempdir().unwrap();
-    let o = gearsim().arg("run").arg(example("main_gear_drop_3p05_vertical")).arg("--out").arg(dir.path().join("q")).arg("--quiet").output().unwrap();
+    let o = gearsim()
+        .arg("run")
+        .arg(example("main_gear_drop_3p05_vertical"))
+        .arg("--out")
+        .arg(dir.path().join("q"))
+        .arg("--quiet")
+        .output()
+        .unwrap();
     assert!(o.status.success());
     assert!(o.stdout.is_empty() && o.stderr.is_empty());
 }
@@ -125,7 +140,8 @@ fn touchdown_run_writes_its_figures_and_side_view() {
     for leg in ["gear.nose:", "gear.left_main:", "gear.right_main:", "peak CG load factor"] {
         assert!(stdout.contains(leg), "{stdout}");
     }
-    for f in ["time_history.parquet", "summary.json", "time_history.png", "aircraft.png", "aircraft.svg", "side_view.png", "side_view.svg"] {
+    for f in ["time_history.parquet", "summary.json", "time_history.png", "aircraft.png", "aircraft.svg", "side_view.png", "side_view.svg"]
+    {
         assert!(out.join(f).is_file(), "missing {f}");
     }
     let png = std::fs::read(out.join("side_view.png")).unwrap();
@@ -144,7 +160,14 @@ fn touchdown_run_writes_its_figures_and_side_view() {
 fn linearise_writes_the_state_space_and_modes() {
     let d = tempfile::tempdir().unwrap();
     let out = d.path().join("lin");
-    let o = crate::common::gearsim().args(["linearise"]).arg(crate::common::example("single_aisle_flexible_touchdown_3p05")).arg("--out").arg(&out).args(["--channel", "aircraft.load_factor"]).output().unwrap();
+    let o = crate::common::gearsim()
+        .args(["linearise"])
+        .arg(crate::common::example("single_aisle_flexible_touchdown_3p05"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--channel", "aircraft.load_factor"])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("wing_bending"), "{stdout}");

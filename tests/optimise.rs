@@ -65,7 +65,10 @@ fn constrained_rosenbrock_reaches_the_optimum_on_the_circle() {
 #[test]
 fn minimax_reaches_the_circumcentre() {
     let v = [(0.0, 0.0), (2.0, 0.0), (1.0, 3f64.sqrt())];
-    let p = Fns { senses: vec![], f: move |x: &[f64]| Point { f: v.iter().map(|(a, b)| (x[0] - a).powi(2) + (x[1] - b).powi(2)).collect(), c: vec![] } };
+    let p = Fns {
+        senses: vec![],
+        f: move |x: &[f64]| Point { f: v.iter().map(|(a, b)| (x[0] - a).powi(2) + (x[1] - b).powi(2)).collect(), c: vec![] },
+    };
     let o = Options::new(vec![3.0, 2.5], vec![-5.0, -5.0], vec![5.0, 5.0]);
     let out = solve(&p, &o);
     let fmax = out.point.f.iter().copied().fold(f64::MIN, f64::max);
@@ -80,7 +83,10 @@ fn minimax_reaches_the_circumcentre() {
 fn minimax_cb2_reaches_the_published_optimum() {
     let p = Fns {
         senses: vec![],
-        f: |x: &[f64]| Point { f: vec![x[0].powi(2) + x[1].powi(4), (2.0 - x[0]).powi(2) + (2.0 - x[1]).powi(2), 2.0 * (x[1] - x[0]).exp()], c: vec![] },
+        f: |x: &[f64]| Point {
+            f: vec![x[0].powi(2) + x[1].powi(4), (2.0 - x[0]).powi(2) + (2.0 - x[1]).powi(2), 2.0 * (x[1] - x[0]).exp()],
+            c: vec![],
+        },
     };
     let o = Options::new(vec![2.0, 2.0], vec![-5.0, -5.0], vec![5.0, 5.0]);
     let out = solve(&p, &o);
@@ -125,7 +131,14 @@ fn hs035_reaches_the_published_optimum() {
     let p = Fns {
         senses: vec![Sense::Le],
         f: |x: &[f64]| Point {
-            f: vec![9.0 - 8.0 * x[0] - 6.0 * x[1] - 4.0 * x[2] + 2.0 * x[0] * x[0] + 2.0 * x[1] * x[1] + x[2] * x[2] + 2.0 * x[0] * x[1] + 2.0 * x[0] * x[2]],
+            f: vec![
+                9.0 - 8.0 * x[0] - 6.0 * x[1] - 4.0 * x[2]
+                    + 2.0 * x[0] * x[0]
+                    + 2.0 * x[1] * x[1]
+                    + x[2] * x[2]
+                    + 2.0 * x[0] * x[1]
+                    + 2.0 * x[0] * x[2],
+            ],
             c: vec![x[0] + x[1] + 2.0 * x[2] - 3.0],
         },
     };
@@ -180,7 +193,15 @@ fn oleo_tuning_example_lowers_the_peak_load_and_holds_its_constraints() {
             assert!(h, "{} on {} = {} violates {:?}", c.metric, c.case, c.recheck, c.bound);
         }
     }
-    for f in ["history.parquet", "oleo_optimised.toml", "oleo_baseline.toml", "recheck.toml", "before_after.png", "before_after.svg", "manifest.json"] {
+    for f in [
+        "history.parquet",
+        "oleo_optimised.toml",
+        "oleo_baseline.toml",
+        "recheck.toml",
+        "before_after.png",
+        "before_after.svg",
+        "manifest.json",
+    ] {
         assert!(dir.path().join(f).is_file(), "{f} missing");
     }
     // The optimised component is a usable component file: a configuration naming it runs.
@@ -230,7 +251,10 @@ fn bad_problem_files_name_the_field() {
     let (_d, p) = write_problem(|t| {
         let start = t.find("[[load_cases]]").unwrap();
         let end = t.find("[objective]").unwrap();
-        format!("{}{}", &t[..start], &t[end..]).replace("cases = [\"dlw_305\", \"dtow_183\"]", "").replace("cases = [\"reserve_366\"]", "").replace("cases = [\"dlw_305\"]", "")
+        format!("{}{}", &t[..start], &t[end..])
+            .replace("cases = [\"dlw_305\", \"dtow_183\"]", "")
+            .replace("cases = [\"reserve_366\"]", "")
+            .replace("cases = [\"dlw_305\"]", "")
     });
     let m = problems_of(&p);
     assert!(m.contains("load_cases") && m.contains("at least one load case"), "{m}");
@@ -245,7 +269,10 @@ fn bad_problem_files_name_the_field() {
 fn optimize_command_refuses_a_bad_file_and_writes_nothing() {
     let (d, p) = write_problem(|t| t.replace("upper = 9.0e-4", "upper = 0.5e-4"));
     let out = d.path().join("out");
-    let st = std::process::Command::new(env!("CARGO_BIN_EXE_gearsim")).args(["optimize", p.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]).output().unwrap();
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_gearsim"))
+        .args(["optimize", p.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+        .output()
+        .unwrap();
     assert_eq!(st.status.code(), Some(2), "{}", String::from_utf8_lossy(&st.stderr));
     assert!(String::from_utf8_lossy(&st.stderr).contains("variables[0].lower"));
     assert!(!out.exists());
@@ -332,7 +359,8 @@ fn infeasible_start_on_the_example_ends_feasible() {
 #[test]
 fn shimmy_damper_sizing_finds_the_least_damper_that_holds_the_damping() {
     let dir = tempfile::tempdir().unwrap();
-    let problem = gearsim::optimise::DesignProblem::load(&common::root().join("studies/shimmy_damper_tune.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let problem =
+        gearsim::optimise::DesignProblem::load(&common::root().join("studies/shimmy_damper_tune.toml")).unwrap_or_else(|e| panic!("{e}"));
     let opts = gearsim::optimise::OptimiseOptions { out: dir.path().to_path_buf(), threads: None, progress: None };
     let r = gearsim::optimise::run(&problem, &opts).unwrap_or_else(|e| panic!("{e}"));
     assert!(r.feasible && r.optimum_objective < r.baseline_objective);
@@ -347,7 +375,12 @@ fn shimmy_damper_sizing_finds_the_least_damper_that_holds_the_damping() {
     let active = r.comparisons.iter().filter(|c| c.metric == "swivel_damping").min_by(|a, b| a.optimum.total_cmp(&b.optimum)).unwrap();
     let speed = [10.0, 15.0, 20.0, 25.0, 30.0, 40.0][active.case.trim_start_matches("speed_").parse::<usize>().unwrap()];
     let zeta = |c: f64| {
-        let o = ["gear.nose.steering.trail=0.16".to_string(), "scenario.vertical_load=80000.0".to_string(), format!("scenario.speed={speed}"), format!("gear.nose.steering.shimmy_damper.linear={c}")];
+        let o = [
+            "gear.nose.steering.trail=0.16".to_string(),
+            "scenario.vertical_load=80000.0".to_string(),
+            format!("scenario.speed={speed}"),
+            format!("gear.nose.steering.shimmy_damper.linear={c}"),
+        ];
         let cfg = gearsim::config::load(&common::example("nose_gear_shimmy_rig"), &o).unwrap();
         let lin = gearsim::scenario::linearise::linearise_case(&cfg, None, &[]).unwrap();
         let spec = gearsim::study::spec::ModalMetricSpec { name: "z".into(), band: [5.0, 45.0], at: None, state: Some("steering".into()) };
@@ -405,9 +438,16 @@ metric = "left_main_peak_vertical_load"
     std::fs::write(&path, text.replace("also = [\"gear.right_main.oleo.discharge_coefficient\"]\n", "")).unwrap();
     let p = gearsim::optimise::DesignProblem::load(&path).unwrap_or_else(|e| panic!("{e}"));
     let notes = p.mirror_notes();
-    assert!(notes.len() == 1 && notes[0].starts_with("variable `cd`:") && notes[0].contains("gear.right_main.oleo.discharge_coefficient"), "{notes:?}");
+    assert!(
+        notes.len() == 1 && notes[0].starts_with("variable `cd`:") && notes[0].contains("gear.right_main.oleo.discharge_coefficient"),
+        "{notes:?}"
+    );
 
-    std::fs::write(&path, text.replace("also = [\"gear.right_main.oleo.discharge_coefficient\"]", "also = [\"gear.right_main.oleo.orifice.net_area\"]")).unwrap();
+    std::fs::write(
+        &path,
+        text.replace("also = [\"gear.right_main.oleo.discharge_coefficient\"]", "also = [\"gear.right_main.oleo.orifice.net_area\"]"),
+    )
+    .unwrap();
     let m = problems_of(&path);
     assert!(m.contains("variables[0].also[0]") && m.contains("not 1 number"), "{m}");
 }

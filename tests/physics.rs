@@ -52,7 +52,8 @@ fn orifice_energy_matches_recorded_power() {
 /// 0.4 ms samples does far better, and we require 0.005 %.
 #[test]
 fn spin_up_angular_impulse_equals_change_of_spin() {
-    let cfg = load("main_gear_drop_3p05_spinup", &[RK4, "tyre.longitudinal.rolling_resistance=0", "output.every=1", "output.channels=[\"all\"]"]);
+    let cfg =
+        load("main_gear_drop_3p05_spinup", &[RK4, "tyre.longitudinal.rolling_resistance=0", "output.every=1", "output.channels=[\"all\"]"]);
     let inertia = cfg.system.legs[0].wheels[0].1.inertia;
     let r = run(&cfg);
     let t = column(&r, "time");
@@ -79,7 +80,15 @@ fn spin_up_angular_impulse_equals_change_of_spin() {
 fn settled_static_stroke_matches_gas_law() {
     let cfg = load(
         "main_gear_drop_3p05_vertical",
-        &[RK4, "scenario.lift_factor=0", "scenario.sink_rate=0", "scenario.duration=30", "output.every=1", "oleo.friction.seal_coefficient=0", "oleo.friction.bearing_coefficient=0"],
+        &[
+            RK4,
+            "scenario.lift_factor=0",
+            "scenario.sink_rate=0",
+            "scenario.duration=30",
+            "output.every=1",
+            "oleo.friction.seal_coefficient=0",
+            "oleo.friction.bearing_coefficient=0",
+        ],
     );
     let r = run(&cfg);
     let t = column(&r, "time");
@@ -146,15 +155,25 @@ fn metrics_converge_with_tolerance_and_step() {
     for p in crate::common::shipped_configs() {
         let name = p.file_stem().unwrap().to_string_lossy().into_owned();
         let cfg = load(&name, &[]);
-        let rolls = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Takeoff(_) | gearsim::scenario::ScenarioSpec::Braking(_) | gearsim::scenario::ScenarioSpec::Rollout(_));
+        let rolls = matches!(
+            cfg.scenario,
+            gearsim::scenario::ScenarioSpec::Takeoff(_)
+                | gearsim::scenario::ScenarioSpec::Braking(_)
+                | gearsim::scenario::ScenarioSpec::Rollout(_)
+        );
         let stiff = matches!(cfg.solver, gearsim::scenario::Solver::Rosenbrock { rtol, atol, .. } if rtol == 1e-5 && atol == 1e-4);
         let drop = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::DropTest(_));
         let switching = matches!(cfg.solver, gearsim::scenario::Solver::Auto { rtol, .. } if rtol == 1e-5);
-        assert!(matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5) || (rolls && stiff) || (drop && switching), "{name} ships the default solver (the Rosenbrock one on a long roll, the switching one on a drop)");
+        assert!(
+            matches!(cfg.solver, gearsim::scenario::Solver::Dopri5 { rtol, .. } if rtol == 1e-5) || (rolls && stiff) || (drop && switching),
+            "{name} ships the default solver (the Rosenbrock one on a long roll, the switching one on a drop)"
+        );
         let shipped = run(&cfg);
         // Both tolerances tenfold tighter.
         let atol = match cfg.solver {
-            gearsim::scenario::Solver::Dopri5 { atol, .. } | gearsim::scenario::Solver::Auto { atol, .. } | gearsim::scenario::Solver::Rosenbrock { atol, .. } => atol,
+            gearsim::scenario::Solver::Dopri5 { atol, .. }
+            | gearsim::scenario::Solver::Auto { atol, .. }
+            | gearsim::scenario::Solver::Rosenbrock { atol, .. } => atol,
             gearsim::scenario::Solver::Rk4 { .. } => unreachable!("checked above"),
         };
         let tight = run(&load(&name, &["solver.rtol=1e-6", &format!("solver.atol={}", atol / 10.0)]));
@@ -176,7 +195,17 @@ fn metrics_converge_with_tolerance_and_step() {
         // derotation (or a taxi's or take-off's legs settle from their start, and a bogie
         // tilts back on its trimmer as the take-off lifts it): its peaks are held to 0.5 %,
         // the drops' to 0.01–0.1 %.
-        let loose: f64 = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_) | gearsim::scenario::ScenarioSpec::Taxi(_) | gearsim::scenario::ScenarioSpec::Takeoff(_)) { 5e-3 } else { 0.0 };
+        let loose: f64 = if matches!(
+            cfg.scenario,
+            gearsim::scenario::ScenarioSpec::Touchdown(_)
+                | gearsim::scenario::ScenarioSpec::Rollout(_)
+                | gearsim::scenario::ScenarioSpec::Taxi(_)
+                | gearsim::scenario::ScenarioSpec::Takeoff(_)
+        ) {
+            5e-3
+        } else {
+            0.0
+        };
         // A steady turn's lateral acceleration holds to 0.1 %.
         if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Taxi(_)) {
             for (a, b) in [(&shipped, &tight), (&coarse, &fine)] {
@@ -188,7 +217,11 @@ fn metrics_converge_with_tolerance_and_step() {
             let m = |what: &str| format!("{leg}_{what}");
             // A taxi starts on its gear at rest: no impact, so no spin-up, spring-back or
             // first-compression efficiency to converge.
-            let mut others: Vec<String> = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Taxi(_)) { vec![m("max_stroke")] } else { vec![m("spin_up_load"), m("spring_back_load"), m("max_stroke"), m("strut_efficiency")] };
+            let mut others: Vec<String> = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Taxi(_)) {
+                vec![m("max_stroke")]
+            } else {
+                vec![m("spin_up_load"), m("spring_back_load"), m("max_stroke"), m("strut_efficiency")]
+            };
             // A drop's load factor peaks where the strut's friction reverses, a kink the
             // peak refinement must not lift (it did by 0.23 % on the vertical drop).
             if drop {
@@ -248,7 +281,10 @@ fn rosenbrock_take_off_rolls_match_tight_dormand_prince() {
 #[test]
 fn free_fall_to_first_contact() {
     let (h, v) = (0.3, 1.0);
-    let cfg = load("main_gear_drop_3p05_vertical", &["scenario.lift_factor=0", "scenario.sink_rate=1.0", "scenario.initial_clearance=0.3", "output.every=1"]);
+    let cfg = load(
+        "main_gear_drop_3p05_vertical",
+        &["scenario.lift_factor=0", "scenario.sink_rate=1.0", "scenario.initial_clearance=0.3", "output.every=1"],
+    );
     let r = run(&cfg);
     let t = column(&r, "time");
     let fz = column(&r, "gear.main.vertical_load");
@@ -263,7 +299,10 @@ fn runs_are_bitwise_reproducible() {
     let cfg = load("main_gear_drop_3p05_spinup", &[]);
     let a = run(&cfg);
     let b = run(&cfg);
-    assert_eq!(a.outcome.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.outcome.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+    assert_eq!(
+        a.outcome.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        b.outcome.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    );
     assert_eq!(a.metrics, b.metrics);
 }
 
@@ -288,7 +327,12 @@ fn trim_hangs_the_gear_on_its_extension_stop() {
 fn runaway_case_is_reported_not_panicked() {
     let cfg = load(
         "main_gear_drop_3p05_vertical",
-        &["scenario.sink_rate=9.5", "oleo.end_stops.compression_stiffness=1e3", "oleo.orifice.net_area=[0.019,0.019,0.019,0.019]", "oleo.recoil_area=0.018"],
+        &[
+            "scenario.sink_rate=9.5",
+            "oleo.end_stops.compression_stiffness=1e3",
+            "oleo.orifice.net_area=[0.019,0.019,0.019,0.019]",
+            "oleo.recoil_area=0.018",
+        ],
     );
     let r = run(&cfg);
     assert!(matches!(r.outcome.status, RunStatus::Diverged { .. }), "{:?}", r.outcome.status);
@@ -365,7 +409,11 @@ fn ground_drag_never_exceeds_the_friction_available() {
 #[test]
 fn fore_aft_leg_frequency_matches_the_closed_form() {
     let ring = "\n[[events]]\ninput = \"friction_scale\"\nwhen = { time = 0.25 }\nset = 0.0\n";
-    let (_dir, cfg) = crate::common::load_with("main_gear_drop_3p05_spinup", ring, &[RK4, "output.every=1", "output.channels=[\"all\"]", "tyre.longitudinal.rolling_resistance=0"]);
+    let (_dir, cfg) = crate::common::load_with(
+        "main_gear_drop_3p05_spinup",
+        ring,
+        &[RK4, "output.every=1", "output.channels=[\"all\"]", "tyre.longitudinal.rolling_resistance=0"],
+    );
     let r = run(&cfg);
     let t = column(&r, "time");
     let d = column(&r, "gear.main.axle.fore_aft_deflection");
@@ -408,7 +456,11 @@ fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
         // A touchdown's events (weight on wheels) fire at RK4's first step past them and at
         // the located instant with Dormand–Prince: over 5 s, through derotation, the nose
         // leg's fore-aft loads move by up to 0.5 % with that alone.
-        let tol = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_)) { 1e-2 } else { 2e-3 };
+        let tol = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_)) {
+            1e-2
+        } else {
+            2e-3
+        };
         for leg in cfg.system.legs.iter().map(|l| l.name.as_str()) {
             for m in ["peak_vertical_load", "spin_up_load", "spring_back_load", "max_stroke"].map(|m| format!("{leg}_{m}")) {
                 let (a, b) = (fixed.metric(&m), tight.metric(&m));
@@ -435,7 +487,10 @@ fn twin_wheels_sharing_a_tyre_evaluation_give_the_same_bits() {
         let shared = gearsim::scenario::run::assemble(&cfg).unwrap();
         let w = &shared.legs[0].wheels;
         assert!(w.len() == 2 && Arc::ptr_eq(&w[0].tyre, &w[1].tyre), "{name}: equal tyres share one built model");
-        let separate = Arc::new(Model::build_with(&cfg.system, &cfg.events, &mut |t| Arc::new(TyreModel::build(t)), &mut |o| Arc::new(OleoModel::build(o))).unwrap());
+        let separate = Arc::new(
+            Model::build_with(&cfg.system, &cfg.events, &mut |t| Arc::new(TyreModel::build(t)), &mut |o| Arc::new(OleoModel::build(o)))
+                .unwrap(),
+        );
         assert!(!Arc::ptr_eq(&separate.legs[0].wheels[0].tyre, &separate.legs[0].wheels[1].tyre));
         let outcome = |model: &Arc<Model>| {
             let mut sim = Sim::new(model.clone());
@@ -447,7 +502,11 @@ fn twin_wheels_sharing_a_tyre_evaluation_give_the_same_bits() {
         let (a, b) = (outcome(&shared), outcome(&separate));
         assert_eq!(a.evaluations, b.evaluations, "{name}");
         assert!(a.evaluations > 1000);
-        assert_eq!(a.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{name}");
+        assert_eq!(
+            a.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            b.final_state.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            "{name}"
+        );
     }
 }
 
@@ -508,7 +567,8 @@ fn sampled_controllers_run_at_their_rate_and_hold() {
         }
     }
     for solver in ["", RK4] {
-        let cfg = if solver.is_empty() { load("main_gear_drop_3p05_vertical", &[]) } else { load("main_gear_drop_3p05_vertical", &[solver]) };
+        let cfg =
+            if solver.is_empty() { load("main_gear_drop_3p05_vertical", &[]) } else { load("main_gear_drop_3p05_vertical", &[solver]) };
         let model = gearsim::scenario::run::assemble(&cfg).unwrap();
         let mut sim = Sim::new(model.clone());
         let ScenarioSpec::DropTest(d) = &cfg.scenario else { unreachable!("a drop-test configuration") };
@@ -543,7 +603,12 @@ fn sampled_controllers_run_at_their_rate_and_hold() {
 #[test]
 fn linearised_bounce_modes_are_the_two_mass_closed_form() {
     use gearsim::scenario::{linearise::linearise_case, Scenario, ScenarioSpec};
-    let o = ["gear.main.oleo.friction.seal_coefficient=0", "gear.main.oleo.friction.bearing_coefficient=0", "tyre.vertical_damping=0", "scenario.brake_pressure=0"];
+    let o = [
+        "gear.main.oleo.friction.seal_coefficient=0",
+        "gear.main.oleo.friction.bearing_coefficient=0",
+        "tyre.vertical_damping=0",
+        "scenario.brake_pressure=0",
+    ];
     let cfg = load("main_gear_braking_dry", &o);
     let lin = linearise_case(&cfg, None, &[]).unwrap();
     // The static point and the slopes of the force laws there.
@@ -564,7 +629,11 @@ fn linearised_bounce_modes_are_the_two_mass_closed_form() {
     let hz = |w2: f64| w2.sqrt() / (2.0 * std::f64::consts::PI);
     let (body_hz, hop_hz) = (hz((b - disc) / (2.0 * big_m * mu)), hz((b + disc) / (2.0 * big_m * mu)));
     let near = |f: f64| lin.modes.iter().map(|m| m.natural_frequency).min_by(|a, b| (a - f).abs().total_cmp(&(b - f).abs())).unwrap();
-    eprintln!("k_s {ks:.4e} N/m, k_t {kt:.4e} N/m: body {body_hz:.6} Hz (linearised {:.6}), hop {hop_hz:.6} Hz (linearised {:.6})", near(body_hz), near(hop_hz));
+    eprintln!(
+        "k_s {ks:.4e} N/m, k_t {kt:.4e} N/m: body {body_hz:.6} Hz (linearised {:.6}), hop {hop_hz:.6} Hz (linearised {:.6})",
+        near(body_hz),
+        near(hop_hz)
+    );
     for f in [body_hz, hop_hz] {
         assert!((near(f) / f - 1.0).abs() < 1e-6, "closed form {f} Hz, linearised {} Hz", near(f));
     }

@@ -53,7 +53,10 @@ fn a_relaxation_too_fast_for_the_step_is_refused() {
         .unwrap();
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(e.contains("relaxation_length") && e.contains("150.0 m/s") && e.contains("solver.step = 0.4 ms") && e.contains("dopri5"), "{e}");
+    assert!(
+        e.contains("relaxation_length") && e.contains("150.0 m/s") && e.contains("solver.step = 0.4 ms") && e.contains("dopri5"),
+        "{e}"
+    );
 }
 
 /// Bug: the shipped strut compressed its gas isothermally (n = 1), which suits slow
@@ -80,7 +83,13 @@ fn shipped_oleo_uses_an_impact_gas_index() {
 fn a_bump_pushes_back_and_the_fixed_runway_does_no_work() {
     let cfg = load(
         "main_gear_drop_3p05_spinup",
-        &[RK4, "runway.bumps=[{start = 20.0, length = 5.0, height = 0.03}]", "output.every=1", "output.channels=[\"all\"]", "scenario.sink_rate=1.0"],
+        &[
+            RK4,
+            "runway.bumps=[{start = 20.0, length = 5.0, height = 0.03}]",
+            "output.every=1",
+            "output.channels=[\"all\"]",
+            "scenario.sink_rate=1.0",
+        ],
     );
     let r = run(&cfg);
     assert_eq!(r.outcome.status, RunStatus::Completed);
@@ -98,7 +107,11 @@ fn a_bump_pushes_back_and_the_fixed_runway_does_no_work() {
     let slope = crate::common::column(&r, "gear.main.slope_load");
     let fz = crate::common::column(&r, "gear.main.vertical_load");
     let (i, peak) = slope.iter().enumerate().fold((0, 0.0f64), |b, (i, &v)| if v > b.1 { (i, v) } else { b });
-    assert!(peak > 0.5 * fz[i] * std::f64::consts::PI * 0.03 / 5.0 && peak <= fz[i] * std::f64::consts::PI * 0.03 / 5.0 * 1.0001, "slope load {peak} N at F_z {} N", fz[i]);
+    assert!(
+        peak > 0.5 * fz[i] * std::f64::consts::PI * 0.03 / 5.0 && peak <= fz[i] * std::f64::consts::PI * 0.03 / 5.0 * 1.0001,
+        "slope load {peak} N at F_z {} N",
+        fz[i]
+    );
 }
 
 /// Bug: the shipped strut's bearing geometry (0.35 m separation, 0.9 m to the axle) was not
@@ -111,7 +124,9 @@ fn bearing_geometry_is_the_data_sets_and_bearing_friction_matters() {
     let cfg = load("main_gear_drop_3p05_spinup", &[]);
     let gearsim::model::oleo::OleoParams::Physical(o) = &cfg.system.legs[0].oleo else { panic!("physical oleo") };
     assert_eq!((o.friction.bearing_separation, o.friction.axle_to_lower_bearing), (0.875, 0.605));
-    let spin = |mu: f64| run(&load("main_gear_drop_3p05_spinup", &[&format!("oleo.friction.bearing_coefficient={mu}")])).metric("main_spin_up_load");
+    let spin = |mu: f64| {
+        run(&load("main_gear_drop_3p05_spinup", &[&format!("oleo.friction.bearing_coefficient={mu}")])).metric("main_spin_up_load")
+    };
     let (lo, mid, hi) = (spin(0.035), spin(0.07), spin(0.10));
     assert!(lo < mid && mid < hi, "spin-up load against μ_b: {lo} {mid} {hi}");
     for s in ["drop_envelope", "drop_sobol"] {
@@ -150,7 +165,8 @@ fn a_burst_tyre_on_one_position_leaves_the_load_to_the_other() {
 /// 1e-9 of the largest.
 #[test]
 fn modes_of_a_rig_with_repeated_tread_modes_converge() {
-    let cfg = load("nose_gear_shimmy_rig", &["scenario.speed=5", "gear.nose.steering.shimmy_damper.linear=0", "scenario.vertical_load=80000"]);
+    let cfg =
+        load("nose_gear_shimmy_rig", &["scenario.speed=5", "gear.nose.steering.shimmy_damper.linear=0", "scenario.vertical_load=80000"]);
     let lin = gearsim::scenario::linearise::linearise_case(&cfg, None, &[]).unwrap();
     assert_eq!(lin.modes.iter().map(|m| if m.imag > 0.0 { 2 } else { 1 }).sum::<usize>(), lin.states.len());
     let sum: f64 = lin.modes.iter().map(|m| if m.imag > 0.0 { 2.0 * m.real } else { m.real }).sum();

@@ -40,7 +40,20 @@ fn load(page: &Path, screenshot: Option<&Path>) -> Loaded {
     let mut cmd = Command::new(chromium());
     // As root in a container Chromium needs --no-sandbox; the background-networking flags
     // keep it from calling home on a closed network.
-    cmd.args(["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--disable-extensions", "--enable-logging=stderr", "--v=0", "--window-size=1400,2600"]);
+    cmd.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--disable-extensions",
+        "--enable-logging=stderr",
+        "--v=0",
+        "--window-size=1400,2600",
+    ]);
     cmd.arg(format!("--user-data-dir={}", profile.path().display()));
     match screenshot {
         Some(s) => cmd.arg(format!("--screenshot={}", s.display())),
@@ -55,7 +68,11 @@ fn load(page: &Path, screenshot: Option<&Path>) -> Loaded {
 
 /// `tidy -errors` on the page: no HTML errors.
 fn assert_valid_html(page: &Path) {
-    let o = Command::new("tidy").args(["-errors", "-quiet"]).arg(page).output().unwrap_or_else(|e| panic!("tidy (an HTML validator) is needed: `apt-get install tidy` (.ci/run does it): {e}"));
+    let o = Command::new("tidy")
+        .args(["-errors", "-quiet"])
+        .arg(page)
+        .output()
+        .unwrap_or_else(|e| panic!("tidy (an HTML validator) is needed: `apt-get install tidy` (.ci/run does it): {e}"));
     assert!(o.status.success(), "{} is not valid HTML:\n{}", page.display(), String::from_utf8_lossy(&o.stderr));
 }
 
@@ -130,7 +147,11 @@ fn envelope_study_report_opens_in_a_browser() {
 #[test]
 fn every_shipped_study_report_opens_in_a_browser() {
     let d = tempfile::tempdir().unwrap();
-    let mut studies: Vec<PathBuf> = std::fs::read_dir(root().join("studies")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
+    let mut studies: Vec<PathBuf> = std::fs::read_dir(root().join("studies"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
     studies.sort();
     let mut reported = 0;
     for s in &studies {
@@ -222,7 +243,10 @@ samples = 100000
     let text = std::fs::read_to_string(&page).unwrap();
     println!("report of 100 000 cases: {} kB in {took:.2} s", text.len() / 1000);
     assert!(text.len() < 5_000_000, "{} bytes", text.len());
-    assert!(text.contains("Histograms bin all 100000 completed cases; scatter plots show 400 of them"), "the scatter plots are not sampled");
+    assert!(
+        text.contains("Histograms bin all 100000 completed cases; scatter plots show 400 of them"),
+        "the scatter plots are not sampled"
+    );
     assert!(text.contains("100000 of 100000 cases in the dataset"));
     assert_opens(&page, &["study", "envelope", "distributions"], 5);
 }

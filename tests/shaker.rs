@@ -21,7 +21,8 @@ const RIG: &str = "main_gear_shaker_ground";
 fn small_sine_response_is_the_linearised_frequency_response() {
     let outputs = ["gear.main.vertical_load".to_string(), "aircraft.load_factor".to_string()];
     for (drive, amplitude, freqs) in [("ground", 1e-5, vec![1.0, 2.3, 6.0]), ("axle_force", 100.0, vec![2.3])] {
-        let base = [format!("scenario.excitation=\"{drive}\""), format!("scenario.amplitude={amplitude}"), "scenario.to_frequency=nan".into()];
+        let base =
+            [format!("scenario.excitation=\"{drive}\""), format!("scenario.amplitude={amplitude}"), "scenario.to_frequency=nan".into()];
         let cfg = load(RIG, &base.iter().map(|s| s.as_str()).filter(|s| !s.ends_with("nan")).collect::<Vec<_>>());
         let lin = linearise_case(&cfg, None, &outputs).unwrap();
         let e = lin.input("gear.main.ground_elevation").unwrap();
@@ -29,9 +30,18 @@ fn small_sine_response_is_the_linearised_frequency_response() {
         let f = lin.input("gear.main.axle_force").unwrap();
         for freq in freqs {
             let w = std::f64::consts::TAU * freq;
-            let u = if drive == "ground" { vec![(e, Complex::new(1.0, 0.0)), (v, Complex::new(0.0, w))] } else { vec![(f, Complex::new(1.0, 0.0))] };
+            let u = if drive == "ground" {
+                vec![(e, Complex::new(1.0, 0.0)), (v, Complex::new(0.0, w))]
+            } else {
+                vec![(f, Complex::new(1.0, 0.0))]
+            };
             let h = lin.frequency_response(w, &u).unwrap();
-            let o: Vec<String> = base.iter().filter(|s| !s.ends_with("nan")).cloned().chain([format!("scenario.frequency={freq}"), "scenario.duration=12".into(), "solver.rtol=1e-9".into()]).collect();
+            let o: Vec<String> = base
+                .iter()
+                .filter(|s| !s.ends_with("nan"))
+                .cloned()
+                .chain([format!("scenario.frequency={freq}"), "scenario.duration=12".into(), "solver.rtol=1e-9".into()])
+                .collect();
             let cfg = load(RIG, &o.iter().map(|s| s.as_str()).collect::<Vec<_>>());
             let cfg = {
                 let mut c = cfg;
@@ -45,7 +55,10 @@ fn small_sine_response_is_the_linearised_frequency_response() {
                 let (amp, phase) = (r.metric(&format!("{stem}_amplitude")) / amplitude, r.metric(&format!("{stem}_phase")));
                 let (amp_l, phase_l) = (h[k].norm(), h[k].arg().to_degrees());
                 let dphase = ((phase - phase_l + 540.0) % 360.0) - 180.0;
-                assert!((amp / amp_l - 1.0).abs() < 0.005 && dphase.abs() < 0.5, "{drive} at {freq} Hz, {stem}: simulated {amp:.6e} at {phase:.2}°, linearised {amp_l:.6e} at {phase_l:.2}°");
+                assert!(
+                    (amp / amp_l - 1.0).abs() < 0.005 && dphase.abs() < 0.5,
+                    "{drive} at {freq} Hz, {stem}: simulated {amp:.6e} at {phase:.2}°, linearised {amp_l:.6e} at {phase_l:.2}°"
+                );
             }
         }
     }
@@ -92,13 +105,26 @@ fn sinusoidal_runway_response_is_the_linearised_frequency_response() {
     let (a, lambda, start, speed) = (1e-5, 30.0, 60.0, 40.0);
     let dir = tempfile::tempdir().unwrap();
     let runway = dir.path().join("sine.toml");
-    std::fs::write(&runway, format!("friction_scale = 1.0\n[[sinusoids]]\nstart = {start}\nwavelength = {lambda}\namplitude = {a}\ncycles = 200\n")).unwrap();
+    std::fs::write(
+        &runway,
+        format!("friction_scale = 1.0\n[[sinusoids]]\nstart = {start}\nwavelength = {lambda}\namplitude = {a}\ncycles = 200\n"),
+    )
+    .unwrap();
     let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
     let line = src.lines().find(|l| l.starts_with("runway = ")).unwrap();
-    let text = src.replace(line, &format!("runway = \"{}\"", runway.display())).replace("../components", &crate::common::root().join("studies/components").display().to_string());
+    let text = src
+        .replace(line, &format!("runway = \"{}\"", runway.display()))
+        .replace("../components", &crate::common::root().join("studies/components").display().to_string());
     let p = dir.path().join("case.toml");
     std::fs::write(&p, text).unwrap();
-    let o: Vec<String> = [format!("scenario.speed={speed}"), "scenario.duration=40".into(), "scenario.window=2".into(), "solver.rtol=1e-9".into(), "output.every=1".into()].to_vec();
+    let o: Vec<String> = [
+        format!("scenario.speed={speed}"),
+        "scenario.duration=40".into(),
+        "scenario.window=2".into(),
+        "solver.rtol=1e-9".into(),
+        "output.every=1".into(),
+    ]
+    .to_vec();
     let cfg = gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"));
     let legs = ["nose", "left_main", "right_main"];
     let outputs: Vec<String> = legs.iter().map(|l| format!("gear.{l}.vertical_load")).collect();
@@ -130,7 +156,10 @@ fn sinusoidal_runway_response_is_the_linearised_frequency_response() {
         let (amp, phase) = fit_sine(t, y, w, 30.0);
         let (amp_l, phase_l) = (h[k].norm() * a, h[k].arg().to_degrees());
         let dphase = ((phase - phase_l + 540.0) % 360.0) - 180.0;
-        assert!((amp / amp_l - 1.0).abs() < 0.02 && dphase.abs() < 2.0, "{leg}: simulated {amp:.4} N at {phase:.2}°, linearised {amp_l:.4} N at {phase_l:.2}°");
+        assert!(
+            (amp / amp_l - 1.0).abs() < 0.02 && dphase.abs() < 2.0,
+            "{leg}: simulated {amp:.4} N at {phase:.2}°, linearised {amp_l:.4} N at {phase_l:.2}°"
+        );
     }
 }
 
@@ -169,7 +198,15 @@ fn bump_response_peaks_where_the_linearisation_puts_it() {
         let text = src.replace(&line, &format!("runway = \"{}\"", rw.display())).replace("../components", &components);
         let p = dir.path().join(format!("{name}.toml"));
         std::fs::write(&p, text).unwrap();
-        let o: Vec<String> = [format!("scenario.speed={speed}"), format!("scenario.duration={duration}"), "scenario.window=1".into(), "solver.rtol=1e-8".into(), "output.every=1".into(), "output.channels=[\"aircraft.z\"]".into()].to_vec();
+        let o: Vec<String> = [
+            format!("scenario.speed={speed}"),
+            format!("scenario.duration={duration}"),
+            "scenario.window=1".into(),
+            "solver.rtol=1e-8".into(),
+            "output.every=1".into(),
+            "output.channels=[\"aircraft.z\"]".into(),
+        ]
+        .to_vec();
         gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"))
     };
     let out = "aircraft.z".to_string();
@@ -179,7 +216,8 @@ fn bump_response_peaks_where_the_linearisation_puts_it() {
         let start = 20.0 * v + 40.0;
         let duration = (start + lambda + 20.0) / v + 3.0;
         let flat = case("flat", "friction_scale = 1.0\n", v, duration);
-        let bump = case("bump", &format!("friction_scale = 1.0\n[[bumps]]\nstart = {start}\nlength = {lambda}\nheight = {a}\n"), v, duration);
+        let bump =
+            case("bump", &format!("friction_scale = 1.0\n[[bumps]]\nstart = {start}\nlength = {lambda}\nheight = {a}\n"), v, duration);
         let (rf, rb) = (run(&flat), run(&bump));
         let (tf, yf) = (crate::common::column(&rf, "time"), crate::common::column(&rf, &out));
         let (tb, yb) = (crate::common::column(&rb, "time"), crate::common::column(&rb, &out));
@@ -196,7 +234,13 @@ fn bump_response_peaks_where_the_linearisation_puts_it() {
         let legs: Vec<(usize, usize, f64)> = m
             .legs
             .iter()
-            .map(|l| (lin.input(&format!("gear.{}.ground_elevation", l.name)).unwrap(), lin.input(&format!("gear.{}.ground_velocity", l.name)).unwrap(), l.axle.motion(&rf.initial_state[l.axle_offset..]).0.x))
+            .map(|l| {
+                (
+                    lin.input(&format!("gear.{}.ground_elevation", l.name)).unwrap(),
+                    lin.input(&format!("gear.{}.ground_velocity", l.name)).unwrap(),
+                    l.axle.motion(&rf.initial_state[l.axle_offset..]).0.x,
+                )
+            })
             .collect();
         let lead = legs.iter().map(|l| l.2).fold(f64::NEG_INFINITY, f64::max);
         let k = std::f64::consts::TAU / lambda;
@@ -216,7 +260,12 @@ fn bump_response_peaks_where_the_linearisation_puts_it() {
         lin_peaks.push(rows.iter().map(|y| y[0].abs()).fold(0.0, f64::max));
     }
     for (i, v) in speeds.iter().enumerate() {
-        assert!((sim_peaks[i] / lin_peaks[i] - 1.0).abs() < 0.05, "at {v} m/s: simulated {} N, linearised {} N", sim_peaks[i], lin_peaks[i]);
+        assert!(
+            (sim_peaks[i] / lin_peaks[i] - 1.0).abs() < 0.05,
+            "at {v} m/s: simulated {} N, linearised {} N",
+            sim_peaks[i],
+            lin_peaks[i]
+        );
     }
     let argmax = |p: &[f64]| p.iter().enumerate().fold((0, 0.0), |b, (i, &x)| if x > b.1 { (i, x) } else { b }).0;
     assert_eq!(argmax(&sim_peaks), argmax(&lin_peaks), "simulated {sim_peaks:?}, linearised {lin_peaks:?} at {speeds:?} m/s");

@@ -96,7 +96,11 @@ fn shimmy_mode(v: f64, c: f64, kappa: f64, e: f64) -> LinearMode {
     let refs: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
     let cfg = load("somieski_shimmy_rig", &refs);
     let lin = linearise_case(&cfg, None, &[]).unwrap();
-    lin.modes.into_iter().filter(|m| m.imag > 0.0 && m.participation.iter().any(|p| p.0.contains("steering") && p.1 >= 0.5)).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).expect("a swivel mode")
+    lin.modes
+        .into_iter()
+        .filter(|m| m.imag > 0.0 && m.participation.iter().any(|p| p.0.contains("steering") && p.1 >= 0.5))
+        .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
+        .expect("a swivel mode")
 }
 
 /// The damper coefficient at which the linearised shimmy mode's real part crosses zero,
@@ -143,7 +147,12 @@ fn undamped_boundary_is_trail_beyond_relaxation_plus_half_contact() {
     for v in [15.0, 50.0] {
         let above = shimmy_mode(v, 0.0, 0.0, boundary + 0.02);
         let below = shimmy_mode(v, 0.0, 0.0, boundary - 0.02);
-        assert!(above.damping_ratio > 0.0 && below.damping_ratio < 0.0, "V = {v}: ζ {} above, {} below", above.damping_ratio, below.damping_ratio);
+        assert!(
+            above.damping_ratio > 0.0 && below.damping_ratio < 0.0,
+            "V = {v}: ζ {} above, {} below",
+            above.damping_ratio,
+            below.damping_ratio
+        );
     }
 }
 
@@ -206,12 +215,22 @@ fn lateral_bending_of_the_leg_couples_with_the_swivel() {
         o.extend_from_slice(extra);
         linearise_case(&load("somieski_shimmy_rig", &o), None, &[]).unwrap()
     };
-    let shimmy = |l: &gearsim::scenario::linearise::Linearisation| l.modes.iter().filter(|m| m.imag > 0.0 && m.natural_frequency > 45.0 && m.natural_frequency < 60.0).map(|m| Complex::new(m.real, m.imag)).next().expect("the shimmy mode");
+    let shimmy = |l: &gearsim::scenario::linearise::Linearisation| {
+        l.modes
+            .iter()
+            .filter(|m| m.imag > 0.0 && m.natural_frequency > 45.0 && m.natural_frequency < 60.0)
+            .map(|m| Complex::new(m.real, m.imag))
+            .next()
+            .expect("the shimmy mode")
+    };
     let rigid = lin(&[]);
     let stiff = lin(&["gear.nose.structure.side_stiffness=1e9", "gear.nose.structure.side_damping=0"]);
     let mu = 80.0 + 30.0;
     let f = (1e9f64 / mu).sqrt() / (2.0 * std::f64::consts::PI);
-    assert!(stiff.modes.iter().any(|m| (m.natural_frequency / f - 1.0).abs() < 1e-3 && m.participation[0].0.ends_with("axle.v")), "no lateral mode at {f} Hz");
+    assert!(
+        stiff.modes.iter().any(|m| (m.natural_frequency / f - 1.0).abs() < 1e-3 && m.participation[0].0.ends_with("axle.v")),
+        "no lateral mode at {f} Hz"
+    );
     let (a, b) = (shimmy(&rigid), shimmy(&stiff));
     assert!((a - b).norm() < 1e-4 * a.norm(), "rigid {a}, stiff {b}");
     let soft = lin(&["gear.nose.structure.side_stiffness=1e6", "gear.nose.structure.side_damping=100"]);
@@ -231,13 +250,25 @@ fn lateral_bending_of_the_leg_couples_with_the_swivel() {
 fn standstill_steering_torque_is_the_tread_pivot_torque() {
     let extra = "\n[[events]]\ninput = \"gear.nose.steering_command\"\nwhen = { time = 0.1 }\nset = 1.0\n";
     let run_at = |v: &str| {
-        let o = ["gear.nose.wheel_count=1", "gear.nose.steering.trail=0", "scenario.kick_torque=0", "scenario.duration=2", v, "output.every=1", "output.channels=[\"all\"]"];
+        let o = [
+            "gear.nose.wheel_count=1",
+            "gear.nose.steering.trail=0",
+            "scenario.kick_torque=0",
+            "scenario.duration=2",
+            v,
+            "output.every=1",
+            "output.channels=[\"all\"]",
+        ];
         let (_d, cfg) = crate::common::load_with("nose_gear_shimmy_rig", extra, &o);
         run(&cfg)
     };
     let crawl = run_at("scenario.speed=1e-4");
     let last = |r: &crate::common::Ran, n: &str| *crate::common::column(r, n).last().unwrap();
-    let (theta, fz, delta) = (last(&crawl, "gear.nose.steering.angle"), last(&crawl, "gear.nose.wheel[0].tyre.vertical_force"), last(&crawl, "gear.nose.wheel[0].tyre.deflection"));
+    let (theta, fz, delta) = (
+        last(&crawl, "gear.nose.steering.angle"),
+        last(&crawl, "gear.nose.wheel[0].tyre.vertical_force"),
+        last(&crawl, "gear.nose.wheel[0].tyre.deflection"),
+    );
     let r0 = 0.762 / 2.0;
     let mp = 0.8 * fz * 2.0 / 3.0 * (delta * (2.0 * r0 - delta)).sqrt();
     let k = 1.0e4;
@@ -269,7 +300,13 @@ fn twin_wheel_spacing_damps_the_swivel() {
     let o = ["gear.nose.steering.trail=0", "tyre.lateral.pneumatic_trail=0", "output.every=1", "output.channels=[\"all\"]"];
     let r = run(&load("nose_gear_shimmy_rig", &o));
     let col = |n: &str| crate::common::column(&r, n);
-    let (yaw, d0, d1, tw0, tw1) = (col("gear.nose.yaw_moment"), col("gear.nose.wheel[0].tyre.drag"), col("gear.nose.wheel[1].tyre.drag"), col("gear.nose.wheel[0].tyre.twist_moment"), col("gear.nose.wheel[1].tyre.twist_moment"));
+    let (yaw, d0, d1, tw0, tw1) = (
+        col("gear.nose.yaw_moment"),
+        col("gear.nose.wheel[0].tyre.drag"),
+        col("gear.nose.wheel[1].tyre.drag"),
+        col("gear.nose.wheel[0].tyre.twist_moment"),
+        col("gear.nose.wheel[1].tyre.twist_moment"),
+    );
     let mut biggest: f64 = 0.0;
     for k in 0..yaw.len() {
         let couple = 0.25 * (d1[k] - d0[k]);

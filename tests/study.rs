@@ -113,7 +113,16 @@ fn rows_are_identical_across_threads_and_shards() {
     assert_eq!(a, rows(&d.path().join("t2")));
     let sharded = d.path().join("sharded");
     let kids: Vec<_> = (0..3)
-        .map(|i| gearsim().args(["study", "run"]).arg(&s).arg("--out").arg(&sharded).args(["--shard", &format!("{i}/3"), "--quiet"]).spawn().unwrap())
+        .map(|i| {
+            gearsim()
+                .args(["study", "run"])
+                .arg(&s)
+                .arg("--out")
+                .arg(&sharded)
+                .args(["--shard", &format!("{i}/3"), "--quiet"])
+                .spawn()
+                .unwrap()
+        })
         .collect();
     for mut k in kids {
         assert!(k.wait().unwrap().success());
@@ -195,7 +204,9 @@ fn failed_cases_are_rows() {
     let d = tempfile::tempdir().unwrap();
     // C_d sampled past 1 for some cases: those fail the oleo check.
     let s = small_study(d.path(), "").to_string_lossy().to_string();
-    let text = std::fs::read_to_string(&s).unwrap().replace("kind = \"normal\", mean = 0.69, sd = 0.03", "kind = \"uniform\", low = 0.5, high = 1.2");
+    let text = std::fs::read_to_string(&s)
+        .unwrap()
+        .replace("kind = \"normal\", mean = 0.69, sd = 0.03", "kind = \"uniform\", low = 0.5, high = 1.2");
     std::fs::write(&s, text).unwrap();
     let out = d.path().join("f");
     let o = run(Path::new(&s), &out, &[]);
@@ -206,8 +217,18 @@ fn failed_cases_are_rows() {
     let invalid = r.iter().filter(|row| row[status_col] == "invalid").count();
     let ok = r.iter().filter(|row| row[status_col] == "ok").count();
     assert!(invalid > 0 && ok > 0 && invalid + ok == 20, "{invalid} invalid, {ok} ok: {stdout}");
-    assert!(r.iter().any(|row| row[status_col + 1].contains("discharge_coefficient") && row[status_col + 1].contains("[0.001, 1]")), "the reason names the field");
-    let o = gearsim().args(["study", "run"]).arg(&s).arg("--out").arg(d.path().join("g")).args(["--quiet", "--fail-on-case-error"]).output().unwrap();
+    assert!(
+        r.iter().any(|row| row[status_col + 1].contains("discharge_coefficient") && row[status_col + 1].contains("[0.001, 1]")),
+        "the reason names the field"
+    );
+    let o = gearsim()
+        .args(["study", "run"])
+        .arg(&s)
+        .arg("--out")
+        .arg(d.path().join("g"))
+        .args(["--quiet", "--fail-on-case-error"])
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(3));
 }
 
@@ -256,7 +277,10 @@ fn study_check_and_plan() {
     let o = gearsim().args(["study", "plan"]).arg(&s).output().unwrap();
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success() && text.contains("20 cases in all") && text.contains("monte_carlo"), "{text}");
-    let bad = std::fs::read_to_string(&s).unwrap().replace("path = \"oleo.discharge_coefficient\"", "path = \"oleo.discharge_coeficient\"").replace("parameters = [\"forward_speed\"]", "parameters = [\"forward_sped\"]");
+    let bad = std::fs::read_to_string(&s)
+        .unwrap()
+        .replace("path = \"oleo.discharge_coefficient\"", "path = \"oleo.discharge_coeficient\"")
+        .replace("parameters = [\"forward_speed\"]", "parameters = [\"forward_sped\"]");
     std::fs::write(&s, bad).unwrap();
     let o = gearsim().args(["study", "check"]).arg(&s).output().unwrap();
     let e = String::from_utf8_lossy(&o.stderr);
@@ -291,7 +315,13 @@ fn envelope_and_critical_histories() {
     for f in ["envelope.parquet", "envelope_by_sink.parquet"] {
         assert!(out.join(f).is_file(), "{f}");
     }
-    let r = ParquetRecordBatchReaderBuilder::try_new(File::open(out.join("envelope.parquet")).unwrap()).unwrap().build().unwrap().next().unwrap().unwrap();
+    let r = ParquetRecordBatchReaderBuilder::try_new(File::open(out.join("envelope.parquet")).unwrap())
+        .unwrap()
+        .build()
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap();
     let metric = r.column_by_name("metric").unwrap().as_any().downcast_ref::<StringArray>().unwrap();
     let stat = r.column_by_name("stat").unwrap().as_any().downcast_ref::<StringArray>().unwrap();
     let value = r.column_by_name("value").unwrap().as_any().downcast_ref::<Float64Array>().unwrap();
@@ -303,7 +333,8 @@ fn envelope_and_critical_histories() {
     let col = 1 + 5; // first metric column after case_id and 5 parameters
     let max_row = all.iter().map(|row| f64::from_bits(u64::from_str_radix(&row[col], 16).unwrap())).fold(f64::NEG_INFINITY, f64::max);
     assert_eq!(peak, max_row);
-    let summary: serde_json::Value = serde_json::from_reader(File::open(out.join(format!("histories/case_{id}/summary.json"))).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_reader(File::open(out.join(format!("histories/case_{id}/summary.json"))).unwrap()).unwrap();
     assert_eq!(summary["legs"][0]["peak_vertical_load"].as_f64().unwrap(), peak, "the re-run reproduces the row");
 }
 
@@ -320,7 +351,8 @@ fn all_histories_are_written_and_reproduce_their_rows() {
     for row in &all {
         let id: u64 = row[0].parse().unwrap();
         let peak = f64::from_bits(u64::from_str_radix(&row[1 + 5], 16).unwrap());
-        let summary: serde_json::Value = serde_json::from_reader(File::open(out.join(format!("histories/case_{id}/summary.json"))).unwrap()).unwrap();
+        let summary: serde_json::Value =
+            serde_json::from_reader(File::open(out.join(format!("histories/case_{id}/summary.json"))).unwrap()).unwrap();
         assert_eq!(summary["legs"][0]["peak_vertical_load"].as_f64().unwrap(), peak, "case {id}");
         assert!(out.join(format!("histories/case_{id}/time_history.parquet")).is_file());
     }
@@ -372,7 +404,12 @@ coefficient = 0.7
         gearsim::study::spec::ParamValue::Number(x) => *x,
         _ => panic!(),
     };
-    let pairs: Vec<(f64, f64)> = (0..4000).map(|c| { let v = s.case_values(c); (num(&v[0]), num(&v[1])) }).collect();
+    let pairs: Vec<(f64, f64)> = (0..4000)
+        .map(|c| {
+            let v = s.case_values(c);
+            (num(&v[0]), num(&v[1]))
+        })
+        .collect();
     let n = pairs.len() as f64;
     let (ma, mb) = (pairs.iter().map(|p| p.0).sum::<f64>() / n, pairs.iter().map(|p| p.1).sum::<f64>() / n);
     let (sa, sb) = (
@@ -402,7 +439,8 @@ fn fast_case_patch_equals_the_document_path() {
             let own = s.case_overrides(case).split_off(s.base_overrides.len());
             let fast = base.patched(&own).unwrap_or_else(|| panic!("{name} case {case} takes the fast path"));
             let slow = s.case_config_from_document(case).unwrap();
-            let show = |c: &gearsim::config::Config| format!("{:?} {:?} {:?} {:?} {:?}", c.system, c.scenario, c.solver, c.output, c.events);
+            let show =
+                |c: &gearsim::config::Config| format!("{:?} {:?} {:?} {:?} {:?}", c.system, c.scenario, c.solver, c.output, c.events);
             assert_eq!(show(&fast), show(&slow), "{name} case {case}");
         }
     }
@@ -470,7 +508,11 @@ fn every_shipped_study_checks() {
         if p.extension().is_some_and(|x| x == "toml") {
             // Optimisation problems (an `[objective]`) sit beside the studies.
             let problem = std::fs::read_to_string(&p).unwrap().contains("\n[objective]");
-            let o = if problem { gearsim().args(["optimize", "--check"]).arg(&p).output().unwrap() } else { gearsim().args(["study", "check"]).arg(&p).output().unwrap() };
+            let o = if problem {
+                gearsim().args(["optimize", "--check"]).arg(&p).output().unwrap()
+            } else {
+                gearsim().args(["study", "check"]).arg(&p).output().unwrap()
+            };
             assert!(o.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&o.stderr));
             n += 1;
         }
@@ -510,7 +552,9 @@ fn stopping_distance_study_plots_distance_against_speed_by_runway() {
     for p in gearsim::study::dataset::parts(&out) {
         for b in ParquetRecordBatchReaderBuilder::try_new(File::open(&p).unwrap()).unwrap().build().unwrap() {
             let b: RecordBatch = b.unwrap();
-            let f = |n: &str| b.column_by_name(n).unwrap_or_else(|| panic!("no column {n}")).as_any().downcast_ref::<Float64Array>().unwrap().clone();
+            let f = |n: &str| {
+                b.column_by_name(n).unwrap_or_else(|| panic!("no column {n}")).as_any().downcast_ref::<Float64Array>().unwrap().clone()
+            };
             let r = b.column_by_name("runway").unwrap().as_any().downcast_ref::<StringArray>().unwrap().clone();
             let (v, dist) = (f("speed"), f("stopping_distance"));
             for i in 0..b.num_rows() {
@@ -524,7 +568,12 @@ fn stopping_distance_study_plots_distance_against_speed_by_runway() {
         assert!(dist(runway, 40.0) < dist(runway, 55.0) && dist(runway, 55.0) < dist(runway, 70.0), "{runway}");
     }
     for v in [40.0, 55.0, 70.0] {
-        assert!(dist("wet_runway", v) > 1.1 * dist("dry_runway", v), "at {v} m/s: wet {} dry {}", dist("wet_runway", v), dist("dry_runway", v));
+        assert!(
+            dist("wet_runway", v) > 1.1 * dist("dry_runway", v),
+            "at {v} m/s: wet {} dry {}",
+            dist("wet_runway", v),
+            dist("dry_runway", v)
+        );
     }
 }
 
@@ -580,7 +629,9 @@ fn modal_metric_reads_the_swept_damping() {
     for p in gearsim::study::dataset::parts(&out) {
         for b in ParquetRecordBatchReaderBuilder::try_new(File::open(&p).unwrap()).unwrap().build().unwrap() {
             let b: RecordBatch = b.unwrap();
-            let f = |n: &str| b.column_by_name(n).unwrap_or_else(|| panic!("no column {n}")).as_any().downcast_ref::<Float64Array>().unwrap().clone();
+            let f = |n: &str| {
+                b.column_by_name(n).unwrap_or_else(|| panic!("no column {n}")).as_any().downcast_ref::<Float64Array>().unwrap().clone()
+            };
             let (z, w, fu) = (f("zeta"), f("wing_damping"), f("fuselage_damping"));
             for i in 0..b.num_rows() {
                 got.push((z.value(i), w.value(i), fu.value(i)));
@@ -614,7 +665,9 @@ fn shimmy_map_study_gives_the_boundary() {
     for p in gearsim::study::dataset::parts(&out) {
         for b in ParquetRecordBatchReaderBuilder::try_new(File::open(&p).unwrap()).unwrap().build().unwrap() {
             let b: RecordBatch = b.unwrap();
-            let f = |n: &str| b.column_by_name(n).unwrap_or_else(|| panic!("no column {n}")).as_any().downcast_ref::<Float64Array>().unwrap().clone();
+            let f = |n: &str| {
+                b.column_by_name(n).unwrap_or_else(|| panic!("no column {n}")).as_any().downcast_ref::<Float64Array>().unwrap().clone()
+            };
             let cols = ["speed", "load", "damper", "trail", "freeplay", "nose_shimmy_damping", "swivel_damping"].map(f);
             for i in 0..b.num_rows() {
                 rows.push(std::array::from_fn(|k| cols[k].value(i)));
@@ -640,7 +693,8 @@ fn shimmy_map_study_gives_the_boundary() {
     let critical = |v: f64, load: f64, trail: f64, freeplay: f64| {
         let mut g: Vec<&[f64; 7]> = rows.iter().filter(|r| r[0] == v && r[1] == load && r[3] == trail && r[4] == freeplay).collect();
         g.sort_by(|a, b| a[2].total_cmp(&b[2]));
-        let (xs, cs, ys): (Vec<f64>, Vec<f64>, Vec<f64>) = (g.iter().map(|_| 0.0).collect(), g.iter().map(|r| r[2]).collect(), g.iter().map(|r| r[5]).collect());
+        let (xs, cs, ys): (Vec<f64>, Vec<f64>, Vec<f64>) =
+            (g.iter().map(|_| 0.0).collect(), g.iter().map(|r| r[2]).collect(), g.iter().map(|r| r[5]).collect());
         gearsim::study::envelope::crossings(&xs, &cs, &ys).first().map(|c| c.1)
     };
     let mut raised = 0;
@@ -668,7 +722,10 @@ fn fast_path_checks_brakes_and_steering_too() {
     assert!(stop.patched(&bad("brake.friction")).is_none(), "a negative brake friction took the fast path");
     let rig = gearsim::config::load(&root().join("studies/configs/nose_gear_shimmy_rig.toml"), &[]).unwrap();
     assert!(rig.patched(&bad("gear.nose.steering.shimmy_damper.linear")).is_none(), "a negative damper took the fast path");
-    assert!(rig.patched(&[("p".to_string(), "gear.nose.steering.shimmy_damper.linear".to_string(), toml::Value::Float(80.0))]).is_some(), "a valid damper takes the fast path");
+    assert!(
+        rig.patched(&[("p".to_string(), "gear.nose.steering.shimmy_damper.linear".to_string(), toml::Value::Float(80.0))]).is_some(),
+        "a valid damper takes the fast path"
+    );
 }
 
 /// A parameter with `also` sets every path it names to the case's value: the rough-runway
@@ -698,7 +755,11 @@ fn a_parameter_sets_every_path_it_names() {
     }
     assert_ne!(seen[0], seen[1], "the pressure varies between the first two cases");
     let d = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(root().join("studies/rough_runway.toml")).unwrap().replace("also = [\"gear.right_main.tyre.inflation_pressure\"]", "also = [\"gear.left_main.tyre.inflation_pressure\"]").replace("configs/", &format!("{}/studies/configs/", root().display())).replace("\"components/", &format!("\"{}/studies/components/", root().display()));
+    let text = std::fs::read_to_string(root().join("studies/rough_runway.toml"))
+        .unwrap()
+        .replace("also = [\"gear.right_main.tyre.inflation_pressure\"]", "also = [\"gear.left_main.tyre.inflation_pressure\"]")
+        .replace("configs/", &format!("{}/studies/configs/", root().display()))
+        .replace("\"components/", &format!("\"{}/studies/components/", root().display()));
     let bad = d.path().join("bad.toml");
     std::fs::write(&bad, text).unwrap();
     let e = gearsim::study::Study::load(&bad).unwrap_err().to_string();

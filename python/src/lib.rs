@@ -48,8 +48,12 @@ type Problem = (String, String, String, String);
 
 fn config_problem(p: &ConfigError) -> Problem {
     match p {
-        ConfigError::Io { file, message } => (file.display().to_string(), String::new(), String::new(), format!("cannot be read: {message}")),
-        ConfigError::Syntax { file, message } => (file.display().to_string(), String::new(), String::new(), format!("is not valid TOML: {message}")),
+        ConfigError::Io { file, message } => {
+            (file.display().to_string(), String::new(), String::new(), format!("cannot be read: {message}"))
+        }
+        ConfigError::Syntax { file, message } => {
+            (file.display().to_string(), String::new(), String::new(), format!("is not valid TOML: {message}"))
+        }
         ConfigError::Field { file, field, message } => (file.display().to_string(), field.clone(), String::new(), message.clone()),
         ConfigError::Invalid { file, field, value, rule } => (file.display().to_string(), field.clone(), value.clone(), rule.clone()),
         ConfigError::Override { spec, message } => ("set".to_string(), spec.clone(), String::new(), message.clone()),
@@ -60,9 +64,13 @@ fn config_problem(p: &ConfigError) -> Problem {
 /// The problems of a study (or optimisation problem) error.
 fn study_problems(e: &StudyError, out: &mut Vec<Problem>) {
     match e {
-        StudyError::Invalid { file, field, value, rule } => out.push((file.display().to_string(), field.clone(), value.clone(), rule.clone())),
+        StudyError::Invalid { file, field, value, rule } => {
+            out.push((file.display().to_string(), field.clone(), value.clone(), rule.clone()))
+        }
         StudyError::Field { file, field, message } => out.push((file.display().to_string(), field.clone(), String::new(), message.clone())),
-        StudyError::Io { file, message } => out.push((file.display().to_string(), String::new(), String::new(), format!("cannot be read: {message}"))),
+        StudyError::Io { file, message } => {
+            out.push((file.display().to_string(), String::new(), String::new(), format!("cannot be read: {message}")))
+        }
         StudyError::Many(v) => v.iter().for_each(|x| study_problems(x, out)),
         StudyError::Config(c) => out.extend(c.problems().into_iter().map(config_problem)),
     }
@@ -168,7 +176,12 @@ impl gearsim::scenario::driver::Observer for Interruptible {
 /// Runs `work` on a thread of its own with the GIL released, checking every 100 ms for
 /// Ctrl-C (setting `stop`) and calling `tick` (which may raise, stopping too). Returns the
 /// work's result and the Python error that stopped it, if any.
-fn supervised<T: Send>(py: Python<'_>, stop: &Arc<AtomicBool>, work: impl FnOnce() -> T + Send, mut tick: impl FnMut(Python<'_>) -> PyResult<()> + Send) -> (T, Option<PyErr>) {
+fn supervised<T: Send>(
+    py: Python<'_>,
+    stop: &Arc<AtomicBool>,
+    work: impl FnOnce() -> T + Send,
+    mut tick: impl FnMut(Python<'_>) -> PyResult<()> + Send,
+) -> (T, Option<PyErr>) {
     py.detach(|| {
         std::thread::scope(|s| {
             let handle = s.spawn(work);
@@ -214,11 +227,17 @@ fn run(py: Python<'_>, config: PathBuf, overrides: Vec<String>) -> PyResult<(Tim
         return Err(e);
     }
     let (r, h) = result.map_err(|e| PyRuntimeError::new_err(format!("{}: {e}", config.display())))?;
-    let fields: Vec<Field> = h.names.iter().zip(&h.units).map(|(n, u)| Field::new(n, DataType::Float64, false).with_metadata([("unit".to_string(), u.to_string())].into())).collect();
+    let fields: Vec<Field> = h
+        .names
+        .iter()
+        .zip(&h.units)
+        .map(|(n, u)| Field::new(n, DataType::Float64, false).with_metadata([("unit".to_string(), u.to_string())].into()))
+        .collect();
     let columns: Vec<ArrayRef> = h.columns.into_iter().map(|c| Arc::new(Float64Array::from(c)) as ArrayRef).collect();
     let schema = Arc::new(Schema::new(fields).with_metadata([("producer".to_string(), format!("gearsim {}", gearsim::version()))].into()));
     let batch = RecordBatch::try_new(schema, columns).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    let metrics: serde_json::Map<String, serde_json::Value> = r.metrics.iter().map(|m| (m.name.clone(), serde_json::json!(m.value))).collect();
+    let metrics: serde_json::Map<String, serde_json::Value> =
+        r.metrics.iter().map(|m| (m.name.clone(), serde_json::json!(m.value))).collect();
     let status = serde_json::to_string(&r.outcome.status).unwrap_or_else(|_| "null".into());
     Ok((TimeHistory { batch }, r.summary.to_string(), serde_json::Value::Object(metrics).to_string(), status))
 }
@@ -263,7 +282,16 @@ fn study_plan(py: Python<'_>, path: PathBuf) -> PyResult<(String, u64, Vec<Strin
 #[pyfunction]
 #[pyo3(signature = (path, out, threads=None, shard=(0, 1), resume=false, progress=None, report=false))]
 #[allow(clippy::too_many_arguments)]
-fn study_run(py: Python<'_>, path: PathBuf, out: PathBuf, threads: Option<usize>, shard: (usize, usize), resume: bool, progress: Option<Py<PyAny>>, report: bool) -> PyResult<String> {
+fn study_run(
+    py: Python<'_>,
+    path: PathBuf,
+    out: PathBuf,
+    threads: Option<usize>,
+    shard: (usize, usize),
+    resume: bool,
+    progress: Option<Py<PyAny>>,
+    report: bool,
+) -> PyResult<String> {
     let s = gearsim::study::Study::load(&path).map_err(|e| input_error(py, &e))?;
     if shard.1 == 0 || shard.0 >= shard.1 {
         return Err(pyo3::exceptions::PyValueError::new_err(format!("shard {shard:?}: needs 0 ≤ index < count")));
@@ -279,7 +307,10 @@ fn study_run(py: Python<'_>, path: PathBuf, out: PathBuf, threads: Option<usize>
             // The runner makes its own pool for the cases; this one bounds the
             // post-processing (the critical histories run on the current pool) to
             // `threads` too.
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build().map_err(|e| StudyError::Io { file: out.clone(), message: e.to_string() })?;
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads.unwrap_or(0))
+                .build()
+                .map_err(|e| StudyError::Io { file: out.clone(), message: e.to_string() })?;
             pool.install(|| {
                 let r = runner::run(&s, &opts, &counts)?;
                 if !r.stopped && shard.1 == 1 {
@@ -306,7 +337,12 @@ fn study_run(py: Python<'_>, path: PathBuf, out: PathBuf, threads: Option<usize>
         // Ctrl-C (or the callback raised): the finished batches are written; the study
         // resumes with resume=True.
         if e.is_instance_of::<PyKeyboardInterrupt>(py) {
-            return Err(PyKeyboardInterrupt::new_err(format!("study stopped after {} of {} cases; the finished batches are kept in {} — run again with resume=True to finish", r.ran + r.resumed, r.cases_in_shard, out.display())));
+            return Err(PyKeyboardInterrupt::new_err(format!(
+                "study stopped after {} of {} cases; the finished batches are kept in {} — run again with resume=True to finish",
+                r.ran + r.resumed,
+                r.cases_in_shard,
+                out.display()
+            )));
         }
         return Err(e);
     }

@@ -53,17 +53,17 @@ use toml::Value;
 
 use crate::model::aircraft::SingleLegMass;
 use crate::model::airframe::{AirframeParams, KINDS};
-use crate::model::longitudinal::Longitudinal;
 use crate::model::antiskid::autobrake::AutobrakeParams;
 use crate::model::antiskid::AntiSkidParams;
-use crate::model::brake::BrakeParams;
-use crate::model::steering::SteeringParams;
 use crate::model::bogie::BogieParams;
+use crate::model::brake::BrakeParams;
 use crate::model::hydraulics::HydraulicsParams;
-use crate::model::rigid_body::RigidBody;
 use crate::model::leg::LegParams;
+use crate::model::longitudinal::Longitudinal;
 use crate::model::oleo::OleoParams;
+use crate::model::rigid_body::RigidBody;
 use crate::model::runway::RunwayParams;
+use crate::model::steering::SteeringParams;
 use crate::model::tyre::TyreParams;
 use crate::model::wheel::WheelParams;
 use crate::model::Checks;
@@ -197,15 +197,32 @@ impl EventSpec {
         let leg = |field: &str, name: &Option<String>| -> Result<Option<usize>, (String, String, String)> {
             match name {
                 None => Ok(None),
-                Some(n) => legs.iter().position(|l| l == n).map(Some).ok_or_else(|| (format!("when.{field}"), format!("\"{n}\""), format!("must name a leg of this system {legs:?}"))),
+                Some(n) => legs
+                    .iter()
+                    .position(|l| l == n)
+                    .map(Some)
+                    .ok_or_else(|| (format!("when.{field}"), format!("\"{n}\""), format!("must name a leg of this system {legs:?}"))),
             }
         };
         let touchdown = leg("touchdown", &w.touchdown)?.map(Trigger::Touchdown);
         let wow = leg("weight_on_wheels", &w.weight_on_wheels)?.map(Trigger::WeightOnWheels);
-        let triggers: Vec<Trigger> =
-            [w.time.map(Trigger::Time), w.distance.map(Trigger::Distance), w.speed_below.map(Trigger::SpeedBelow), w.speed_above.map(Trigger::SpeedAbove), touchdown, wow].into_iter().flatten().collect();
+        let triggers: Vec<Trigger> = [
+            w.time.map(Trigger::Time),
+            w.distance.map(Trigger::Distance),
+            w.speed_below.map(Trigger::SpeedBelow),
+            w.speed_above.map(Trigger::SpeedAbove),
+            touchdown,
+            wow,
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
         let [trigger] = triggers[..] else {
-            return Err(("when".into(), format!("{} triggers", triggers.len()), "give exactly one of time, distance, speed_below, speed_above, touchdown, weight_on_wheels".into()));
+            return Err((
+                "when".into(),
+                format!("{} triggers", triggers.len()),
+                "give exactly one of time, distance, speed_below, speed_above, touchdown, weight_on_wheels".into(),
+            ));
         };
         if let Some(sn) = &self.sine {
             if self.set.is_some() || self.ramp_to.is_some() || self.ramp_by.is_some() || self.ramp_time.is_some() {
@@ -218,9 +235,19 @@ impl EventSpec {
                 return Err(("sine.frequency".into(), sn.frequency.to_string(), "must lie in (0, 1000] Hz".into()));
             }
             let action = match (sn.to_frequency, sn.sweep_time) {
-                (None, None) => Action::Sine { amplitude: sn.amplitude, frequency: sn.frequency, to_frequency: sn.frequency, sweep_time: 0.0 },
-                (Some(f1), Some(t)) if f1 > 0.0 && f1 <= 1000.0 && t > 0.0 && t.is_finite() => Action::Sine { amplitude: sn.amplitude, frequency: sn.frequency, to_frequency: f1, sweep_time: t },
-                _ => return Err(("sine.to_frequency".into(), format!("{:?} over {:?} s", sn.to_frequency, sn.sweep_time), "a sweep gives both `to_frequency` in (0, 1000] Hz and `sweep_time` > 0 s".into())),
+                (None, None) => {
+                    Action::Sine { amplitude: sn.amplitude, frequency: sn.frequency, to_frequency: sn.frequency, sweep_time: 0.0 }
+                }
+                (Some(f1), Some(t)) if f1 > 0.0 && f1 <= 1000.0 && t > 0.0 && t.is_finite() => {
+                    Action::Sine { amplitude: sn.amplitude, frequency: sn.frequency, to_frequency: f1, sweep_time: t }
+                }
+                _ => {
+                    return Err((
+                        "sine.to_frequency".into(),
+                        format!("{:?} over {:?} s", sn.to_frequency, sn.sweep_time),
+                        "a sweep gives both `to_frequency` in (0, 1000] Hz and `sweep_time` > 0 s".into(),
+                    ))
+                }
             };
             return Ok((self.input.clone(), trigger, action));
         }
@@ -228,7 +255,13 @@ impl EventSpec {
             (Some(v), None, None, None) => Action::Set(v),
             (None, Some(to), None, Some(d)) if d > 0.0 => Action::Ramp { to, duration: d },
             (None, None, Some(by), Some(d)) if d > 0.0 => Action::RampBy { by, duration: d },
-            _ => return Err(("set".into(), "-".into(), "give either `set`, or `ramp_to` or `ramp_by` with a `ramp_time` > 0, or `sine`".into())),
+            _ => {
+                return Err((
+                    "set".into(),
+                    "-".into(),
+                    "give either `set`, or `ramp_to` or `ramp_by` with a `ramp_time` > 0, or `sine`".into(),
+                ))
+            }
         };
         Ok((self.input.clone(), trigger, action))
     }
@@ -275,7 +308,8 @@ struct Loader {
 impl Loader {
     fn read(&mut self, path: &Path) -> Result<Value, ConfigError> {
         let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io { file: path.to_path_buf(), message: e.to_string() })?;
-        let v: Value = toml::from_str(&text).map_err(|e| ConfigError::Syntax { file: path.to_path_buf(), message: e.message().to_string() + &location(&text, e.span()) })?;
+        let v: Value = toml::from_str(&text)
+            .map_err(|e| ConfigError::Syntax { file: path.to_path_buf(), message: e.message().to_string() + &location(&text, e.span()) })?;
         self.files.push((path.to_path_buf(), text));
         Ok(v)
     }
@@ -365,10 +399,14 @@ fn location(text: &str, span: Option<std::ops::Range<usize>>) -> String {
 /// assert!(parse_override("no_equals_sign").is_err());
 /// ```
 pub fn parse_override(spec: &str) -> Result<(String, Value), ConfigError> {
-    let (path, raw) = spec.split_once('=').ok_or_else(|| ConfigError::Override { spec: spec.into(), message: "expected PATH=VALUE".into() })?;
+    let (path, raw) =
+        spec.split_once('=').ok_or_else(|| ConfigError::Override { spec: spec.into(), message: "expected PATH=VALUE".into() })?;
     let path = path.trim();
     if path.is_empty() || path.split('.').any(|s| s.is_empty()) {
-        return Err(ConfigError::Override { spec: spec.into(), message: "the path must be dotted names like gear.main.oleo.discharge_coefficient".into() });
+        return Err(ConfigError::Override {
+            spec: spec.into(),
+            message: "the path must be dotted names like gear.main.oleo.discharge_coefficient".into(),
+        });
     }
     let raw = raw.trim();
     let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
@@ -421,7 +459,11 @@ fn set_path(doc: &mut Value, path: &str, value: Value) -> Result<(), PathError> 
             }
             Value::Array(a) => {
                 let n = a.len();
-                let slot = part.parse::<usize>().ok().and_then(|i| a.get_mut(i)).ok_or_else(|| PathError::NotAnIndex { part: part.to_string(), len: n })?;
+                let slot = part
+                    .parse::<usize>()
+                    .ok()
+                    .and_then(|i| a.get_mut(i))
+                    .ok_or_else(|| PathError::NotAnIndex { part: part.to_string(), len: n })?;
                 if last {
                     *slot = value;
                     return Ok(());
@@ -528,7 +570,12 @@ fn airframe(mut v: Value, file: &Path, errors: &mut Vec<ConfigError>) -> Option<
         "rigid_body" => typed::<RigidBody>(v, file, "", errors).map(AirframeParams::RigidBody),
         "five_dof" => typed::<RigidBody>(v, file, "", errors).map(AirframeParams::FiveDof),
         _ => {
-            errors.push(ConfigError::Invalid { file: file.to_path_buf(), field: "kind".into(), value: kind, rule: format!("must be one of {}", KINDS.join(", ")) });
+            errors.push(ConfigError::Invalid {
+                file: file.to_path_buf(),
+                field: "kind".into(),
+                value: kind,
+                rule: format!("must be one of {}", KINDS.join(", ")),
+            });
             None
         }
     }
@@ -622,8 +669,14 @@ impl Resolved {
         let mut cur = &doc;
         for part in full.split('.') {
             cur = match cur {
-                Value::Table(t) => t.get(part).ok_or_else(|| PathError::NoKey { part: part.to_string(), known: t.keys().cloned().collect() })?,
-                Value::Array(a) => part.parse::<usize>().ok().and_then(|i| a.get(i)).ok_or_else(|| PathError::NotAnIndex { part: part.to_string(), len: a.len() })?,
+                Value::Table(t) => {
+                    t.get(part).ok_or_else(|| PathError::NoKey { part: part.to_string(), known: t.keys().cloned().collect() })?
+                }
+                Value::Array(a) => part
+                    .parse::<usize>()
+                    .ok()
+                    .and_then(|i| a.get(i))
+                    .ok_or_else(|| PathError::NotAnIndex { part: part.to_string(), len: a.len() })?,
                 other => return Err(PathError::NotATable { part: part.to_string(), kind: other.type_str() }),
             };
         }
@@ -638,7 +691,11 @@ impl Resolved {
     /// [`mirror_notes`] for what sets values together — a study parameter's or a design
     /// variable's path with its `also`, named `label` — and for `base` overrides, which
     /// apply together to every case; each note headed by its label, or `overrides`.
-    pub fn grouped_mirror_notes<'a>(&self, groups: impl IntoIterator<Item = (String, &'a str, &'a [String])>, base: &[(String, String, Value)]) -> Vec<String> {
+    pub fn grouped_mirror_notes<'a>(
+        &self,
+        groups: impl IntoIterator<Item = (String, &'a str, &'a [String])>,
+        base: &[(String, String, Value)],
+    ) -> Vec<String> {
         let mut notes = Vec::new();
         for (label, path, also) in groups {
             let paths: Vec<&str> = std::iter::once(path).chain(also.iter().map(String::as_str)).collect();
@@ -677,7 +734,11 @@ pub fn mirror_notes(doc: &Value, paths: &[&str]) -> Vec<String> {
             continue;
         }
         // The legs mirroring this one, and the one it mirrors.
-        let partners = gear.keys().filter(|m| mirror_of(m) == Some(leg)).map(String::as_str).chain(mirror_of(leg).filter(|src| gear.contains_key(*src)));
+        let partners = gear
+            .keys()
+            .filter(|m| mirror_of(m) == Some(leg))
+            .map(String::as_str)
+            .chain(mirror_of(leg).filter(|src| gear.contains_key(*src)));
         for m in partners {
             let twin = format!("gear.{m}.{field}");
             if !paths.contains(&twin.as_str()) {
@@ -697,9 +758,13 @@ pub fn mirror_notes(doc: &Value, paths: &[&str]) -> Vec<String> {
 fn mirror_legs(gear: &mut toml::Table, here: &Path, loader: &mut Loader, errors: &mut Vec<ConfigError>) {
     let names: Vec<String> = gear.keys().cloned().collect();
     for n in names {
-        let Some(src) = gear.get(&n).and_then(|v| v.get("mirror_of")).map(|v| v.as_str().map(String::from).ok_or_else(|| v.to_string())) else { continue };
+        let Some(src) = gear.get(&n).and_then(|v| v.get("mirror_of")).map(|v| v.as_str().map(String::from).ok_or_else(|| v.to_string()))
+        else {
+            continue;
+        };
         let field = format!("gear.{n}.mirror_of");
-        let bad = |value: String, rule: &str| ConfigError::Invalid { file: here.to_path_buf(), field: field.clone(), value, rule: rule.into() };
+        let bad =
+            |value: String, rule: &str| ConfigError::Invalid { file: here.to_path_buf(), field: field.clone(), value, rule: rule.into() };
         let src = match src {
             Ok(s) => s,
             Err(v) => {
@@ -804,7 +869,12 @@ pub fn resolve(path: &Path) -> Result<Resolved, ConfigError> {
             Ok(text) => loader.files.push((p, text)),
             Err(e) => {
                 let rule = format!("names a file that cannot be read ({}: {e})", p.display());
-                return Err(ConfigError::Invalid { file: loader.file_of("runway", path), field: "measured.file".into(), value: format!("\"{rel}\""), rule });
+                return Err(ConfigError::Invalid {
+                    file: loader.file_of("runway", path),
+                    field: "measured.file".into(),
+                    value: format!("\"{rel}\""),
+                    rule,
+                });
             }
         }
     }
@@ -894,7 +964,12 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
     let mut errors = Vec::new();
     // The top level and each leg are read from shallow copies: their component tables are
     // read once each, below, not cloned again here.
-    let top: Option<Top> = typed(shallow(&doc, &["aircraft", "runway", "scenario", "solver", "output", "events", "antiskid", "autobrake"], Some("gear")), path, "", &mut errors);
+    let top: Option<Top> = typed(
+        shallow(&doc, &["aircraft", "runway", "scenario", "solver", "output", "events", "antiskid", "autobrake"], Some("gear")),
+        path,
+        "",
+        &mut errors,
+    );
     let Some(top) = top else { return Err(ConfigError::Many(errors)) };
     let file = |p: &str| loader.file_of(p, path);
     let get = |k: &str| doc.get(k).cloned().unwrap_or(Value::Table(Default::default()));
@@ -936,7 +1011,9 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         if ok {
             let csv = measured_csv(loader, &doc, path).map(|(p, rel)| match loader.files.iter().find(|(f, _)| *f == p) {
                 Some((_, t)) => Ok((p, t.clone())),
-                None => std::fs::read_to_string(&p).map(|t| (p.clone(), t)).map_err(|e| (rel, format!("names a file that cannot be read ({}: {e})", p.display()))),
+                None => std::fs::read_to_string(&p)
+                    .map(|t| (p.clone(), t))
+                    .map_err(|e| (rel, format!("names a file that cannot be read ({}: {e})", p.display()))),
             });
             let result = match &csv {
                 Some(Err((rel, rule))) => Err(("measured.file".to_string(), format!("\"{rel}\""), rule.clone())),
@@ -950,7 +1027,12 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
     }
     let mut legs = Vec::new();
     if top.gear.is_empty() {
-        errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "gear".into(), value: "{}".into(), rule: "at least one leg is needed".into() });
+        errors.push(ConfigError::Invalid {
+            file: path.to_path_buf(),
+            field: "gear".into(),
+            value: "{}".into(),
+            rule: "at least one leg is needed".into(),
+        });
     }
     for (name, lv) in &doc["gear"].as_table().cloned().unwrap_or_default() {
         let prefix = format!("gear.{name}");
@@ -991,10 +1073,20 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         push_checks(std::mem::take(&mut c), &file(&format!("{prefix}.bogie")), "", &mut errors);
         if let Some(Some(b)) = &bogie {
             if b.wheels_per_axle(lt.wheel_count).is_none() {
-                errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("{prefix}.wheel_count"), value: lt.wheel_count.to_string(), rule: format!("the bogie's {} axles must share the wheels evenly", b.axles.len()) });
+                errors.push(ConfigError::Invalid {
+                    file: path.to_path_buf(),
+                    field: format!("{prefix}.wheel_count"),
+                    value: lt.wheel_count.to_string(),
+                    rule: format!("the bogie's {} axles must share the wheels evenly", b.axles.len()),
+                });
             }
             if lv.get("steering").is_some() {
-                errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("{prefix}.steering"), value: "a steering".into(), rule: "a bogie leg does not steer in gearsim: give the steering to a single-axle leg".into() });
+                errors.push(ConfigError::Invalid {
+                    file: path.to_path_buf(),
+                    field: format!("{prefix}.steering"),
+                    value: "a steering".into(),
+                    rule: "a bogie leg does not steer in gearsim: give the steering to a single-axle leg".into(),
+                });
             }
         }
         if let Some(Some(st)) = &steering {
@@ -1010,7 +1102,12 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         }
         push_checks(std::mem::take(&mut c), &file(&format!("{prefix}.brake_hydraulics")), "", &mut errors);
         if matches!((&brake, &hydraulics), (Some(None), Some(Some(_)))) {
-            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("{prefix}.brake_hydraulics"), value: "a brake line".into(), rule: "feeds brakes: give the leg a brake too".into() });
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: format!("{prefix}.brake_hydraulics"),
+                value: "a brake line".into(),
+                rule: "feeds brakes: give the leg a brake too".into(),
+            });
         }
         if let Some(o) = &oleo {
             o.check(&mut c);
@@ -1030,12 +1127,22 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         push_checks(std::mem::take(&mut c), &file(&format!("{prefix}.wheel")), "", &mut errors);
         // The range check comes before anything is allocated from the value.
         if lt.wheel_count == 0 || lt.wheel_count > MAX_WHEELS {
-            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("{prefix}.wheel_count"), value: lt.wheel_count.to_string(), rule: format!("must lie in 1..={MAX_WHEELS}") });
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: format!("{prefix}.wheel_count"),
+                value: lt.wheel_count.to_string(),
+                rule: format!("must lie in 1..={MAX_WHEELS}"),
+            });
             continue;
         }
         for (k, a) in lt.attachment.iter().enumerate() {
             if !a.is_finite() {
-                errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("{prefix}.attachment[{k}]"), value: a.to_string(), rule: "must be a finite number (m)".into() });
+                errors.push(ConfigError::Invalid {
+                    file: path.to_path_buf(),
+                    field: format!("{prefix}.attachment[{k}]"),
+                    value: a.to_string(),
+                    rule: "must be a finite number (m)".into(),
+                });
             }
         }
         let mut tyres: Vec<Option<TyreParams>> = vec![tyre.clone(); lt.wheel_count];
@@ -1072,8 +1179,20 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
                 });
             }
         }
-        if let (Some(o), Some(s), Some(w), Some(brake), Some(hydraulics), Some(steering), Some(bogie), true) = (oleo, structure, wheel, brake, hydraulics, steering, bogie, tyres.iter().all(|t| t.is_some())) {
-            legs.push(LegSpec { name: name.clone(), attachment: lt.attachment, structure: s, oleo: o, wheels: tyres.into_iter().map(|t| (t.expect("checked"), w.clone())).collect(), brake, hydraulics, steering, bogie });
+        if let (Some(o), Some(s), Some(w), Some(brake), Some(hydraulics), Some(steering), Some(bogie), true) =
+            (oleo, structure, wheel, brake, hydraulics, steering, bogie, tyres.iter().all(|t| t.is_some()))
+        {
+            legs.push(LegSpec {
+                name: name.clone(),
+                attachment: lt.attachment,
+                structure: s,
+                oleo: o,
+                wheels: tyres.into_iter().map(|t| (t.expect("checked"), w.clone())).collect(),
+                brake,
+                hydraulics,
+                steering,
+                bogie,
+            });
         }
     }
     let scenario: Option<Scenario> = typed(get("scenario"), path, "scenario", &mut errors);
@@ -1087,21 +1206,30 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         None => Some(Solver::default()),
     };
     match &solver {
-        Some(Solver::Rk4 { step, .. }) if !(*step > 0.0 && *step <= 0.01) => {
-            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "solver.step".into(), value: step.to_string(), rule: "must lie in (0, 0.01] s".into() })
-        }
-        Some(Solver::Dopri5 { rtol, atol, max_step, .. } | Solver::Auto { rtol, atol, max_step, .. } | Solver::Rosenbrock { rtol, atol, max_step, .. }) if !(*rtol > 0.0 && *atol > 0.0 && *max_step > 0.0) => errors.push(ConfigError::Invalid {
+        Some(Solver::Rk4 { step, .. }) if !(*step > 0.0 && *step <= 0.01) => errors.push(ConfigError::Invalid {
+            file: path.to_path_buf(),
+            field: "solver.step".into(),
+            value: step.to_string(),
+            rule: "must lie in (0, 0.01] s".into(),
+        }),
+        Some(
+            Solver::Dopri5 { rtol, atol, max_step, .. }
+            | Solver::Auto { rtol, atol, max_step, .. }
+            | Solver::Rosenbrock { rtol, atol, max_step, .. },
+        ) if !(*rtol > 0.0 && *atol > 0.0 && *max_step > 0.0) => errors.push(ConfigError::Invalid {
             file: path.to_path_buf(),
             field: "solver".into(),
             value: format!("rtol {rtol}, atol {atol}, max_step {max_step}"),
             rule: "tolerances and the step limit must be greater than 0".into(),
         }),
-        Some(Solver::Dopri5 { rows_per_step, .. }) if !(1..=crate::scenario::MAX_ROWS_PER_STEP).contains(rows_per_step) => errors.push(ConfigError::Invalid {
-            file: path.to_path_buf(),
-            field: "solver.rows_per_step".into(),
-            value: rows_per_step.to_string(),
-            rule: format!("must lie in 1..={}", crate::scenario::MAX_ROWS_PER_STEP),
-        }),
+        Some(Solver::Dopri5 { rows_per_step, .. }) if !(1..=crate::scenario::MAX_ROWS_PER_STEP).contains(rows_per_step) => {
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: "solver.rows_per_step".into(),
+                value: rows_per_step.to_string(),
+                rule: format!("must lie in 1..={}", crate::scenario::MAX_ROWS_PER_STEP),
+            })
+        }
         Some(Solver::Auto { stiff_atol, .. }) if !(*stiff_atol > 0.0) => errors.push(ConfigError::Invalid {
             file: path.to_path_buf(),
             field: "solver.stiff_atol".into(),
@@ -1116,7 +1244,12 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
     };
     if let Some(o) = &output {
         if o.every == 0 {
-            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "output.every".into(), value: "0".into(), rule: "must be at least 1".into() });
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: "output.every".into(),
+                value: "0".into(),
+                rule: "must be at least 1".into(),
+            });
         }
     }
     let mut events = Vec::new();
@@ -1130,14 +1263,24 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
                     Ok(ev) => events.push(ev),
                     // Inputs are the aircraft's: with no aircraft read there is nothing to say.
                     Err(_) if aircraft.is_none() => {}
-                    Err((field, value, rule)) => errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("events[{i}].{field}"), value, rule }),
+                    Err((field, value, rule)) => {
+                        errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("events[{i}].{field}"), value, rule })
+                    }
                 }
             }
         }
     }
-    if (matches!(antiskid, Some(Some(_))) || matches!(autobrake, Some(Some(_)))) && !legs.iter().any(|l| l.brake.is_some()) && errors.is_empty() {
+    if (matches!(antiskid, Some(Some(_))) || matches!(autobrake, Some(Some(_))))
+        && !legs.iter().any(|l| l.brake.is_some())
+        && errors.is_empty()
+    {
         let what = if matches!(antiskid, Some(Some(_))) { "antiskid" } else { "autobrake" };
-        errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: what.into(), value: "given".into(), rule: "controls brakes: give at least one leg a brake".into() });
+        errors.push(ConfigError::Invalid {
+            file: path.to_path_buf(),
+            field: what.into(),
+            value: "given".into(),
+            rule: "controls brakes: give at least one leg a brake".into(),
+        });
     }
     if let (Some(a), Some(sc), Some(so)) = (&aircraft, &scenario, &solver) {
         let components_ok = errors.is_empty();
@@ -1172,19 +1315,46 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
 /// (judged only when every component passed its own checks), a fixed step count within its
 /// bound, and a fixed step that resolves each tyre's small-slip relaxation.
 #[allow(clippy::too_many_arguments)]
-fn cross_checks(legs: &[LegSpec], aircraft: &AirframeParams, scenario: &Scenario, solver: &Solver, components_ok: bool, path: &Path, file: &dyn Fn(&str) -> PathBuf, errors: &mut Vec<ConfigError>) {
+fn cross_checks(
+    legs: &[LegSpec],
+    aircraft: &AirframeParams,
+    scenario: &Scenario,
+    solver: &Solver,
+    components_ok: bool,
+    path: &Path,
+    file: &dyn Fn(&str) -> PathBuf,
+    errors: &mut Vec<ConfigError>,
+) {
     let modes = aircraft.modes();
     if modes.len() > crate::system::MAX_MODES {
-        errors.push(ConfigError::Invalid { file: file("aircraft"), field: "modes".into(), value: format!("{} modes", modes.len()), rule: format!("at most {} airframe modes", crate::system::MAX_MODES) });
+        errors.push(ConfigError::Invalid {
+            file: file("aircraft"),
+            field: "modes".into(),
+            value: format!("{} modes", modes.len()),
+            rule: format!("at most {} airframe modes", crate::system::MAX_MODES),
+        });
     }
     for (i, m) in modes.iter().enumerate() {
-        if m.name.is_empty() || !m.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') || modes[..i].iter().any(|o| o.name == m.name) {
-            errors.push(ConfigError::Invalid { file: file("aircraft"), field: format!("modes[{i}].name"), value: format!("\"{}\"", m.name), rule: "must be unique and hold only letters, digits and _ (it names channels)".into() });
+        if m.name.is_empty()
+            || !m.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            || modes[..i].iter().any(|o| o.name == m.name)
+        {
+            errors.push(ConfigError::Invalid {
+                file: file("aircraft"),
+                field: format!("modes[{i}].name"),
+                value: format!("\"{}\"", m.name),
+                rule: "must be unique and hold only letters, digits and _ (it names channels)".into(),
+            });
         }
         for leg in m.shape.keys() {
             if !legs.iter().any(|l| &l.name == leg) {
                 let known: Vec<&str> = legs.iter().map(|l| l.name.as_str()).collect();
-                errors.push(ConfigError::Invalid { file: file("aircraft"), field: format!("modes[{i}].shape.{leg}"), value: format!("\"{leg}\""), rule: format!("must name a leg of the configuration {known:?}") });
+                errors.push(ConfigError::Invalid {
+                    file: file("aircraft"),
+                    field: format!("modes[{i}].shape.{leg}"),
+                    value: format!("\"{leg}\""),
+                    rule: format!("must name a leg of the configuration {known:?}"),
+                });
             }
         }
     }
@@ -1193,22 +1363,41 @@ fn cross_checks(legs: &[LegSpec], aircraft: &AirframeParams, scenario: &Scenario
             file: file("aircraft"),
             field: "kind".into(),
             value: format!("\"{}\"", aircraft.kind()),
-            rule: format!("the scenario runs on an aircraft of kind {}", scenario.airframes().iter().map(|k| format!("\"{k}\"")).collect::<Vec<_>>().join(" or ")),
+            rule: format!(
+                "the scenario runs on an aircraft of kind {}",
+                scenario.airframes().iter().map(|k| format!("\"{k}\"")).collect::<Vec<_>>().join(" or ")
+            ),
         });
     }
     if let crate::scenario::ScenarioSpec::Braking(b) = scenario {
         if b.brake_pressure > 0.0 && !legs.iter().any(|l| l.brake.is_some()) {
-            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "scenario.brake_pressure".into(), value: b.brake_pressure.to_string(), rule: "brakes nothing: give the leg a brake (brake = \"…\" in its [gear.<leg>] table)".into() });
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: "scenario.brake_pressure".into(),
+                value: b.brake_pressure.to_string(),
+                rule: "brakes nothing: give the leg a brake (brake = \"…\" in its [gear.<leg>] table)".into(),
+            });
         }
     }
     if let (crate::scenario::ScenarioSpec::SteeringRig(_), [leg]) = (scenario, legs) {
         if leg.steering.is_none() {
-            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: format!("gear.{}.steering", leg.name), value: "none".into(), rule: "the steering rig turns the leg's swivel: give the leg a steering (steering = \"…\" in its [gear.<leg>] table)".into() });
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: format!("gear.{}.steering", leg.name),
+                value: "none".into(),
+                rule: "the steering rig turns the leg's swivel: give the leg a steering (steering = \"…\" in its [gear.<leg>] table)"
+                    .into(),
+            });
         }
     }
     if let crate::scenario::ScenarioSpec::Taxi(t) = scenario {
         if t.steering != 0.0 && !legs.iter().any(|l| l.steering.is_some()) {
-            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "scenario.steering".into(), value: t.steering.to_string(), rule: "steers nothing: give the nose leg a steering (steering = \"…\" in its [gear.<leg>] table)".into() });
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: "scenario.steering".into(),
+                value: t.steering.to_string(),
+                rule: "steers nothing: give the nose leg a steering (steering = \"…\" in its [gear.<leg>] table)".into(),
+            });
         }
     }
     if let crate::scenario::ScenarioSpec::Touchdown(t) | crate::scenario::ScenarioSpec::Rollout(t) = scenario {
@@ -1226,10 +1415,22 @@ fn cross_checks(legs: &[LegSpec], aircraft: &AirframeParams, scenario: &Scenario
     if let Some((roll, side)) = scenario.lateral_release() {
         let kind = aircraft.kind();
         if roll != 0.0 && kind != "rigid_body" {
-            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "scenario.roll".into(), value: roll.to_string(), rule: format!("a release roll angle needs the 6-DOF aircraft (kind = \"rigid_body\"); the \"{kind}\" airframe does not roll") });
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: "scenario.roll".into(),
+                value: roll.to_string(),
+                rule: format!(
+                    "a release roll angle needs the 6-DOF aircraft (kind = \"rigid_body\"); the \"{kind}\" airframe does not roll"
+                ),
+            });
         }
         if side != 0.0 && kind == "longitudinal" {
-            errors.push(ConfigError::Invalid { file: path.to_path_buf(), field: "scenario.side_velocity".into(), value: side.to_string(), rule: "a side velocity needs lateral freedom (kind = \"five_dof\" or \"rigid_body\"); the 3-DOF airframe has none".into() });
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: "scenario.side_velocity".into(),
+                value: side.to_string(),
+                rule: "a side velocity needs lateral freedom (kind = \"five_dof\" or \"rigid_body\"); the 3-DOF airframe has none".into(),
+            });
         }
     }
     if let (true, [leg]) = (components_ok, legs) {

@@ -190,7 +190,15 @@ impl Dopri5 {
     }
 
     /// Restarts at (t0, x0) with the step `h` (a hand-over from another integrator).
-    pub(crate) fn take_over<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64, h: f64) {
+    pub(crate) fn take_over<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+        h: f64,
+    ) {
         self.place(sys, events, t0, x0, t_end, Some(h));
         self.stiff_steps = 0;
         self.nonstiff_steps = 0;
@@ -212,14 +220,29 @@ impl Dopri5 {
     /// had reached (within the new interval) instead of a fresh estimate: a restart after
     /// an input jump — a sampled controller's output, say — costs one evaluation, the
     /// first stage at the restart point, which the outputs then read.
-    pub fn resume<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64) {
+    pub fn resume<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+    ) {
         let h = (self.h > 0.0).then_some(self.h);
         self.place(sys, events, t0, x0, t_end, h);
     }
 
     /// Sets the integrator at (t0, x0) towards t_end with its first stage evaluated, and
     /// the step size `h` (capped to the interval), or a fresh estimate when none.
-    fn place<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64, h: Option<f64>) {
+    fn place<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+        h: Option<f64>,
+    ) {
         self.t = t0;
         self.t_end = t_end;
         self.x.copy_from_slice(x0);
@@ -228,7 +251,9 @@ impl Dopri5 {
         self.k1_valid = true;
         let h_max = self.h_max();
         let (k0, rest) = self.k.split_at_mut(1);
-        let (h, estimated) = restart_step(h, &self.opts, h_max, || initial_step(sys, &self.opts, 5, h_max, t0, &self.x, &k0[0], &mut self.tmp, &mut rest[0]));
+        let (h, estimated) = restart_step(h, &self.opts, h_max, || {
+            initial_step(sys, &self.opts, 5, h_max, t0, &self.x, &k0[0], &mut self.tmp, &mut rest[0])
+        });
         self.h = h;
         self.stats.evaluations += estimated as usize;
         self.current = !estimated;
@@ -268,7 +293,6 @@ impl Dopri5 {
     fn h_max(&self) -> f64 {
         step_limit(&self.opts, self.t, self.t_end)
     }
-
 
     /// The last accepted step's interval [t_old, t_old + h_old], once there is one.
     pub fn dense_span(&self) -> Option<(f64, f64)> {
@@ -459,7 +483,9 @@ impl Dopri5 {
                 self.h = if rejected { h / fac.max(1.0) } else { h / fac };
                 if !events.is_empty() && self.tracker.crossed(events, t + h, &self.x) {
                     self.build_dense();
-                    let (te, index) = self.tracker.locate(events, t, t + h, self.opts.event_tolerance, |tc, out| dense_eval(&self.cont, self.t_old, self.h_old, tc, out));
+                    let (te, index) = self.tracker.locate(events, t, t + h, self.opts.event_tolerance, |tc, out| {
+                        dense_eval(&self.cont, self.t_old, self.h_old, tc, out)
+                    });
                     let mut xe = std::mem::take(&mut self.tmp);
                     self.dense_at(te, &mut xe);
                     self.x.copy_from_slice(&xe);

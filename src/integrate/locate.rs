@@ -40,7 +40,14 @@ impl EventTracker {
     /// `tolerance` in time; the time reported is the end of the final bracket past the
     /// crossing, so the state there is on the far side. The caller then moves the
     /// integrator there and calls [`EventTracker::restart_past`].
-    pub fn locate<E: EventFunctions + ?Sized>(&mut self, events: &mut E, t0: f64, t1: f64, tolerance: f64, mut dense: impl FnMut(f64, &mut [f64])) -> (f64, usize) {
+    pub fn locate<E: EventFunctions + ?Sized>(
+        &mut self,
+        events: &mut E,
+        t0: f64,
+        t1: f64,
+        tolerance: f64,
+        mut dense: impl FnMut(f64, &mut [f64]),
+    ) -> (f64, usize) {
         let mut best: Option<(f64, usize)> = None;
         for i in 0..events.len() {
             let (g0, g1) = (self.g_old[i], self.g_new[i]);
@@ -106,7 +113,17 @@ impl EventTracker {
 /// tolerance over that rate, which says nothing of the dynamics' time scale: counted, it
 /// set a drop's first step to 2 ns, and six steps went to growing it back to 0.1 ms.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn initial_step<S: OdeSystem + ?Sized>(sys: &mut S, opts: &AdaptiveOptions, order: i32, h_max: f64, t: f64, x: &[f64], f0: &[f64], tmp: &mut [f64], f1: &mut [f64]) -> f64 {
+pub(crate) fn initial_step<S: OdeSystem + ?Sized>(
+    sys: &mut S,
+    opts: &AdaptiveOptions,
+    order: i32,
+    h_max: f64,
+    t: f64,
+    x: &[f64],
+    f0: &[f64],
+    tmp: &mut [f64],
+    f1: &mut [f64],
+) -> f64 {
     let n = x.len();
     let nd = sys.feedback_dim().min(n);
     let (mut dnf, mut dny) = (0.0, 0.0);

@@ -16,8 +16,8 @@
 //! The caller owns the loop: each `step` returns why it stopped ([`StepOutcome`]).
 
 mod dopri5;
-mod lu;
 mod locate;
+mod lu;
 mod rk4;
 mod rosenbrock;
 mod stepper;

@@ -102,7 +102,8 @@ impl Tableau {
                 gi[i][j] = -s / g[i][i];
             }
         }
-        let mut t = Tableau { a: [[0.0; STAGES]; STAGES], c: [[0.0; STAGES]; STAGES], m: [0.0; STAGES], e: [0.0; STAGES], alpha: [0.0; STAGES] };
+        let mut t =
+            Tableau { a: [[0.0; STAGES]; STAGES], c: [[0.0; STAGES]; STAGES], m: [0.0; STAGES], e: [0.0; STAGES], alpha: [0.0; STAGES] };
         for i in 0..STAGES {
             for j in 0..STAGES {
                 t.a[i][j] = (0..STAGES).map(|k| ALPHA[i][k] * gi[k][j]).sum();
@@ -227,7 +228,15 @@ impl Rosenbrock {
 
     /// Starts at (t0, x0) with the step `h` and a fresh Jacobian (a hand-over from another
     /// integrator).
-    pub(crate) fn take_over<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64, h: f64) {
+    pub(crate) fn take_over<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+        h: f64,
+    ) {
         self.nd = sys.feedback_dim().min(self.n);
         self.jac_valid = false;
         self.jac_after_event = false;
@@ -266,7 +275,14 @@ impl Rosenbrock {
     }
 
     /// Starts at (t0, x0), integrating towards t_end, with a fresh Jacobian and step.
-    pub fn init<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64) {
+    pub fn init<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+    ) {
         self.nd = sys.feedback_dim().min(self.n);
         self.jac_valid = false;
         self.jac_after_event = false;
@@ -276,12 +292,27 @@ impl Rosenbrock {
     /// Restarts at (t0, x0) after an input jumped, keeping the step size, the Jacobian and
     /// its factors: a sampled controller's output changes the forcing, not the dynamics'
     /// local linearisation (which the W-method does not need exact anyway).
-    pub fn resume<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64) {
+    pub fn resume<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+    ) {
         let h = (self.h > 0.0).then_some(self.h);
         self.place(sys, events, t0, x0, t_end, h);
     }
 
-    fn place<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E, t0: f64, x0: &[f64], t_end: f64, h: Option<f64>) {
+    fn place<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+        h: Option<f64>,
+    ) {
         self.t = t0;
         self.t_end = t_end;
         self.x.copy_from_slice(x0);
@@ -289,7 +320,9 @@ impl Rosenbrock {
         self.stats.evaluations += 1;
         self.f_valid = true;
         let h_max = self.h_max();
-        let (h, estimated) = restart_step(h, &self.opts, h_max, || initial_step(sys, &self.opts, 3, h_max, t0, &self.x, &self.f, &mut self.arg, &mut self.f_new));
+        let (h, estimated) = restart_step(h, &self.opts, h_max, || {
+            initial_step(sys, &self.opts, 3, h_max, t0, &self.x, &self.f, &mut self.arg, &mut self.f_new)
+        });
         self.h = h;
         self.stats.evaluations += estimated as usize;
         self.current = !estimated;
@@ -388,7 +421,11 @@ impl Rosenbrock {
     }
 
     /// One accepted step (retrying rejected ones), or the located event, or the end.
-    pub fn step<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E) -> Result<StepOutcome, IntegrateError> {
+    pub fn step<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+    ) -> Result<StepOutcome, IntegrateError> {
         let n = self.n;
         if self.t >= self.t_end {
             return Ok(StepOutcome::Finished);
@@ -522,7 +559,8 @@ impl Rosenbrock {
                 }
                 if !events.is_empty() && self.tracker.crossed(events, t + h, &self.x) {
                     let (x0, f0, x1, f1) = (&self.x_old, &self.f_old, &self.x, &self.f);
-                    let (te, index) = self.tracker.locate(events, t, t + h, self.opts.event_tolerance, |tc, out| hermite(x0, f0, x1, f1, t, h, tc, out));
+                    let (te, index) =
+                        self.tracker.locate(events, t, t + h, self.opts.event_tolerance, |tc, out| hermite(x0, f0, x1, f1, t, h, tc, out));
                     hermite(&self.x_old, &self.f_old, &self.x, &self.f, t, h, te, &mut self.x_new);
                     std::mem::swap(&mut self.x, &mut self.x_new);
                     self.t = te;
@@ -550,7 +588,13 @@ impl Rosenbrock {
     }
 
     /// Integrates to t_end without events; returns the final state in `x`.
-    pub fn solve_to<S: OdeSystem + ?Sized>(sys: &mut S, t0: f64, x: &mut [f64], t_end: f64, opts: AdaptiveOptions) -> Result<RosenbrockStats, IntegrateError> {
+    pub fn solve_to<S: OdeSystem + ?Sized>(
+        sys: &mut S,
+        t0: f64,
+        x: &mut [f64],
+        t_end: f64,
+        opts: AdaptiveOptions,
+    ) -> Result<RosenbrockStats, IntegrateError> {
         let mut r = Rosenbrock::new(x.len(), opts);
         let mut none = super::NoEvents;
         r.init(sys, &mut none, t0, x, t_end);
@@ -755,5 +799,4 @@ mod tests {
         assert!((r.state()[0] + 9.81e-6).abs() < 1e-8, "{:?}", r.state());
         assert!(short_after <= 5, "{short_after} steps under 1 µs after the contact; {:?}", r.stats());
     }
-
 }

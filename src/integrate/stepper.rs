@@ -26,7 +26,11 @@ pub trait Stepper {
     /// Makes the system's last evaluation be at the present point (for outputs).
     fn evaluate_current<S: OdeSystem + ?Sized>(&mut self, sys: &mut S);
     /// One step, or the located event, or [`StepOutcome::Finished`] if already at the end.
-    fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E) -> Result<StepOutcome, IntegrateError>;
+    fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+    ) -> Result<StepOutcome, IntegrateError>;
     fn time(&self) -> f64;
     fn state(&self) -> &[f64];
     /// Whether the end time has been reached.
@@ -63,7 +67,19 @@ pub struct FixedStep {
 
 impl FixedStep {
     pub fn new(dim: usize, step: f64) -> Self {
-        Self { rk: Rk4::new(dim), step, t0: 0.0, h: step, count: 0, i: 0, x: vec![0.0; dim], k1: vec![0.0; dim], k1_valid: false, steps: 0, evaluations: 0 }
+        Self {
+            rk: Rk4::new(dim),
+            step,
+            t0: 0.0,
+            h: step,
+            count: 0,
+            i: 0,
+            x: vec![0.0; dim],
+            k1: vec![0.0; dim],
+            k1_valid: false,
+            steps: 0,
+            evaluations: 0,
+        }
     }
 
     /// The number of steps an interval takes.
@@ -74,7 +90,9 @@ impl FixedStep {
 
 impl Stepper for FixedStep {
     fn start<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, _sys: &mut S, _events: &mut E, t: f64, x: &[f64], t_end: f64) {
-        let same_interval = self.count > 0 && (self.t0 + self.count as f64 * self.h - t_end).abs() <= 1e-12 * t_end.abs().max(1.0) && (self.time() - t).abs() <= 1e-12 * t.abs().max(1.0);
+        let same_interval = self.count > 0
+            && (self.t0 + self.count as f64 * self.h - t_end).abs() <= 1e-12 * t_end.abs().max(1.0)
+            && (self.time() - t).abs() <= 1e-12 * t.abs().max(1.0);
         if !same_interval {
             // A fresh interval; a restart inside one keeps its step grid.
             self.t0 = t;
@@ -94,7 +112,11 @@ impl Stepper for FixedStep {
         }
     }
 
-    fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, _events: &mut E) -> Result<StepOutcome, IntegrateError> {
+    fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        _events: &mut E,
+    ) -> Result<StepOutcome, IntegrateError> {
         if self.at_end() {
             return Ok(StepOutcome::Finished);
         }

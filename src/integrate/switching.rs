@@ -97,12 +97,30 @@ impl Switching {
         dp.detect_stiffness(true);
         let mut ros = Rosenbrock::new(dim, AdaptiveOptions { atol: stiff_atol, ..opts });
         ros.track_spectral_radius(true);
-        Self { dp, ros, mode: Mode::Explicit, t_end: 0.0, back_steps: 0, to_stiff: 0, to_explicit: 0, since_probe: 0, probe_every: PROBE_EVERY, stiff_from: (0.0, 0.0, 0), cost: 1.0 }
+        Self {
+            dp,
+            ros,
+            mode: Mode::Explicit,
+            t_end: 0.0,
+            back_steps: 0,
+            to_stiff: 0,
+            to_explicit: 0,
+            since_probe: 0,
+            probe_every: PROBE_EVERY,
+            stiff_from: (0.0, 0.0, 0),
+            cost: 1.0,
+        }
     }
 
     pub fn stats(&self) -> SwitchingStats {
         let (d, r) = (self.dp.stats(), self.ros.stats());
-        SwitchingStats { accepted: d.accepted + r.accepted, evaluations: d.evaluations + r.evaluations, to_stiff: self.to_stiff, to_explicit: self.to_explicit, stiff_steps: r.accepted }
+        SwitchingStats {
+            accepted: d.accepted + r.accepted,
+            evaluations: d.evaluations + r.evaluations,
+            to_stiff: self.to_stiff,
+            to_explicit: self.to_explicit,
+            stiff_steps: r.accepted,
+        }
     }
 
     /// Every so many explicit steps: whether a probe of the spectral radius finds the
@@ -176,7 +194,11 @@ impl Stepper for Switching {
         }
     }
 
-    fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(&mut self, sys: &mut S, events: &mut E) -> Result<StepOutcome, IntegrateError> {
+    fn advance<S: OdeSystem + ?Sized, E: EventFunctions + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        events: &mut E,
+    ) -> Result<StepOutcome, IntegrateError> {
         self.switch(sys, events);
         match self.mode {
             Mode::Explicit => self.dp.step(sys, events),
@@ -264,7 +286,12 @@ mod tests {
             assert!((a - b).abs() < 1e-4 * b.abs().max(1.0), "{a} vs {b}");
         }
         let (dp, _) = run(Dopri5::new(3, opts()), t_end);
-        assert!(3 * st.evaluations < 2 * dp.stats().evaluations, "switching {} against Dormand–Prince {}", st.evaluations, dp.stats().evaluations);
+        assert!(
+            3 * st.evaluations < 2 * dp.stats().evaluations,
+            "switching {} against Dormand–Prince {}",
+            st.evaluations,
+            dp.stats().evaluations
+        );
     }
 
     /// A problem that is never stiff is integrated by Dormand–Prince alone, to the same bits

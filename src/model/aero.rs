@@ -187,7 +187,10 @@ impl AeroParams {
         let rising = t.alpha.iter().zip(&t.value).take_while(|(a, _)| a.to_radians() <= peak);
         let pts: Vec<(f64, f64)> = rising.map(|(&a, &v)| (a.to_radians(), v)).collect();
         // The first segment that reaches cl (the curve may dip before its peak).
-        pts.windows(2).find(|w| w[1].1 >= cl && w[0].1 < cl).map(|w| w[0].0 + (cl - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0)).or(Some(peak))
+        pts.windows(2)
+            .find(|w| w[1].1 >= cl && w[0].1 < cl)
+            .map(|w| w[0].0 + (cl - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0))
+            .or(Some(peak))
     }
 
     /// The 1-g stall speed (m/s) of a weight (N) out of ground effect: √(2W/(ρ·S·C_L,max)),
@@ -354,8 +357,10 @@ impl Aero {
         let rate = 0.25 * a.air_density * speed * s * b * b;
         LateralForces {
             side_force: qbar * s * (a.side_beta * beta + a.side_rudder * rudder),
-            roll_moment: qbar * s * b * (a.roll_beta * beta + a.roll_aileron * aileron + a.roll_rudder * rudder) + rate * (a.roll_p * p + a.roll_r * r),
-            yaw_moment: qbar * s * b * (a.yaw_beta * beta + a.yaw_aileron * aileron + a.yaw_rudder * rudder) + rate * (a.yaw_p * p + a.yaw_r * r),
+            roll_moment: qbar * s * b * (a.roll_beta * beta + a.roll_aileron * aileron + a.roll_rudder * rudder)
+                + rate * (a.roll_p * p + a.roll_r * r),
+            yaw_moment: qbar * s * b * (a.yaw_beta * beta + a.yaw_aileron * aileron + a.yaw_rudder * rudder)
+                + rate * (a.yaw_p * p + a.yaw_r * r),
         }
     }
 }
@@ -445,7 +450,11 @@ mod tests {
     #[test]
     fn ground_effect_scales_lift() {
         let mut p = linear();
-        p.ground_effect = Some(GroundEffect { height_over_span: vec![0.0, 0.1, 1.0], lift_factor: vec![1.3, 1.1, 1.0], drag_factor: vec![0.7, 0.9, 1.0] });
+        p.ground_effect = Some(GroundEffect {
+            height_over_span: vec![0.0, 0.1, 1.0],
+            lift_factor: vec![1.3, 1.1, 1.0],
+            drag_factor: vec![0.7, 0.9, 1.0],
+        });
         let a = Aero::build(&p);
         let s = FlightState { airspeed: 70.0, alpha: 0.05, pitch_rate: 0.0, height: 1.7, elevator: 0.0, spoiler: 0.0 };
         let f = a.forces(&s);

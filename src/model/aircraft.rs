@@ -139,7 +139,6 @@ pub struct AirframeInputs {
 }
 
 impl AirframeEval {
-
     /// Load factor at the mass (g): (lift + upward gear force)/weight of the mass, i.e.
     /// 1 − ẇ/g; 1 in level flight, peaks at landing impact.
     pub fn load_factor(&self) -> f64 {
@@ -177,7 +176,11 @@ impl Subsystem for SingleLegMass {
 
 /// The energy-ledger entry every airframe declares: the work of the external forces on
 /// the system (lift, guides, aerodynamics, thrust), fed from [`AirframeEval::external_power`].
-pub const EXTERNAL_WORK: &[EnergyDecl] = &[EnergyDecl { name: "external_work", what: "work done on the system by lift, guides, aerodynamics and thrust", kind: EnergyKind::External }];
+pub const EXTERNAL_WORK: &[EnergyDecl] = &[EnergyDecl {
+    name: "external_work",
+    what: "work done on the system by lift, guides, aerodynamics and thrust",
+    kind: EnergyKind::External,
+}];
 
 impl SingleLegMass {
     pub fn check(&self, c: &mut Checks) {

@@ -12,8 +12,8 @@ use super::engine::{Engine, EngineParams};
 use super::longitudinal::LiftModel;
 
 use super::aircraft::{AirframeEval, AirframeInputs, BodyMotion, SingleLegMass};
-use super::longitudinal::{state as lon, Longitudinal, LongitudinalModel};
 use super::five_dof::{state as fd, FiveDofModel};
+use super::longitudinal::{state as lon, Longitudinal, LongitudinalModel};
 use super::rigid_body::{state as rb, RigidBody, RigidBodyModel};
 use super::{Checks, InputDecl, StateDecl, Subsystem};
 
@@ -264,7 +264,17 @@ impl Airframe {
     /// axes).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    pub fn derivatives(&self, x: &[f64], body: &BodyMotion, force: &Vector3<f64>, moment: &Vector3<f64>, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
+    pub fn derivatives(
+        &self,
+        x: &[f64],
+        body: &BodyMotion,
+        force: &Vector3<f64>,
+        moment: &Vector3<f64>,
+        u: &AirframeInputs,
+        weight: f64,
+        d: &mut [f64],
+        e: &mut AirframeEval,
+    ) {
         match self {
             Self::DropMass(a) => {
                 e.lift_factor = u.lift_factor;
@@ -312,7 +322,12 @@ pub fn check_whole_aircraft(cg: &[f64; 3], lift: LiftModel, aero: Option<&AeroPa
     if let Some(a) = aero {
         a.check(c);
     }
-    c.rule(lift == LiftModel::Prescribed || aero.is_some(), "lift", "\"aerodynamic\"", "needs an [aero] table; or set lift = \"prescribed\"");
+    c.rule(
+        lift == LiftModel::Prescribed || aero.is_some(),
+        "lift",
+        "\"aerodynamic\"",
+        "needs an [aero] table; or set lift = \"prescribed\"",
+    );
     for (i, e) in engines.iter().enumerate() {
         e.check(c, &format!("engines[{i}]"));
     }

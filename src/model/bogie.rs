@@ -161,7 +161,12 @@ pub fn linkage(strut_point: [f64; 2], beam_point: [f64; 2], beta: f64) -> (f64, 
 
 impl BogieParams {
     pub fn check(&self, c: &mut Checks) {
-        c.rule((2..=MAX_AXLES).contains(&self.axles.len()), "axles", format!("{} axles", self.axles.len()), &format!("a bogie carries 2..={MAX_AXLES} axles"));
+        c.rule(
+            (2..=MAX_AXLES).contains(&self.axles.len()),
+            "axles",
+            format!("{} axles", self.axles.len()),
+            &format!("a bogie carries 2..={MAX_AXLES} axles"),
+        );
         for (k, x) in self.axles.iter().enumerate() {
             c.finite(&format!("axles[{k}]"), *x);
             if k > 0 && !(self.axles[k - 1] > *x) {
@@ -171,11 +176,21 @@ impl BogieParams {
         c.in_range("axle_drop", self.axle_drop, -1.0, 1.0);
         c.positive("pitch_inertia", self.pitch_inertia);
         let [lo, hi] = self.pitch_limits;
-        c.rule(lo < hi && lo >= -1.2 && hi <= 1.2, "pitch_limits", format!("[{lo}, {hi}]"), "must be [nose down, nose up] with nose down < nose up, within ±1.2 rad");
+        c.rule(
+            lo < hi && lo >= -1.2 && hi <= 1.2,
+            "pitch_limits",
+            format!("[{lo}, {hi}]"),
+            "must be [nose down, nose up] with nose down < nose up, within ±1.2 rad",
+        );
         c.positive("stop_stiffness", self.stop_stiffness);
         c.non_negative("stop_damping", self.stop_damping);
         c.in_range("initial_pitch", self.initial_pitch, lo, hi);
-        c.rule(!(self.pitch_damper.is_some() && self.pitch_trimmer.is_some()), "pitch_trimmer", "a trimmer and a damper", "give a pitch damper or a pitch trimmer, not both");
+        c.rule(
+            !(self.pitch_damper.is_some() && self.pitch_trimmer.is_some()),
+            "pitch_trimmer",
+            "a trimmer and a damper",
+            "give a pitch damper or a pitch trimmer, not both",
+        );
         let linkage_ok = |c: &mut Checks, field: &str, a: [f64; 2], b: [f64; 2]| {
             for (k, v) in a.iter().chain(&b).enumerate() {
                 c.finite(&format!("{field}.{}[{}]", if k < 2 { "strut_point" } else { "beam_point" }, k % 2), *v);
@@ -208,7 +223,8 @@ impl BogieParams {
             c.non_negative("pitch_trimmer.end_stop_damping", t.end_stop_damping);
             // The gas must not bottom anywhere within the pitch limits.
             let (l_ext, _) = linkage(t.strut_point, t.beam_point, t.extended_pitch);
-            let squeeze = (0..=20).map(|i| l_ext - linkage(t.strut_point, t.beam_point, lo + (hi - lo) * i as f64 / 20.0).0).fold(0.0, f64::max);
+            let squeeze =
+                (0..=20).map(|i| l_ext - linkage(t.strut_point, t.beam_point, lo + (hi - lo) * i as f64 / 20.0).0).fold(0.0, f64::max);
             c.rule(t.piston_area * squeeze < 0.95 * t.gas_volume, "pitch_trimmer.gas_volume", t.gas_volume, &format!("the pitch travel compresses the actuator by {squeeze:.4} m, which would squeeze the gas to under 5 % of its volume: give a larger gas volume or smaller piston"));
         }
     }
@@ -264,7 +280,13 @@ impl BogieParams {
             e.damping_power = -fd * ldot;
         }
         let [lo, hi] = self.pitch_limits;
-        let over = if beta > hi { beta - hi } else if beta < lo { beta - lo } else { 0.0 };
+        let over = if beta > hi {
+            beta - hi
+        } else if beta < lo {
+            beta - lo
+        } else {
+            0.0
+        };
         if over != 0.0 {
             let damping = self.stop_damping * rate;
             e.stop_moment = -self.stop_stiffness * over - damping;
@@ -307,7 +329,13 @@ impl BogieParams {
             };
         }
         let [lo, hi] = self.pitch_limits;
-        let over = if beta > hi { beta - hi } else if beta < lo { beta - lo } else { 0.0 };
+        let over = if beta > hi {
+            beta - hi
+        } else if beta < lo {
+            beta - lo
+        } else {
+            0.0
+        };
         e + 0.5 * self.stop_stiffness * over * over
     }
 }
@@ -343,7 +371,11 @@ impl Subsystem for BogieParams {
         ChannelDecl { name: "stop_moment", unit: "N·m", get: |e| e.stop_moment },
         ChannelDecl { name: "ground_moment", unit: "N·m", get: |e| e.ground_moment },
     ];
-    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl { name: "bogie_damping", what: "dissipated by the bogie's pitch damper or trimmer orifice and its pitch stops", kind: EnergyKind::Dissipated }];
+    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl {
+        name: "bogie_damping",
+        what: "dissipated by the bogie's pitch damper or trimmer orifice and its pitch stops",
+        kind: EnergyKind::Dissipated,
+    }];
     #[inline]
     fn power(e: &BogieEval, out: &mut [f64]) {
         out[0] = e.damping_power;
@@ -446,7 +478,8 @@ mod tests {
         let mut b = bogie();
         b.pitch_trimmer.as_mut().unwrap().gas_volume = 1e-5;
         b.axles = vec![-0.8, 0.8];
-        b.pitch_damper = Some(PitchDamper { strut_point: [0.3, -0.6], beam_point: [0.6, 0.0], orifice_coefficient: 1e5, linear_damping: 0.0 });
+        b.pitch_damper =
+            Some(PitchDamper { strut_point: [0.3, -0.6], beam_point: [0.6, 0.0], orifice_coefficient: 1e5, linear_damping: 0.0 });
         let mut c = Checks::default();
         b.check(&mut c);
         let fields: Vec<&str> = c.errors.iter().map(|e| e.field.as_str()).collect();

@@ -179,7 +179,8 @@ pub struct Stator;
 
 impl Subsystem for Stator {
     type Eval = ();
-    const STATES: &'static [StateDecl] = &[StateDecl { name: "stator_twist", unit: "rad" }, StateDecl { name: "stator_rate", unit: "rad/s" }];
+    const STATES: &'static [StateDecl] =
+        &[StateDecl { name: "stator_twist", unit: "rad" }, StateDecl { name: "stator_rate", unit: "rad/s" }];
 }
 
 impl BrakeParams {
@@ -187,9 +188,19 @@ impl BrakeParams {
         match &self.torque_table {
             Some(t) => {
                 if let Some(tab) = c.table("torque_table", "pressure", &t.pressure, "torque", &t.torque) {
-                    c.rule(t.torque.iter().all(|v| *v >= 0.0) && tab.is_non_decreasing(), "torque_table.torque", format!("{:?}", t.torque), "must be ≥ 0 and not fall with pressure");
+                    c.rule(
+                        t.torque.iter().all(|v| *v >= 0.0) && tab.is_non_decreasing(),
+                        "torque_table.torque",
+                        format!("{:?}", t.torque),
+                        "must be ≥ 0 and not fall with pressure",
+                    );
                 }
-                for (n, v) in [("faces", self.faces), ("piston_area", self.piston_area), ("effective_radius", self.effective_radius), ("friction", self.friction)] {
+                for (n, v) in [
+                    ("faces", self.faces),
+                    ("piston_area", self.piston_area),
+                    ("effective_radius", self.effective_radius),
+                    ("friction", self.friction),
+                ] {
                     c.rule(v == 0.0, n, v, "give either torque_table or faces, piston_area, effective_radius and friction, not both");
                 }
             }
@@ -202,10 +213,19 @@ impl BrakeParams {
             }
         }
         c.non_negative("retract_pressure", self.retract_pressure);
-        for (n, t) in [("friction_vs_pressure", &self.friction_vs_pressure), ("friction_vs_speed", &self.friction_vs_speed), ("friction_vs_temperature", &self.friction_vs_temperature)] {
+        for (n, t) in [
+            ("friction_vs_pressure", &self.friction_vs_pressure),
+            ("friction_vs_speed", &self.friction_vs_speed),
+            ("friction_vs_temperature", &self.friction_vs_temperature),
+        ] {
             if let Some(t) = t {
                 c.table(n, "x", &t.x, "factor", &t.factor);
-                c.rule(t.factor.iter().all(|v| *v >= 0.0 && v.is_finite()), &format!("{n}.factor"), format!("{:?}", t.factor), "factors must be ≥ 0");
+                c.rule(
+                    t.factor.iter().all(|v| *v >= 0.0 && v.is_finite()),
+                    &format!("{n}.factor"),
+                    format!("{:?}", t.factor),
+                    "factors must be ≥ 0",
+                );
             }
         }
         c.positive("stick_speed", self.stick_speed);
@@ -213,7 +233,12 @@ impl BrakeParams {
         let th = &self.thermal;
         c.positive("thermal.heat_sink_mass", th.heat_sink_mass);
         c.positive("thermal.specific_heat", th.specific_heat);
-        c.rule(th.surface_fraction > 0.0 && th.surface_fraction < 1.0, "thermal.surface_fraction", th.surface_fraction, "must lie in (0, 1)");
+        c.rule(
+            th.surface_fraction > 0.0 && th.surface_fraction < 1.0,
+            "thermal.surface_fraction",
+            th.surface_fraction,
+            "must lie in (0, 1)",
+        );
         c.positive("thermal.surface_time_constant", th.surface_time_constant);
         c.in_range("thermal.initial_temperature", th.initial_temperature, -60.0, 1500.0);
         c.non_negative("thermal.cooling", th.cooling);
@@ -370,7 +395,19 @@ impl BrakeModel {
         let q = self.conductance * (theta_s - theta_h);
         d[0] = (power - q) / self.c_surface;
         d[1] = (q - self.cooling * (theta_h - self.initial_temperature)) / self.c_bulk;
-        BrakeEval { pressure: p, capacity: cap, torque, friction, omega, power, held, surface_temperature: theta_s, heat_sink_temperature: theta_h, reaction: torque, stator_damping_power: 0.0 }
+        BrakeEval {
+            pressure: p,
+            capacity: cap,
+            torque,
+            friction,
+            omega,
+            power,
+            held,
+            surface_temperature: theta_s,
+            heat_sink_temperature: theta_h,
+            reaction: torque,
+            stator_damping_power: 0.0,
+        }
     }
 
     /// Initial thermal states [θ_s, θ_h] (°C).
@@ -389,7 +426,8 @@ impl Subsystem for BrakeModel {
     /// The metered brake pressure (Pa) every brake is commanded with: the pilot's pedals
     /// or the autobrake. Each wheel's `brake_limit` input caps it (the anti-skid's output).
     const INPUTS: &'static [InputDecl] = &[InputDecl { name: "brake_command", unit: "Pa", default: 0.0 }];
-    const STATES: &'static [StateDecl] = &[StateDecl { name: "surface_temperature", unit: "degC" }, StateDecl { name: "heat_sink_temperature", unit: "degC" }];
+    const STATES: &'static [StateDecl] =
+        &[StateDecl { name: "surface_temperature", unit: "degC" }, StateDecl { name: "heat_sink_temperature", unit: "degC" }];
     const CHANNELS: &'static [ChannelDecl<BrakeEval>] = &[
         ChannelDecl { name: "brake.pressure", unit: "Pa", get: |e| e.pressure },
         ChannelDecl { name: "brake.capacity", unit: "N*m", get: |e| e.capacity },

@@ -42,7 +42,12 @@ impl EngineParams {
         c.in_range(&format!("{prefix}.pitch"), self.pitch, -30.0, 30.0);
         c.in_range(&format!("{prefix}.reverse_fraction"), self.reverse_fraction, 0.0, 1.0);
         if let Some(t) = c.table(prefix, "speed", &self.speed, "max_thrust", &self.max_thrust) {
-            c.rule(t.y().iter().all(|v| *v >= 0.0), &format!("{prefix}.max_thrust"), format!("{:?}", self.max_thrust), "must not be negative (N)");
+            c.rule(
+                t.y().iter().all(|v| *v >= 0.0),
+                &format!("{prefix}.max_thrust"),
+                format!("{:?}", self.max_thrust),
+                "must not be negative (N)",
+            );
         }
     }
 }
@@ -99,7 +104,15 @@ mod tests {
     /// Thrust scales with throttle and turns negative in reverse; a failed engine gives none.
     #[test]
     fn throttle_reverse_and_failure() {
-        let mut p = EngineParams { name: "e".into(), position: [0.0; 3], pitch: 2.0, speed: vec![0.0, 100.0], max_thrust: vec![120e3, 90e3], reverse_fraction: 0.4, failed: false };
+        let mut p = EngineParams {
+            name: "e".into(),
+            position: [0.0; 3],
+            pitch: 2.0,
+            speed: vec![0.0, 100.0],
+            max_thrust: vec![120e3, 90e3],
+            reverse_fraction: 0.4,
+            failed: false,
+        };
         let e = Engine::build(&p);
         assert!((e.thrust(50.0, 0.5, 0.0) - 52.5e3).abs() < 1e-9);
         assert!((e.thrust(0.0, 0.0, 1.0) + 48e3).abs() < 1e-9);

@@ -79,7 +79,8 @@ pub struct RollConstraint;
 
 impl Subsystem for RollConstraint {
     type Eval = AirframeEval;
-    const CHANNELS: &'static [ChannelDecl<AirframeEval>] = &[ChannelDecl { name: "roll_constraint_moment", unit: "N*m", get: |e| e.constraint_moment }];
+    const CHANNELS: &'static [ChannelDecl<AirframeEval>] =
+        &[ChannelDecl { name: "roll_constraint_moment", unit: "N*m", get: |e| e.constraint_moment }];
 }
 
 /// Body rates (body axes) of pitch θ with pitch and heading rates θ̇, ψ̇.
@@ -106,7 +107,17 @@ impl FiveDofModel {
     /// Derivatives given the gear's force (earth axes) and moment about the CG (earth axes).
     #[inline(never)]
     #[allow(clippy::too_many_arguments)]
-    pub fn derivatives(&self, x: &[f64], body: &BodyMotion, gear_force: &Vector3<f64>, gear_moment: &Vector3<f64>, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
+    pub fn derivatives(
+        &self,
+        x: &[f64],
+        body: &BodyMotion,
+        gear_force: &Vector3<f64>,
+        gear_moment: &Vector3<f64>,
+        u: &AirframeInputs,
+        weight: f64,
+        d: &mut [f64],
+        e: &mut AirframeEval,
+    ) {
         let b = &self.body;
         let r = &body.attitude;
         let v_e = body.velocity;
@@ -166,7 +177,17 @@ mod tests {
     use crate::model::rigid_body::Inertia;
 
     fn body(xz: f64) -> FiveDofModel {
-        RigidBody { mass: 1000.0, inertia: Inertia { xx: 1.0e3, yy: 2.5e3, zz: 3.2e3, xy: 0.0, xz, yz: 0.0 }, cg: [0.0; 3], lift: LiftModel::Prescribed, aero: None, engines: vec![], modes: vec![], source: String::new() }.build_five_dof()
+        RigidBody {
+            mass: 1000.0,
+            inertia: Inertia { xx: 1.0e3, yy: 2.5e3, zz: 3.2e3, xy: 0.0, xz, yz: 0.0 },
+            cg: [0.0; 3],
+            lift: LiftModel::Prescribed,
+            aero: None,
+            engines: vec![],
+            modes: vec![],
+            source: String::new(),
+        }
+        .build_five_dof()
     }
 
     fn accelerations(b: &FiveDofModel, x: &[f64], moment_b: Vector3<f64>) -> (Vec<f64>, AirframeEval) {
@@ -205,7 +226,7 @@ mod tests {
     /// attitude quaternion the channels read matches θ and ψ.
     #[test]
     fn free_body_keeps_energy_and_vertical_angular_momentum() {
-        use crate::integrate::{Dopri5, AdaptiveOptions, NoEvents, OdeSystem, StepOutcome};
+        use crate::integrate::{AdaptiveOptions, Dopri5, NoEvents, OdeSystem, StepOutcome};
         let b = body(150.0);
         struct Free(FiveDofModel);
         impl OdeSystem for Free {
@@ -236,6 +257,9 @@ mod tests {
         let (_, e) = accelerations(&b, &x1, Vector3::zeros());
         let (roll, pitch, heading) = RigidBodyModel::euler_of(e.quaternion);
         let wrap = |a: f64| (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
-        assert!(roll.abs() < 1e-12 && (pitch - x1[state::THETA]).abs() < 1e-12 && wrap(heading - x1[state::PSI]).abs() < 1e-12, "{roll} {pitch} {heading} vs {x1:?}");
+        assert!(
+            roll.abs() < 1e-12 && (pitch - x1[state::THETA]).abs() < 1e-12 && wrap(heading - x1[state::PSI]).abs() < 1e-12,
+            "{roll} {pitch} {heading} vs {x1:?}"
+        );
     }
 }

@@ -80,7 +80,8 @@ impl Subsystem for Mode {
     const STATES: &'static [StateDecl] = &[StateDecl { name: "eta", unit: "-" }, StateDecl { name: "eta_rate", unit: "1/s" }];
     // η and η̇ are channels as states already.
     const CHANNELS: &'static [ChannelDecl<ModeEval>] = &[ChannelDecl { name: "generalised_force", unit: "N", get: |e| e.force }];
-    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl { name: "structural_damping", what: "dissipated by airframe structural damping", kind: EnergyKind::Dissipated }];
+    const ENERGY: &'static [EnergyDecl] =
+        &[EnergyDecl { name: "structural_damping", what: "dissipated by airframe structural damping", kind: EnergyKind::Dissipated }];
     #[inline]
     fn power(e: &ModeEval, out: &mut [f64]) {
         out[0] = e.damping * e.rate;
@@ -89,7 +90,13 @@ impl Subsystem for Mode {
 
 impl Mode {
     pub fn build(p: &ModeParams) -> Self {
-        Self { name: p.name.clone(), omega: 2.0 * std::f64::consts::PI * p.frequency, zeta: p.damping, mass: p.generalised_mass, cg_shape: p.cg_shape }
+        Self {
+            name: p.name.clone(),
+            omega: 2.0 * std::f64::consts::PI * p.frequency,
+            zeta: p.damping,
+            mass: p.generalised_mass,
+            cg_shape: p.cg_shape,
+        }
     }
 
     /// Derivatives of (η, η̇) under generalised force Q; fills the evaluation record.

@@ -114,7 +114,8 @@ impl Subsystem for LegParams {
         ChannelDecl { name: "axle.side_deflection", unit: "m", get: |e| e.side_deflection },
         ChannelDecl { name: "axle.side_force", unit: "N", get: |e| e.side_force },
     ];
-    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl { name: "leg_damping", what: "dissipated by leg fore-aft and side damping", kind: EnergyKind::Dissipated }];
+    const ENERGY: &'static [EnergyDecl] =
+        &[EnergyDecl { name: "leg_damping", what: "dissipated by leg fore-aft and side damping", kind: EnergyKind::Dissipated }];
     #[inline]
     fn power(e: &StructureEval, out: &mut [f64]) {
         out[0] = e.damping * e.deflection_rate + e.side_damping * e.side_rate;
@@ -157,7 +158,13 @@ impl LegParams {
     #[inline]
     pub fn bending(&self, deflection: f64, deflection_rate: f64) -> StructureEval {
         let damping = self.fore_aft_damping * deflection_rate;
-        StructureEval { deflection, deflection_rate, bending: self.fore_aft_stiffness * deflection + damping, damping, ..Default::default() }
+        StructureEval {
+            deflection,
+            deflection_rate,
+            bending: self.fore_aft_stiffness * deflection + damping,
+            damping,
+            ..Default::default()
+        }
     }
 
     /// As [`Self::bending`], with the side force at side deflection δ_l and rate δ̇_l.
@@ -210,7 +217,18 @@ mod tests {
     /// the cant mirrors the strut axis in y.
     #[test]
     fn coordinates_round_trip() {
-        let p = LegParams { length: 2.0, rake: 0.1, cant: 0.05, unsprung_mass: 300.0, fore_aft_stiffness: 1e7, fore_aft_damping: 1e4, side_stiffness: None, side_damping: None, wheel_spacing: 0.9, source: String::new() };
+        let p = LegParams {
+            length: 2.0,
+            rake: 0.1,
+            cant: 0.05,
+            unsprung_mass: 300.0,
+            fore_aft_stiffness: 1e7,
+            fore_aft_damping: 1e4,
+            side_stiffness: None,
+            side_damping: None,
+            wheel_spacing: 0.9,
+            source: String::new(),
+        };
         let f = p.frame();
         let (s, d) = (0.3, 0.01);
         let r = f.strut * (2.0 - s) + f.fore * d;

@@ -109,7 +109,8 @@ impl Longitudinal {
     }
 
     pub fn build(&self) -> LongitudinalModel {
-        let super::airframe::WholeAircraftLoads { cg, aero, aero_arm, engines } = super::airframe::build_whole_aircraft(&self.cg, self.aero.as_ref(), &self.engines);
+        let super::airframe::WholeAircraftLoads { cg, aero, aero_arm, engines } =
+            super::airframe::build_whole_aircraft(&self.cg, self.aero.as_ref(), &self.engines);
         LongitudinalModel { mass: self.mass, pitch_inertia: self.pitch_inertia, cg, lift: self.lift, aero, aero_arm, engines }
     }
 }
@@ -182,7 +183,17 @@ impl LongitudinalModel {
     /// Derivatives of `[x, z, u, w, θ, q]` given the gear's force and pitching moment about
     /// the CG (earth axes), the inputs and the whole aircraft's weight (for prescribed lift).
     #[inline(never)]
-    pub fn derivatives(&self, x: &[f64], body: &BodyMotion, gear_force: &Vector3<f64>, gear_moment: f64, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
+    pub fn derivatives(
+        &self,
+        x: &[f64],
+        body: &BodyMotion,
+        gear_force: &Vector3<f64>,
+        gear_moment: f64,
+        u: &AirframeInputs,
+        weight: f64,
+        d: &mut [f64],
+        e: &mut AirframeEval,
+    ) {
         let (vx, vz, q) = (x[2], x[3], x[state::Q]);
         let mut f = *gear_force;
         let mut m_ext = 0.0;
@@ -252,7 +263,17 @@ mod tests {
     use super::*;
 
     fn body(lift: LiftModel) -> LongitudinalModel {
-        Longitudinal { mass: 60e3, pitch_inertia: 3e6, cg: [10.0, 0.0, 1.0], lift, aero: None, engines: vec![], modes: vec![], source: String::new() }.build()
+        Longitudinal {
+            mass: 60e3,
+            pitch_inertia: 3e6,
+            cg: [10.0, 0.0, 1.0],
+            lift,
+            aero: None,
+            engines: vec![],
+            modes: vec![],
+            source: String::new(),
+        }
+        .build()
     }
 
     /// With no aerodynamics and no gear the body falls at g and keeps its pitch rate; with

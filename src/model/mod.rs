@@ -12,22 +12,22 @@
 //! runway or drop platform surface; each model's module doc states its own frame and signs.
 
 pub mod aero;
-pub mod antiskid;
-pub mod autothrottle;
 pub mod aircraft;
 pub mod airframe;
+pub mod antiskid;
+pub mod autothrottle;
 pub mod axle;
 pub mod bogie;
+pub mod brake;
 pub mod engine;
+pub mod five_dof;
 pub mod flexible;
+pub mod hydraulics;
 pub mod leg;
 pub mod longitudinal;
 pub mod oleo;
 pub mod pilot;
 pub mod rigid_body;
-pub mod five_dof;
-pub mod brake;
-pub mod hydraulics;
 pub mod runway;
 pub mod shaker;
 pub mod steering;

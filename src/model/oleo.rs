@@ -274,7 +274,9 @@ impl OleoParams {
     pub fn full_stroke_spring_force(&self) -> f64 {
         match self {
             OleoParams::Physical(p) => gas_force_closed_form(&p.gas, p.pneumatic_area, p.stroke),
-            OleoParams::Tabular(t) => Table1::new(t.spring.stroke.clone(), t.spring.force.clone()).map(|s| s.eval_extrapolate(t.stroke)).unwrap_or(f64::NAN),
+            OleoParams::Tabular(t) => {
+                Table1::new(t.spring.stroke.clone(), t.spring.force.clone()).map(|s| s.eval_extrapolate(t.stroke)).unwrap_or(f64::NAN)
+            }
         }
     }
 }
@@ -298,7 +300,12 @@ impl PhysicalOleo {
                     c.rule(false, &format!("orifice.net_area[{i}]"), a, "must be greater than 0");
                 }
                 if !(a < self.hydraulic_area) {
-                    c.rule(false, &format!("orifice.net_area[{i}]"), a, &format!("orifice area must be smaller than the hydraulic area ({} m²)", self.hydraulic_area));
+                    c.rule(
+                        false,
+                        &format!("orifice.net_area[{i}]"),
+                        a,
+                        &format!("orifice area must be smaller than the hydraulic area ({} m²)", self.hydraulic_area),
+                    );
                 }
             }
         }
@@ -505,7 +512,8 @@ impl OleoModel {
                 // The gas force beyond the compression stop is held at its stop value's trend
                 // by clamping the volume ratio; the stop takes over there.
                 let spring = spring.unwrap_or_else(|| {
-                    let fg: Vec<f64> = grid.iter().map(|&s| gas_force_closed_form(&o.gas, o.pneumatic_area, s.min(o.stroke * 1.05))).collect();
+                    let fg: Vec<f64> =
+                        grid.iter().map(|&s| gas_force_closed_form(&o.gas, o.pneumatic_area, s.min(o.stroke * 1.05))).collect();
                     let table = Table1::new(grid.clone(), fg).expect("grid increases");
                     let cum = table.cumulative_integral();
                     std::sync::Arc::new(SpringCurve { table, cum })
@@ -531,7 +539,9 @@ impl OleoModel {
                 let d = &t.damping;
                 OleoModel {
                     stroke: t.stroke,
-                    kind: Kind::Tabular { damping: Table2::new(d.closure_rate.clone(), d.stroke.clone(), d.force.clone()).expect("checked") },
+                    kind: Kind::Tabular {
+                        damping: Table2::new(d.closure_rate.clone(), d.stroke.clone(), d.force.clone()).expect("checked"),
+                    },
                     stops: t.end_stops.clone(),
                     spring,
                 }
@@ -603,7 +613,8 @@ impl OleoModel {
                     let coulomb = f.seal_coefficient * spring.abs() + f.bearing_coefficient * bearing;
                     let r = sdot / f.stribeck_velocity;
                     // exp(−r²) is below 1e-11 past |r| = 5: skip it on fast strokes.
-                    let stribeck = if f.breakout_factor > 1.0 && r.abs() < 5.0 { 1.0 + (f.breakout_factor - 1.0) * (-r * r).exp() } else { 1.0 };
+                    let stribeck =
+                        if f.breakout_factor > 1.0 && r.abs() < 5.0 { 1.0 + (f.breakout_factor - 1.0) * (-r * r).exp() } else { 1.0 };
                     ff = coulomb * stribeck * smooth_sign(sdot, f.regularisation_velocity);
                 }
                 (fh, ff, spring / pneumatic_area + atmospheric)
@@ -623,7 +634,17 @@ impl OleoModel {
         } else {
             (0.0, 0.0)
         };
-        StrutForces { stroke: s, stroke_rate: sdot, total: spring + damping + friction + stop, spring, damping, friction, stop, stop_elastic, gas_pressure }
+        StrutForces {
+            stroke: s,
+            stroke_rate: sdot,
+            total: spring + damping + friction + stop,
+            spring,
+            damping,
+            friction,
+            stop,
+            stop_elastic,
+            gas_pressure,
+        }
     }
 
     /// Energy stored in the gas spring and the end stops at stroke s (J).

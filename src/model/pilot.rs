@@ -73,17 +73,41 @@ fn period() -> f64 {
 
 impl Default for DirectionalLaw {
     fn default() -> Self {
-        Self { heading_gain: heading_gain(), rate_gain: rate_gain(), deviation_gain: deviation_gain(), rudder_limit: rudder_limit(), nosewheel_steering: false, steering_gain: steering_gain(), steering_limit: steering_limit(), period: period() }
+        Self {
+            heading_gain: heading_gain(),
+            rate_gain: rate_gain(),
+            deviation_gain: deviation_gain(),
+            rudder_limit: rudder_limit(),
+            nosewheel_steering: false,
+            steering_gain: steering_gain(),
+            steering_limit: steering_limit(),
+            period: period(),
+        }
     }
 }
 
 impl DirectionalLaw {
     pub fn check(&self, prefix: &str, c: &mut super::Checks) {
-        for (f, v) in [("heading_gain", self.heading_gain), ("rate_gain", self.rate_gain), ("deviation_gain", self.deviation_gain), ("steering_gain", self.steering_gain)] {
+        for (f, v) in [
+            ("heading_gain", self.heading_gain),
+            ("rate_gain", self.rate_gain),
+            ("deviation_gain", self.deviation_gain),
+            ("steering_gain", self.steering_gain),
+        ] {
             c.non_negative(&format!("{prefix}.{f}"), v);
         }
-        c.rule(self.rudder_limit > 0.0 && self.rudder_limit <= 0.8, &format!("{prefix}.rudder_limit"), self.rudder_limit, "must lie in (0, 0.8] rad");
-        c.rule(self.steering_limit > 0.0 && self.steering_limit <= 1.3, &format!("{prefix}.steering_limit"), self.steering_limit, "must lie in (0, 1.3] rad");
+        c.rule(
+            self.rudder_limit > 0.0 && self.rudder_limit <= 0.8,
+            &format!("{prefix}.rudder_limit"),
+            self.rudder_limit,
+            "must lie in (0, 0.8] rad",
+        );
+        c.rule(
+            self.steering_limit > 0.0 && self.steering_limit <= 1.3,
+            &format!("{prefix}.steering_limit"),
+            self.steering_limit,
+            "must lie in (0, 1.3] rad",
+        );
         c.rule(self.period > 0.0 && self.period <= 0.5, &format!("{prefix}.period"), self.period, "must lie in (0, 0.5] s");
     }
 
@@ -118,8 +142,27 @@ impl DirectionalPilot {
     /// start or — with `trigger` (input, delay) — `delay` seconds after that input rises
     /// (an engine failing); `rudder_sign` is sign(C_nδr).
     #[allow(clippy::too_many_arguments)]
-    pub fn new(law: DirectionalLaw, airframe: Airframe, offset: usize, y0: f64, trigger: Option<(usize, f64)>, rudder_sign: f64, rudder: usize, steering: Option<usize>) -> Self {
-        Self { law, airframe, offset, y0, trigger, seen: None, rudder_sign, rudder, steering: if law.nosewheel_steering { steering } else { None } }
+    pub fn new(
+        law: DirectionalLaw,
+        airframe: Airframe,
+        offset: usize,
+        y0: f64,
+        trigger: Option<(usize, f64)>,
+        rudder_sign: f64,
+        rudder: usize,
+        steering: Option<usize>,
+    ) -> Self {
+        Self {
+            law,
+            airframe,
+            offset,
+            y0,
+            trigger,
+            seen: None,
+            rudder_sign,
+            rudder,
+            steering: if law.nosewheel_steering { steering } else { None },
+        }
     }
 }
 

@@ -120,7 +120,12 @@ impl RigidBody {
         }
         let t = i.tensor();
         let ok = t.symmetric_eigenvalues().iter().all(|e| *e > 0.0);
-        c.rule(ok && i.xx + i.yy >= i.zz && i.yy + i.zz >= i.xx && i.zz + i.xx >= i.yy, "inertia", format!("{:?}", [i.xx, i.yy, i.zz, i.xy, i.xz, i.yz]), "must be a physical inertia tensor: positive definite, each moment at most the sum of the other two");
+        c.rule(
+            ok && i.xx + i.yy >= i.zz && i.yy + i.zz >= i.xx && i.zz + i.xx >= i.yy,
+            "inertia",
+            format!("{:?}", [i.xx, i.yy, i.zz, i.xy, i.xz, i.yz]),
+            "must be a physical inertia tensor: positive definite, each moment at most the sum of the other two",
+        );
         super::airframe::check_whole_aircraft(&self.cg, self.lift, self.aero.as_ref(), &self.engines, c);
         for (i, m) in self.modes.iter().enumerate() {
             m.check(c, &format!("modes[{i}]"));
@@ -128,9 +133,19 @@ impl RigidBody {
     }
 
     pub fn build(&self) -> RigidBodyModel {
-        let super::airframe::WholeAircraftLoads { cg, aero, aero_arm, engines } = super::airframe::build_whole_aircraft(&self.cg, self.aero.as_ref(), &self.engines);
+        let super::airframe::WholeAircraftLoads { cg, aero, aero_arm, engines } =
+            super::airframe::build_whole_aircraft(&self.cg, self.aero.as_ref(), &self.engines);
         let inertia = self.inertia.tensor();
-        RigidBodyModel { mass: self.mass, inertia, inv_inertia: inertia.try_inverse().expect("checked positive definite"), cg, lift: self.lift, aero, aero_arm, engines }
+        RigidBodyModel {
+            mass: self.mass,
+            inertia,
+            inv_inertia: inertia.try_inverse().expect("checked positive definite"),
+            cg,
+            lift: self.lift,
+            aero,
+            aero_arm,
+            engines,
+        }
     }
 }
 
@@ -237,7 +252,16 @@ impl RigidBodyModel {
     /// the moment about the CG in body axes. Fills the eval's air data and loads.
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    pub fn external_loads(&self, z: f64, r: &Rotation3<f64>, v_b: &Vector3<f64>, w_b: &Vector3<f64>, u: &AirframeInputs, weight: f64, e: &mut AirframeEval) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn external_loads(
+        &self,
+        z: f64,
+        r: &Rotation3<f64>,
+        v_b: &Vector3<f64>,
+        w_b: &Vector3<f64>,
+        u: &AirframeInputs,
+        weight: f64,
+        e: &mut AirframeEval,
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let speed = v_b.norm();
         (e.roll_rate, e.pitch_rate, e.yaw_rate) = (w_b.x, w_b.y, w_b.z);
         e.airspeed = speed;
@@ -293,7 +317,17 @@ impl RigidBodyModel {
     /// Derivatives given the gear's force (earth axes) and moment about the CG (earth axes).
     #[inline(never)]
     #[allow(clippy::too_many_arguments)]
-    pub fn derivatives(&self, x: &[f64], body: &BodyMotion, gear_force: &Vector3<f64>, gear_moment: &Vector3<f64>, u: &AirframeInputs, weight: f64, d: &mut [f64], e: &mut AirframeEval) {
+    pub fn derivatives(
+        &self,
+        x: &[f64],
+        body: &BodyMotion,
+        gear_force: &Vector3<f64>,
+        gear_moment: &Vector3<f64>,
+        u: &AirframeInputs,
+        weight: f64,
+        d: &mut [f64],
+        e: &mut AirframeEval,
+    ) {
         let r = &body.attitude;
         let v_e = body.velocity;
         let w_b = Vector3::new(x[state::P], x[state::Q], x[state::R]);
@@ -352,7 +386,17 @@ mod tests {
         let (r, p, h) = RigidBodyModel::euler_angles(&x);
         assert!((r - 0.1).abs() < 1e-14 && (p - 0.2).abs() < 1e-14 && (h + 0.3).abs() < 1e-14);
         RigidBodyModel::set_attitude(&mut x, 0.0, 0.1, 0.0);
-        let b = RigidBody { mass: 1.0, inertia: Inertia { xx: 1.0, yy: 1.0, zz: 1.0, xy: 0.0, xz: 0.0, yz: 0.0 }, cg: [0.0; 3], lift: LiftModel::Prescribed, aero: None, engines: vec![], modes: vec![], source: String::new() }.build();
+        let b = RigidBody {
+            mass: 1.0,
+            inertia: Inertia { xx: 1.0, yy: 1.0, zz: 1.0, xy: 0.0, xz: 0.0, yz: 0.0 },
+            cg: [0.0; 3],
+            lift: LiftModel::Prescribed,
+            aero: None,
+            engines: vec![],
+            modes: vec![],
+            source: String::new(),
+        }
+        .build();
         let m = b.motion(&x);
         let xb = m.direction(&Vector3::x());
         assert!((xb.z + 0.1f64.sin()).abs() < 1e-15);
@@ -365,7 +409,7 @@ mod tests {
     /// quaternion keeps unit norm to 1e-9.
     #[test]
     fn torque_free_body_keeps_angular_momentum_and_energy() {
-        use crate::integrate::{Dopri5, AdaptiveOptions, NoEvents, OdeSystem, StepOutcome};
+        use crate::integrate::{AdaptiveOptions, Dopri5, NoEvents, OdeSystem, StepOutcome};
         let body = RigidBody {
             mass: 1000.0,
             inertia: Inertia { xx: 1.0e3, yy: 2.5e3, zz: 3.2e3, xy: 0.0, xz: 150.0, yz: 0.0 },

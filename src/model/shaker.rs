@@ -41,7 +41,11 @@ pub struct Shaker;
 
 impl Subsystem for Shaker {
     type Eval = ShakerEval;
-    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl { name: "shaker_work", what: "work of a moving ground surface and of forces prescribed on the axles", kind: EnergyKind::External }];
+    const ENERGY: &'static [EnergyDecl] = &[EnergyDecl {
+        name: "shaker_work",
+        what: "work of a moving ground surface and of forces prescribed on the axles",
+        kind: EnergyKind::External,
+    }];
     #[inline]
     fn power(e: &ShakerEval, out: &mut [f64]) {
         out[0] = e.power;

@@ -118,7 +118,8 @@ impl Actuator {
     fn servo(&self) -> Option<(f64, f64, f64)> {
         match *self {
             Actuator::Castoring { .. } => None,
-            Actuator::PushPull { hydraulic_stiffness, bandwidth, rate_limit, .. } | Actuator::RackPinion { hydraulic_stiffness, bandwidth, rate_limit, .. } => Some((hydraulic_stiffness, bandwidth, rate_limit)),
+            Actuator::PushPull { hydraulic_stiffness, bandwidth, rate_limit, .. }
+            | Actuator::RackPinion { hydraulic_stiffness, bandwidth, rate_limit, .. } => Some((hydraulic_stiffness, bandwidth, rate_limit)),
         }
     }
 }
@@ -159,7 +160,8 @@ impl SteeringParams {
         c.rule(self.angle_limit > 0.0 && self.angle_limit <= 1.6, "angle_limit", self.angle_limit, "must lie in (0, 1.6] rad");
         match &self.actuator {
             Actuator::Castoring { centring_stiffness } => c.non_negative("actuator.centring_stiffness", *centring_stiffness),
-            Actuator::PushPull { arm: r, hydraulic_stiffness, bandwidth, rate_limit } | Actuator::RackPinion { pinion_radius: r, hydraulic_stiffness, bandwidth, rate_limit } => {
+            Actuator::PushPull { arm: r, hydraulic_stiffness, bandwidth, rate_limit }
+            | Actuator::RackPinion { pinion_radius: r, hydraulic_stiffness, bandwidth, rate_limit } => {
                 c.positive(if matches!(self.actuator, Actuator::PushPull { .. }) { "actuator.arm" } else { "actuator.pinion_radius" }, *r);
                 c.positive("actuator.hydraulic_stiffness", *hydraulic_stiffness);
                 c.positive("actuator.bandwidth", *bandwidth);
@@ -197,7 +199,11 @@ impl super::NumberFields for SteeringParams {
                     (Actuator::Castoring { centring_stiffness }, "centring_stiffness") => centring_stiffness,
                     (Actuator::PushPull { arm, .. }, "arm") => arm,
                     (Actuator::RackPinion { pinion_radius, .. }, "pinion_radius") => pinion_radius,
-                    (Actuator::PushPull { hydraulic_stiffness, bandwidth, rate_limit, .. } | Actuator::RackPinion { hydraulic_stiffness, bandwidth, rate_limit, .. }, f) => match f {
+                    (
+                        Actuator::PushPull { hydraulic_stiffness, bandwidth, rate_limit, .. }
+                        | Actuator::RackPinion { hydraulic_stiffness, bandwidth, rate_limit, .. },
+                        f,
+                    ) => match f {
                         "hydraulic_stiffness" => hydraulic_stiffness,
                         "bandwidth" => bandwidth,
                         "rate_limit" => rate_limit,
@@ -260,7 +266,11 @@ impl Subsystem for SteeringModel {
         ChannelDecl { name: "steering.tyre_torque", unit: "N·m", get: |e| e.tyre_torque },
     ];
     const ENERGY: &'static [EnergyDecl] = &[
-        EnergyDecl { name: "steering_damping", what: "dissipated by the shimmy damper and the links' structural damping", kind: EnergyKind::Dissipated },
+        EnergyDecl {
+            name: "steering_damping",
+            what: "dissipated by the shimmy damper and the links' structural damping",
+            kind: EnergyKind::Dissipated,
+        },
         EnergyDecl { name: "steering_actuator", what: "work of the steering actuator", kind: EnergyKind::External },
         EnergyDecl { name: "yaw_disturbance", what: "work of the yaw disturbance torque on the swivel", kind: EnergyKind::External },
     ];
@@ -344,7 +354,18 @@ impl SteeringModel {
         d[0] = rate;
         d[1] = (tyre_torque + torsion + link_damping + damper + disturbance) / self.yaw_inertia;
         d[2] = actuator_rate;
-        SteeringEval { angle: psi, rate, actuator_angle: psi_a, actuator_rate, command: cmd, torsion, link_damping, damper, tyre_torque, disturbance }
+        SteeringEval {
+            angle: psi,
+            rate,
+            actuator_angle: psi_a,
+            actuator_rate,
+            command: cmd,
+            torsion,
+            link_damping,
+            damper,
+            tyre_torque,
+            disturbance,
+        }
     }
 
     /// Stored energy of the swivel at state [ψ, ψ̇, ψ_a] (J): yaw kinetic and links'

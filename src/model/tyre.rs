@@ -269,12 +269,7 @@ impl TyreParams {
         c.positive("outside_diameter", self.outside_diameter);
         c.positive("section_width", self.section_width);
         c.positive("rim_diameter", self.rim_diameter);
-        c.rule(
-            self.rim_diameter < self.outside_diameter,
-            "rim_diameter",
-            self.rim_diameter,
-            "must be smaller than the outside diameter",
-        );
+        c.rule(self.rim_diameter < self.outside_diameter, "rim_diameter", self.rim_diameter, "must be smaller than the outside diameter");
         c.non_negative("inflation_pressure", self.inflation_pressure);
         c.positive("rated_pressure", self.rated_pressure);
         c.positive("rated_load", self.rated_load);
@@ -336,7 +331,12 @@ impl TyreParams {
             if let Some(t) = y.pneumatic_trail {
                 c.in_range("lateral.pneumatic_trail", t, 0.0, 0.5);
             }
-            c.rule(y.aligning_limit > 0.0 && y.aligning_limit <= 0.8, "lateral.aligning_limit", y.aligning_limit, "must lie in (0, 0.8] rad");
+            c.rule(
+                y.aligning_limit > 0.0 && y.aligning_limit <= 0.8,
+                "lateral.aligning_limit",
+                y.aligning_limit,
+                "must lie in (0, 0.8] rad",
+            );
             c.non_negative("lateral.tread_damping", y.tread_damping);
             if let Some(a) = y.contact_half_length {
                 c.in_range("lateral.contact_half_length", a, 0.0, 1.0);
@@ -735,7 +735,10 @@ impl TyreModel {
     /// Half the contact length (m): as given, or half the chord of the deflected tyre.
     #[inline]
     fn half_length(&self, c: &TyreContact) -> f64 {
-        self.lateral.as_ref().and_then(|l| l.half_length).unwrap_or_else(|| (c.deflection * (2.0 * self.radius - c.deflection)).max(0.0).sqrt())
+        self.lateral
+            .as_ref()
+            .and_then(|l| l.half_length)
+            .unwrap_or_else(|| (c.deflection * (2.0 * self.radius - c.deflection)).max(0.0).sqrt())
     }
 
     /// The tread's twist φ on its patch, for a tyre with torsional stiffness: the moment
@@ -821,7 +824,13 @@ pub(crate) mod tests {
             damping_depth: 0.01,
             bottoming_deflection: None,
             rim_stiffness: 5e7,
-            longitudinal: Longitudinal { relaxation_length: 0.6, peak_friction: 0.8, slip_at_peak: 0.15, sliding_friction: 0.55, rolling_resistance: 0.02 },
+            longitudinal: Longitudinal {
+                relaxation_length: 0.6,
+                peak_friction: 0.8,
+                slip_at_peak: 0.15,
+                sliding_friction: 0.55,
+                rolling_resistance: 0.02,
+            },
             lateral: None,
             source: String::new(),
         }
@@ -837,7 +846,19 @@ pub(crate) mod tests {
     #[test]
     fn side_force_relaxes_saturates_and_shares_the_ellipse() {
         let mut p = main_tyre();
-        p.lateral = Some(Lateral { estimate: None, estimate_load: None, cornering_coefficient: Some(8.0), relaxation_length: Some(0.5), peak_friction: None, pneumatic_trail: Some(0.1), aligning_limit: 0.17, tread_damping: 200.0, contact_half_length: Some(0.2), torsional_stiffness: None, pivot_radius: None });
+        p.lateral = Some(Lateral {
+            estimate: None,
+            estimate_load: None,
+            cornering_coefficient: Some(8.0),
+            relaxation_length: Some(0.5),
+            peak_friction: None,
+            pneumatic_trail: Some(0.1),
+            aligning_limit: 0.17,
+            tread_damping: 200.0,
+            contact_half_length: Some(0.2),
+            torsional_stiffness: None,
+            pivot_radius: None,
+        });
         let m = TyreModel::build(&p);
         let (vx, vy) = (50.0, 0.25);
         let yawing = |s: f64, kappa: f64, r: f64| {

@@ -25,10 +25,10 @@ use std::time::Instant;
 use serde::Serialize;
 use toml::Value;
 
-pub use problem::DesignProblem;
 use crate::output::manifest::{utc_now, write_atomic};
 use crate::study::dataset::{schema, write_part, Cell, Column, ColumnKind};
 use crate::study::spec::StudyError;
+pub use problem::DesignProblem;
 
 /// How to run a problem.
 #[derive(Debug, Clone)]
@@ -98,14 +98,19 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
     let nc = p.cases.len();
     let (obj_name, obj_unit) = p.metrics[p.objective_metric].clone();
     // The baseline, which also fixes the objective's scale (so it starts near 1).
-    let base_m = p.simulate(std::slice::from_ref(&p.x0)).pop().unwrap().map_err(|e| io(&p.path, format!("the baseline design cannot be evaluated: {e}")))?;
+    let base_m = p
+        .simulate(std::slice::from_ref(&p.x0))
+        .pop()
+        .unwrap()
+        .map_err(|e| io(&p.path, format!("the baseline design cannot be evaluated: {e}")))?;
     if !p.objective_scale.is_finite() {
         p.objective_scale = 1.0;
         let f0 = p.point(&base_m).f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         p.objective_scale = if f0.abs() > 0.0 && f0.is_finite() { f0.abs() } else { 1.0 };
     }
     let labels = p.constraint_labels();
-    let bounds: Vec<(bool, f64, f64)> = p.constraints.iter().flat_map(|k| k.cases.iter().map(move |_| (k.upper, k.bound, k.scale))).collect();
+    let bounds: Vec<(bool, f64, f64)> =
+        p.constraints.iter().flat_map(|k| k.cases.iter().map(move |_| (k.upper, k.bound, k.scale))).collect();
     let progress = opts.progress;
     let scale = p.objective_scale;
     let mut on_iter = |it: &sqp::Iteration| {
@@ -118,7 +123,12 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
                 .map(|(i, v)| {
                     let (upper, bound, scale) = bounds[i];
                     let value = if upper { v * scale + bound } else { bound - v * scale };
-                    format!("worst constraint {} = {value:.5} ({} {bound}{})", labels[i], if upper { "≤" } else { "≥" }, if v > 0.0 { ", violated" } else { "" })
+                    format!(
+                        "worst constraint {} = {value:.5} ({} {bound}{})",
+                        labels[i],
+                        if upper { "≤" } else { "≥" },
+                        if v > 0.0 { ", violated" } else { "" }
+                    )
                 })
                 .unwrap_or_else(|| "no constraints".into());
             say(&format!(
@@ -126,19 +136,32 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
                 it.iteration,
                 it.objective * scale,
                 it.radius,
-                if it.iteration == 0 { "start" } else if it.accepted { "accepted" } else { "rejected" },
+                if it.iteration == 0 {
+                    "start"
+                } else if it.accepted {
+                    "accepted"
+                } else {
+                    "rejected"
+                },
                 it.evaluations * nc
             ));
         }
     };
     let outcome = sqp::minimise(&p, &p.options(), &mut on_iter).map_err(|e| io(&p.path, e))?;
-    let opt_m = p.simulate(std::slice::from_ref(&outcome.x)).pop().unwrap().map_err(|e| io(&p.path, format!("the optimum cannot be re-evaluated: {e}")))?;
+    let opt_m = p
+        .simulate(std::slice::from_ref(&outcome.x))
+        .pop()
+        .unwrap()
+        .map_err(|e| io(&p.path, format!("the optimum cannot be re-evaluated: {e}")))?;
     std::fs::create_dir_all(&opts.out).map_err(|e| io(&opts.out, e))?;
     let mut files = Vec::new();
 
     // Iteration history.
     let xcols = variable_columns(&p);
-    let mut cols = vec![Column { name: "iteration".into(), unit: String::new(), kind: ColumnKind::Id }, Column { name: "status".into(), unit: String::new(), kind: ColumnKind::Text }];
+    let mut cols = vec![
+        Column { name: "iteration".into(), unit: String::new(), kind: ColumnKind::Id },
+        Column { name: "status".into(), unit: String::new(), kind: ColumnKind::Text },
+    ];
     cols.extend(xcols.iter().map(|(n, u)| Column { name: n.clone(), unit: u.clone(), kind: ColumnKind::Float }));
     let obj_col = if p.weights.is_empty() { format!("max_{obj_name}") } else { format!("weighted_{obj_name}") };
     cols.push(Column { name: obj_col, unit: obj_unit.clone(), kind: ColumnKind::Float });
@@ -161,7 +184,19 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
         .history
         .iter()
         .map(|it| {
-            let mut r = vec![Cell::Id(it.iteration as u64), Cell::Text(if it.iteration == 0 { "start" } else if it.accepted { "accepted" } else { "rejected" }.into())];
+            let mut r = vec![
+                Cell::Id(it.iteration as u64),
+                Cell::Text(
+                    if it.iteration == 0 {
+                        "start"
+                    } else if it.accepted {
+                        "accepted"
+                    } else {
+                        "rejected"
+                    }
+                    .into(),
+                ),
+            ];
             r.extend(it.x.iter().map(|&v| Cell::Float(v)));
             r.push(Cell::Float(it.objective * scale));
             if p.weights.is_empty() {
@@ -209,7 +244,11 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
                 crate::version(),
                 started,
                 p.path.display(),
-                if tag == "optimised" { format!("objective {}: {}", p.file.objective.metric, outcome.termination.describe()) } else { "the initial design".into() }
+                if tag == "optimised" {
+                    format!("objective {}: {}", p.file.objective.metric, outcome.termination.describe())
+                } else {
+                    "the initial design".into()
+                }
             );
             let f = opts.out.join(format!("{}_{tag}.toml", file_stem(c)));
             write_atomic(&f, format!("{header}{body}").as_bytes()).map_err(|e| io(&f, e))?;
@@ -333,7 +372,10 @@ fn recheck(p: &DesignProblem, components: &[String], out: &Path) -> Result<(Path
     }
     let mut table = toml::Table::new();
     table.insert("name".into(), Value::String(format!("{}_recheck", p.file.name)));
-    table.insert("description".into(), Value::String(format!("Baseline (design index 0) and optimum (1) of {} over its load cases", p.path.display())));
+    table.insert(
+        "description".into(),
+        Value::String(format!("Baseline (design index 0) and optimum (1) of {} over its load cases", p.path.display())),
+    );
     let config = std::fs::canonicalize(&p.base.path).unwrap_or(p.base.path.clone());
     table.insert("config".into(), Value::String(config.display().to_string()));
     // Overrides inside a design component are already in its written file.
@@ -346,7 +388,10 @@ fn recheck(p: &DesignProblem, components: &[String], out: &Path) -> Result<(Path
         let stem = file_stem(c);
         t.insert("name".into(), Value::String(format!("design_{stem}")));
         t.insert("path".into(), Value::String(c.clone()));
-        t.insert("files".into(), Value::Array(vec![Value::String(format!("{stem}_baseline.toml")), Value::String(format!("{stem}_optimised.toml"))]));
+        t.insert(
+            "files".into(),
+            Value::Array(vec![Value::String(format!("{stem}_baseline.toml")), Value::String(format!("{stem}_optimised.toml"))]),
+        );
         params.push(Value::Table(t));
         names.push(format!("design_{}", file_stem(c)));
     }
@@ -363,7 +408,9 @@ fn recheck(p: &DesignProblem, components: &[String], out: &Path) -> Result<(Path
                 Some(o) => o.2.clone(),
                 None => p.base.value_at(&p.base_overrides, path).map_err(|e| io(&p.path, e))?,
             };
-            let x = v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).ok_or_else(|| io(&p.path, format!("load case {} sets `{path}` to a non-number; the re-check study needs numbers", c.name)))?;
+            let x = v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).ok_or_else(|| {
+                io(&p.path, format!("load case {} sets `{path}` to a non-number; the re-check study needs numbers", c.name))
+            })?;
             case_values[j].push(Value::Float(x));
         }
     }
@@ -406,7 +453,12 @@ fn recheck(p: &DesignProblem, components: &[String], out: &Path) -> Result<(Path
     let ro = crate::study::RunOptions::new(dir.clone());
     crate::study::runner::run(&study, &ro, &crate::study::Unobserved)?;
     // Each metric column read once (NaN where a case failed), then the optimum's rows.
-    let columns: Vec<Vec<f64>> = p.metrics.iter().map(|(name, _)| crate::study::envelope::metric_by_case(&dir, name)).collect::<Result<_, _>>().map_err(|e| io(&dir, e))?;
+    let columns: Vec<Vec<f64>> = p
+        .metrics
+        .iter()
+        .map(|(name, _)| crate::study::envelope::metric_by_case(&dir, name))
+        .collect::<Result<_, _>>()
+        .map_err(|e| io(&dir, e))?;
     let m = (0..nc).map(|j| columns.iter().map(|c| c[nc + j]).collect()).collect();
     Ok((file, m))
 }
@@ -424,7 +476,12 @@ fn before_after(p: &DesignProblem, x: &[f64], stem: &Path) -> Result<(), StudyEr
             let mut legs = Vec::new();
             for leg in &r.model.legs {
                 let s = h.column(&format!("gear.{}.oleo.stroke", leg.name)).ok_or_else(|| io(stem, "no stroke channel"))?.to_vec();
-                let f: Vec<f64> = h.column(&format!("gear.{}.vertical_load", leg.name)).ok_or_else(|| io(stem, "no vertical load channel"))?.iter().map(|v| v / 1e3).collect();
+                let f: Vec<f64> = h
+                    .column(&format!("gear.{}.vertical_load", leg.name))
+                    .ok_or_else(|| io(stem, "no vertical load channel"))?
+                    .iter()
+                    .map(|v| v / 1e3)
+                    .collect();
                 legs.push((s, f));
             }
             pair.push(legs);
@@ -446,5 +503,12 @@ fn before_after(p: &DesignProblem, x: &[f64], stem: &Path) -> Result<(), StudyEr
         })
         .collect();
     let h = 260 * p.cases.len() as u32 + 60;
-    crate::output::plot::panels(stem, &format!("{}: vertical load against stroke, baseline and optimum", p.file.name), "stroke (m)", &panels, (900, h)).map_err(|e| io(stem, e))
+    crate::output::plot::panels(
+        stem,
+        &format!("{}: vertical load against stroke, baseline and optimum", p.file.name),
+        "stroke (m)",
+        &panels,
+        (900, h),
+    )
+    .map_err(|e| io(stem, e))
 }

@@ -314,11 +314,16 @@ impl DesignProblem {
         let inv = |field: String, value: String, rule: String| StudyError::Invalid { file: path.to_path_buf(), field, value, rule };
         let base = crate::config::resolve(&dir.join(&file.config))?;
         if !is_identifier(&file.name) {
-            errs.push(inv("name".into(), format!("\"{}\"", file.name), "must be letters, digits and _ (it names the results folder)".into()));
+            errs.push(inv(
+                "name".into(),
+                format!("\"{}\"", file.name),
+                "must be letters, digits and _ (it names the results folder)".into(),
+            ));
         }
         let base_overrides = parse_overrides(path, "overrides", &file.overrides, &mut errs);
         // Variables.
-        let (mut variables, mut x0, mut lower, mut upper, mut scale, mut linear) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut variables, mut x0, mut lower, mut upper, mut scale, mut linear) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         if file.variables.is_empty() {
             errs.push(inv("variables".into(), "[]".into(), "must list at least one design variable".into()));
         }
@@ -335,7 +340,11 @@ impl DesignProblem {
                 }
             };
             let Some(cur) = numbers_of(&current) else {
-                errs.push(inv(f("path"), format!("\"{}\"", v.path), format!("holds {}, not a number or an array of numbers", current.type_str())));
+                errs.push(inv(
+                    f("path"),
+                    format!("\"{}\"", v.path),
+                    format!("holds {}, not a number or an array of numbers", current.type_str()),
+                ));
                 continue;
             };
             let vector = matches!(current, Value::Array(_));
@@ -355,10 +364,18 @@ impl DesignProblem {
                 Some(x) => expand("initial", x, &mut errs),
                 None => Some(cur.clone()),
             };
-            let (Some(lo), Some(hi), Some(init)) = (expand("lower", &v.lower, &mut errs), expand("upper", &v.upper, &mut errs), init) else { continue };
+            let (Some(lo), Some(hi), Some(init)) = (expand("lower", &v.lower, &mut errs), expand("upper", &v.upper, &mut errs), init)
+            else {
+                continue;
+            };
             let sc = match &v.scale {
                 Some(x) => expand("scale", x, &mut errs),
-                None => Some(init.iter().zip(lo.iter().zip(&hi)).map(|(x, (l, h))| if x.abs() > 0.0 { x.abs() } else { (h - l).abs().max(1e-12) }).collect()),
+                None => Some(
+                    init.iter()
+                        .zip(lo.iter().zip(&hi))
+                        .map(|(x, (l, h))| if x.abs() > 0.0 { x.abs() } else { (h - l).abs().max(1e-12) })
+                        .collect(),
+                ),
             };
             let Some(sc) = sc else { continue };
             for k in 0..n {
@@ -384,7 +401,11 @@ impl DesignProblem {
                     g[offset + k + 1] = s;
                     g[offset + k] = -s;
                     if s * (init[k + 1] - init[k]) > 0.0 {
-                        errs.push(inv(f("initial"), format!("{:?}", init), format!("is not {m:?} (entry {} to {})", k, k + 1).to_lowercase()));
+                        errs.push(inv(
+                            f("initial"),
+                            format!("{:?}", init),
+                            format!("is not {m:?} (entry {} to {})", k, k + 1).to_lowercase(),
+                        ));
                     }
                     linear.push((g, 0.0));
                 }
@@ -392,11 +413,27 @@ impl DesignProblem {
             for (k, a) in v.also.iter().enumerate() {
                 match base.value_at(&base_overrides, a) {
                     Ok(val) if numbers_of(&val).is_some_and(|x| x.len() == cur.len()) => {}
-                    Ok(val) => errs.push(inv(format!("variables[{i}].also[{k}]"), format!("\"{a}\""), format!("holds {val}, not {} number{} as `{}` does", cur.len(), if cur.len() == 1 { "" } else { "s" }, v.path))),
-                    Err(e) => errs.push(inv(format!("variables[{i}].also[{k}]"), format!("\"{a}\""), format!("names no value in the configuration: {e}"))),
+                    Ok(val) => errs.push(inv(
+                        format!("variables[{i}].also[{k}]"),
+                        format!("\"{a}\""),
+                        format!("holds {val}, not {} number{} as `{}` does", cur.len(), if cur.len() == 1 { "" } else { "s" }, v.path),
+                    )),
+                    Err(e) => errs.push(inv(
+                        format!("variables[{i}].also[{k}]"),
+                        format!("\"{a}\""),
+                        format!("names no value in the configuration: {e}"),
+                    )),
                 }
             }
-            variables.push(Variable { name: v.name.clone(), path: v.path.clone(), also: v.also.clone(), unit: v.unit.clone().unwrap_or_default(), offset, len: n, vector });
+            variables.push(Variable {
+                name: v.name.clone(),
+                path: v.path.clone(),
+                also: v.also.clone(),
+                unit: v.unit.clone().unwrap_or_default(),
+                offset,
+                len: n,
+                vector,
+            });
             x0.extend(init);
             lower.extend(lo);
             upper.extend(hi);
@@ -410,7 +447,11 @@ impl DesignProblem {
         let mut cases = Vec::new();
         for (i, c) in file.load_cases.iter().enumerate() {
             if !is_identifier(&c.name) || file.load_cases[..i].iter().any(|d| d.name == c.name) {
-                errs.push(inv(format!("load_cases[{i}].name"), format!("\"{}\"", c.name), "must be letters, digits and _, and unique".into()));
+                errs.push(inv(
+                    format!("load_cases[{i}].name"),
+                    format!("\"{}\"", c.name),
+                    "must be letters, digits and _, and unique".into(),
+                ));
             }
             let o = parse_overrides(path, &format!("load_cases[{i}].set"), &c.set, &mut errs);
             cases.push(LoadCase { name: c.name.clone(), overrides: o });
@@ -418,8 +459,15 @@ impl DesignProblem {
         let mut grids: Vec<(String, Vec<usize>)> = Vec::new();
         for (i, g) in file.load_case_grids.iter().enumerate() {
             let f = |k: &str| format!("load_case_grids[{i}].{k}");
-            if !is_identifier(&g.name) || file.load_case_grids[..i].iter().any(|h| h.name == g.name) || file.load_cases.iter().any(|c| c.name == g.name) {
-                errs.push(inv(f("name"), format!("\"{}\"", g.name), "must be letters, digits and _, and unique among load cases and grids".into()));
+            if !is_identifier(&g.name)
+                || file.load_case_grids[..i].iter().any(|h| h.name == g.name)
+                || file.load_cases.iter().any(|c| c.name == g.name)
+            {
+                errs.push(inv(
+                    f("name"),
+                    format!("\"{}\"", g.name),
+                    "must be letters, digits and _, and unique among load cases and grids".into(),
+                ));
             }
             if g.set.is_empty() || g.set.values().any(|v| v.is_empty()) {
                 errs.push(inv(f("set"), format!("{:?}", g.set), "must give at least one path, each with at least one value".into()));
@@ -456,13 +504,18 @@ impl DesignProblem {
                 } else if let Some((_, members)) = grids.iter().find(|g| &g.0 == n) {
                     out.extend(members.iter().copied());
                 } else {
-                    errs.push(inv(format!("{field}.cases[{k}]"), format!("\"{n}\""), format!("is not a load case or grid (known: {:?})", cases.iter().map(|c| &c.name).collect::<Vec<_>>())));
+                    errs.push(inv(
+                        format!("{field}.cases[{k}]"),
+                        format!("\"{n}\""),
+                        format!("is not a load case or grid (known: {:?})", cases.iter().map(|c| &c.name).collect::<Vec<_>>()),
+                    ));
                 }
             }
             out
         };
         let objective_cases = case_index(&file.objective.cases, "objective", &mut errs);
-        let ccases: Vec<Vec<usize>> = file.constraints.iter().enumerate().map(|(j, c)| case_index(&c.cases, &format!("constraints[{j}]"), &mut errs)).collect();
+        let ccases: Vec<Vec<usize>> =
+            file.constraints.iter().enumerate().map(|(j, c)| case_index(&c.cases, &format!("constraints[{j}]"), &mut errs)).collect();
         if !errs.is_empty() {
             return Err(StudyError::Many(errs));
         }
@@ -496,7 +549,11 @@ impl DesignProblem {
                 Ok(cfg) => {
                     cfg0.get_or_insert(cfg);
                 }
-                Err(e) => errs.push(inv(format!("load_cases[{j}]"), format!("\"{}\"", c.name), format!("does not give a valid configuration with the initial design: {e}"))),
+                Err(e) => errs.push(inv(
+                    format!("load_cases[{j}]"),
+                    format!("\"{}\"", c.name),
+                    format!("does not give a valid configuration with the initial design: {e}"),
+                )),
             }
         }
         let Some(cfg0) = cfg0 else { return Err(StudyError::Many(errs)) };
@@ -506,7 +563,11 @@ impl DesignProblem {
         let metric_index = |m: &str, field: &str, errs: &mut Vec<StudyError>| {
             let i = problem.metrics.iter().position(|c| c.0 == m);
             if i.is_none() {
-                errs.push(inv(field.into(), format!("\"{m}\""), format!("is not a metric (known: {})", problem.metrics.iter().map(|c| c.0.as_str()).collect::<Vec<_>>().join(", "))));
+                errs.push(inv(
+                    field.into(),
+                    format!("\"{m}\""),
+                    format!("is not a metric (known: {})", problem.metrics.iter().map(|c| c.0.as_str()).collect::<Vec<_>>().join(", ")),
+                ));
             }
             i.unwrap_or(0)
         };
@@ -514,14 +575,22 @@ impl DesignProblem {
         problem.weights = match file.objective.combine {
             Combine::Max => {
                 if !file.objective.weights.is_empty() {
-                    errs.push(inv("objective.weights".into(), format!("{:?}", file.objective.weights), "apply to combine = \"weighted_sum\" only".into()));
+                    errs.push(inv(
+                        "objective.weights".into(),
+                        format!("{:?}", file.objective.weights),
+                        "apply to combine = \"weighted_sum\" only".into(),
+                    ));
                 }
                 Vec::new()
             }
             Combine::WeightedSum if file.objective.weights.is_empty() => vec![1.0; problem.objective_cases.len()],
             Combine::WeightedSum => {
                 if file.objective.weights.len() != problem.objective_cases.len() {
-                    errs.push(inv("objective.weights".into(), format!("{:?}", file.objective.weights), format!("must give one weight per objective case ({})", problem.objective_cases.len())));
+                    errs.push(inv(
+                        "objective.weights".into(),
+                        format!("{:?}", file.objective.weights),
+                        format!("must give one weight per objective case ({})", problem.objective_cases.len()),
+                    ));
                 }
                 file.objective.weights.clone()
             }
@@ -537,7 +606,11 @@ impl DesignProblem {
                 (Some(b), None) => (true, b),
                 (None, Some(b)) => (false, b),
                 _ => {
-                    errs.push(inv(format!("constraints[{j}]"), format!("le = {:?}, ge = {:?}", c.le, c.ge), "give exactly one of `le` and `ge`".into()));
+                    errs.push(inv(
+                        format!("constraints[{j}]"),
+                        format!("le = {:?}, ge = {:?}", c.le, c.ge),
+                        "give exactly one of `le` and `ge`".into(),
+                    ));
                     continue;
                 }
             };
@@ -551,7 +624,9 @@ impl DesignProblem {
         if s.gradient != "central" && s.gradient != "forward" {
             errs.push(inv("settings.gradient".into(), format!("\"{}\"", s.gradient), "must be \"central\" or \"forward\"".into()));
         }
-        for (name, v) in [("fd_step", s.fd_step), ("initial_radius", s.initial_radius), ("xtol", s.xtol), ("ftol", s.ftol), ("ctol", s.ctol)] {
+        for (name, v) in
+            [("fd_step", s.fd_step), ("initial_radius", s.initial_radius), ("xtol", s.xtol), ("ftol", s.ftol), ("ctol", s.ctol)]
+        {
             if !(v.is_finite() && v > 0.0) {
                 errs.push(inv(format!("settings.{name}"), v.to_string(), "must be positive".into()));
             }
@@ -581,7 +656,9 @@ impl DesignProblem {
             .flat_map(|v| {
                 let vals = &x[v.offset..v.offset + v.len];
                 let value = if v.vector { Value::Array(vals.iter().map(|&a| Value::Float(a)).collect()) } else { Value::Float(vals[0]) };
-                std::iter::once(&v.path).chain(&v.also).map(move |p| (format!("design variable {} ({p})", v.name), p.clone(), value.clone()))
+                std::iter::once(&v.path)
+                    .chain(&v.also)
+                    .map(move |p| (format!("design variable {} ({p})", v.name), p.clone(), value.clone()))
             })
             .collect()
     }
@@ -589,7 +666,10 @@ impl DesignProblem {
     /// [`crate::config::mirror_notes`] for each design variable (its path with its `also`)
     /// and the problem's base overrides: where it tunes one leg of a mirrored pair alone.
     pub fn mirror_notes(&self) -> Vec<String> {
-        self.base.grouped_mirror_notes(self.variables.iter().map(|v| (format!("variable `{}`", v.name), v.path.as_str(), v.also.as_slice())), &self.base_overrides)
+        self.base.grouped_mirror_notes(
+            self.variables.iter().map(|v| (format!("variable `{}`", v.name), v.path.as_str(), v.also.as_slice())),
+            &self.base_overrides,
+        )
     }
 
     /// Simulates every (design, load case) pair in parallel: the metric vectors per design,
@@ -601,10 +681,16 @@ impl DesignProblem {
             .map(|k| {
                 let (i, j) = (k / nc, k % nc);
                 let case = self.cases[j].name.clone();
-                let cfg = self.base.build(&self.overrides(&xs[i], j)).map_err(|e| DesignError::Invalid { case: case.clone(), problems: e.problems().iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; ") })?;
+                let cfg = self.base.build(&self.overrides(&xs[i], j)).map_err(|e| DesignError::Invalid {
+                    case: case.clone(),
+                    problems: e.problems().iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; "),
+                })?;
                 match crate::study::runner::evaluate(&cfg, &self.reducers, &self.cache) {
                     Ok((RunStatus::Completed, mut m)) => {
-                        m.extend(crate::study::runner::modal_values(&cfg, &self.file.modal_metrics).map_err(|message| DesignError::Run { case: case.clone(), message })?);
+                        m.extend(
+                            crate::study::runner::modal_values(&cfg, &self.file.modal_metrics)
+                                .map_err(|message| DesignError::Run { case: case.clone(), message })?,
+                        );
                         Ok(m)
                     }
                     Ok((RunStatus::Diverged { time, reason }, _)) => Err(DesignError::Diverged { case, time, reason }),
@@ -638,7 +724,10 @@ impl DesignProblem {
 
     /// Labels of the constraint values: `<metric>@<case>`.
     pub fn constraint_labels(&self) -> Vec<String> {
-        self.constraints.iter().flat_map(|k| k.cases.iter().map(move |&j| format!("{}@{}", self.metrics[k.metric].0, self.cases[j].name))).collect()
+        self.constraints
+            .iter()
+            .flat_map(|k| k.cases.iter().map(move |&j| format!("{}@{}", self.metrics[k.metric].0, self.cases[j].name)))
+            .collect()
     }
 
     /// The driver's options from the file's settings.
@@ -689,10 +778,16 @@ impl sqp::Problem for DesignProblem {
             .into_iter()
             .map(|r| {
                 let m = r.map_err(super::sqp::EvaluationError::from)?;
-                let used = std::iter::once((self.objective_metric, &self.objective_cases)).chain(self.constraints.iter().map(|k| (k.metric, &k.cases)));
+                let used = std::iter::once((self.objective_metric, &self.objective_cases))
+                    .chain(self.constraints.iter().map(|k| (k.metric, &k.cases)));
                 for (metric, cases) in used {
                     if let Some(&j) = cases.iter().find(|&&j| !m[j][metric].is_finite()) {
-                        return Err(DesignError::NotFinite { metric: self.metrics[metric].0.clone(), value: m[j][metric], case: self.cases[j].name.clone() }.into());
+                        return Err(DesignError::NotFinite {
+                            metric: self.metrics[metric].0.clone(),
+                            value: m[j][metric],
+                            case: self.cases[j].name.clone(),
+                        }
+                        .into());
                     }
                 }
                 Ok(self.point(&m))

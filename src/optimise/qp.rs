@@ -70,7 +70,15 @@ pub fn solve(qp: &Qp) -> Result<QpSolution, QpError> {
     if !qp.ineq.is_empty() {
         cones.push(NonnegativeConeT(qp.ineq.len()));
     }
-    let settings = DefaultSettings { verbose: false, max_iter: 200, tol_gap_abs: 1e-11, tol_gap_rel: 1e-11, tol_feas: 1e-11, tol_ktratio: 1e-9, ..Default::default() };
+    let settings = DefaultSettings {
+        verbose: false,
+        max_iter: 200,
+        tol_gap_abs: 1e-11,
+        tol_gap_rel: 1e-11,
+        tol_feas: 1e-11,
+        tol_ktratio: 1e-9,
+        ..Default::default()
+    };
     let mut solver = DefaultSolver::new(&p, &qp.q, &a, &b, &cones, settings).map_err(|e| QpError::Rejected(e.to_string()))?;
     solver.solve();
     let s = &solver.solution;

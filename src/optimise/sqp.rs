@@ -289,7 +289,15 @@ impl<P: Problem> Driver<'_, P> {
     /// Builds and solves the subproblem. `consts` are the objective and constraint values
     /// used as the constant terms (the point's own, or the trial's for a second-order
     /// correction, minus the linear term of the first step). Returns (d, model merit, duals).
-    fn subproblem(&self, x: &[f64], fc: &Point, jac: &Jacobian, b: &[f64], radius: f64, rho: f64) -> Result<(Vec<f64>, f64, Vec<f64>, Vec<f64>), SqpError> {
+    fn subproblem(
+        &self,
+        x: &[f64],
+        fc: &Point,
+        jac: &Jacobian,
+        b: &[f64],
+        radius: f64,
+        rho: f64,
+    ) -> Result<(Vec<f64>, f64, Vec<f64>, Vec<f64>), SqpError> {
         let n = x.len();
         let nf = fc.f.len();
         let le: Vec<usize> = (0..fc.c.len()).filter(|&j| self.senses[j] == Sense::Le).collect();
@@ -366,7 +374,11 @@ impl<P: Problem> Driver<'_, P> {
         let mc: f64 = (0..fc.c.len())
             .map(|j| {
                 let v = lin(&jac.c[j], fc.c[j]);
-                if self.senses[j] == Sense::Eq { v.abs() } else { v.max(0.0) }
+                if self.senses[j] == Sense::Eq {
+                    v.abs()
+                } else {
+                    v.max(0.0)
+                }
             })
             .sum();
         let model = mf + rho * mc + 0.5 * bd;
@@ -467,7 +479,11 @@ pub fn minimise<P: Problem>(problem: &P, o: &Options, progress: &mut dyn FnMut(&
             let lin_viol = (0..at.c.len())
                 .map(|j| {
                     let v = at.c[j] + jac.c[j].iter().zip(&step).map(|(a, b)| a * b).sum::<f64>();
-                    if d.senses[j] == Sense::Eq { v.abs() } else { v.max(0.0) }
+                    if d.senses[j] == Sense::Eq {
+                        v.abs()
+                    } else {
+                        v.max(0.0)
+                    }
                 })
                 .fold(0.0, f64::max);
             let cur = violation(&at, &d.senses);

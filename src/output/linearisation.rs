@@ -24,7 +24,10 @@ pub fn write(lin: &Linearisation, dir: &Path) -> Result<Vec<PathBuf>, OutputErro
     let pq = dir.join("modes.parquet");
     let tmp = pq.with_extension("parquet.partial");
     let f = |name: &str, unit: &str, v: Vec<f64>| -> (Field, ArrayRef) {
-        (Field::new(name, DataType::Float64, false).with_metadata([("unit".to_string(), unit.to_string())].into()), Arc::new(Float64Array::from(v)))
+        (
+            Field::new(name, DataType::Float64, false).with_metadata([("unit".to_string(), unit.to_string())].into()),
+            Arc::new(Float64Array::from(v)),
+        )
     };
     let m = &lin.modes;
     let cols = vec![
@@ -33,7 +36,12 @@ pub fn write(lin: &Linearisation, dir: &Path) -> Result<Vec<PathBuf>, OutputErro
         f("damping_ratio", "-", m.iter().map(|m| m.damping_ratio).collect()),
         f("real", "1/s", m.iter().map(|m| m.real).collect()),
         f("imag", "1/s", m.iter().map(|m| m.imag).collect()),
-        (Field::new("dominant_state", DataType::Utf8, false), Arc::new(StringArray::from(m.iter().map(|m| m.participation.first().map_or(String::new(), |p| p.0.clone())).collect::<Vec<_>>())) as ArrayRef),
+        (
+            Field::new("dominant_state", DataType::Utf8, false),
+            Arc::new(StringArray::from(
+                m.iter().map(|m| m.participation.first().map_or(String::new(), |p| p.0.clone())).collect::<Vec<_>>(),
+            )) as ArrayRef,
+        ),
     ];
     let schema = Arc::new(Schema::new(cols.iter().map(|c| c.0.clone()).collect::<Vec<_>>()));
     let batch = RecordBatch::try_new(schema.clone(), cols.into_iter().map(|c| c.1).collect()).map_err(|e| OutputError::write(&pq, e))?;

@@ -40,7 +40,19 @@ pub struct TimeHistoryWriter {
 impl TimeHistoryWriter {
     pub fn new(path: &Path, every: usize) -> Self {
         let tmp = path.with_extension("parquet.partial");
-        Self { path: path.to_path_buf(), tmp, every: every.max(1), seen: 0, schema: None, writer: None, columns: Vec::new(), error: None, rows: 0, last: Vec::new(), last_kept: true }
+        Self {
+            path: path.to_path_buf(),
+            tmp,
+            every: every.max(1),
+            seen: 0,
+            schema: None,
+            writer: None,
+            columns: Vec::new(),
+            error: None,
+            rows: 0,
+            last: Vec::new(),
+            last_kept: true,
+        }
     }
 
     fn flush(&mut self) {
@@ -49,7 +61,8 @@ impl TimeHistoryWriter {
         }
         let (Some(schema), Some(w)) = (&self.schema, &mut self.writer) else { return };
         let arrays: Vec<ArrayRef> = self.columns.iter_mut().map(|c| Arc::new(Float64Array::from(std::mem::take(c))) as ArrayRef).collect();
-        let result = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| e.to_string()).and_then(|b| w.write(&b).map_err(|e| e.to_string()));
+        let result =
+            RecordBatch::try_new(schema.clone(), arrays).map_err(|e| e.to_string()).and_then(|b| w.write(&b).map_err(|e| e.to_string()));
         if let Err(e) = result {
             self.error = Some(OutputError::write(&self.tmp, e));
         }
@@ -79,9 +92,13 @@ impl Recorder for TimeHistoryWriter {
             .iter()
             .map(|c| Field::new(&c.name, DataType::Float64, false).with_metadata(HashMap::from([("unit".to_string(), c.unit.to_string())])))
             .collect();
-        let schema = Arc::new(Schema::new(fields).with_metadata(HashMap::from([("producer".to_string(), format!("gearsim {}", crate::version()))])));
+        let schema =
+            Arc::new(Schema::new(fields).with_metadata(HashMap::from([("producer".to_string(), format!("gearsim {}", crate::version()))])));
         let props = WriterProperties::builder().set_compression(Compression::SNAPPY).build();
-        match File::create(&self.tmp).map_err(|e| e.to_string()).and_then(|f| ArrowWriter::try_new(f, schema.clone(), Some(props)).map_err(|e| e.to_string())) {
+        match File::create(&self.tmp)
+            .map_err(|e| e.to_string())
+            .and_then(|f| ArrowWriter::try_new(f, schema.clone(), Some(props)).map_err(|e| e.to_string()))
+        {
             Ok(w) => self.writer = Some(w),
             Err(e) => self.error = Some(OutputError::write(&self.tmp, e)),
         }

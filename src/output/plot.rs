@@ -55,7 +55,13 @@ fn bounds<'a>(it: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw_panels<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, title: &str, x_label: &str, panels: &[Panel], shade: &Shade) -> Result<(), DrawError>
+fn draw_panels<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+    shade: &Shade,
+) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
 {
@@ -81,7 +87,8 @@ where
             let fill = RGBColor(120, 170, 230).mix(0.25).filled();
             let r = chart.draw_series(std::iter::once(Rectangle::new([(a, y0), (b, y1)], fill))).map_err(draw)?;
             if n == 0 && k == 0 && !shade.label.is_empty() {
-                r.label(shade.label.as_str()).legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], RGBColor(120, 170, 230).mix(0.4).filled()));
+                r.label(shade.label.as_str())
+                    .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], RGBColor(120, 170, 230).mix(0.4).filled()));
             }
         }
         for (i, (label, xs, ys)) in panel.series.iter().enumerate() {
@@ -120,11 +127,19 @@ pub struct Shade {
 }
 
 /// As [`panels`], with stretches of the x axis shaded.
-pub fn shaded_panels(stem: &Path, title: &str, x_label: &str, panels: &[Panel], size: (u32, u32), shade: &Shade) -> Result<(), OutputError> {
+pub fn shaded_panels(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+    size: (u32, u32),
+    shade: &Shade,
+) -> Result<(), OutputError> {
     register_font();
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    draw_panels(BitMapBackend::new(&png, size).into_drawing_area(), title, x_label, panels, shade).map_err(|e| OutputError::write(&png, e))?;
+    draw_panels(BitMapBackend::new(&png, size).into_drawing_area(), title, x_label, panels, shade)
+        .map_err(|e| OutputError::write(&png, e))?;
     draw_panels(SVGBackend::new(&svg, size).into_drawing_area(), title, x_label, panels, shade).map_err(|e| OutputError::write(&svg, e))?;
     Ok(())
 }
@@ -136,7 +151,12 @@ pub enum Shape {
     Marker { label: String, at: (f64, f64), colour: usize },
 }
 
-fn draw_side_view<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, title: &str, shapes: &[Shape], size: (u32, u32)) -> Result<(), DrawError>
+fn draw_side_view<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    shapes: &[Shape],
+    size: (u32, u32),
+) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
 {
@@ -162,8 +182,16 @@ where
         let extra = (sy * w / h - sx) / 2.0;
         (x0, x1) = (x0 - extra, x1 + extra);
     }
-    let mut chart = ChartBuilder::on(&root).margin(10).x_label_area_size(36).y_label_area_size(50).build_cartesian_2d(x0..x1, y0..y1).map_err(draw)?;
-    chart.configure_mesh().x_desc("x forward (m)").y_desc("height (m)").label_style(("sans-serif", 12)).light_line_style(RGBColor(240, 240, 240)).draw().map_err(draw)?;
+    let mut chart =
+        ChartBuilder::on(&root).margin(10).x_label_area_size(36).y_label_area_size(50).build_cartesian_2d(x0..x1, y0..y1).map_err(draw)?;
+    chart
+        .configure_mesh()
+        .x_desc("x forward (m)")
+        .y_desc("height (m)")
+        .label_style(("sans-serif", 12))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()
+        .map_err(draw)?;
     for s in shapes {
         match s {
             Shape::Line { label, points, colour, dashed } => {
@@ -176,7 +204,12 @@ where
                         let n = 40;
                         for k in (0..n).step_by(2) {
                             let (t0, t1) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
-                            chart.draw_series(LineSeries::new([(ax + (bx - ax) * t0, ay + (by - ay) * t0), (ax + (bx - ax) * t1, ay + (by - ay) * t1)], style)).map_err(draw)?;
+                            chart
+                                .draw_series(LineSeries::new(
+                                    [(ax + (bx - ax) * t0, ay + (by - ay) * t0), (ax + (bx - ax) * t1, ay + (by - ay) * t1)],
+                                    style,
+                                ))
+                                .map_err(draw)?;
                         }
                     }
                 } else {
@@ -184,19 +217,26 @@ where
                 }
                 if !label.is_empty() {
                     if let Some(&(x, y)) = points.last() {
-                        chart.draw_series(std::iter::once(Text::new(label.clone(), (x, y), ("sans-serif", 12).into_font().color(&c)))).map_err(draw)?;
+                        chart
+                            .draw_series(std::iter::once(Text::new(label.clone(), (x, y), ("sans-serif", 12).into_font().color(&c))))
+                            .map_err(draw)?;
                     }
                 }
             }
             Shape::Circle { centre, radius, colour } => {
                 let c = COLOURS[colour % COLOURS.len()];
-                let ring: Vec<(f64, f64)> = (0..=48).map(|k| k as f64 * std::f64::consts::TAU / 48.0).map(|a| (centre.0 + radius * a.cos(), centre.1 + radius * a.sin())).collect();
+                let ring: Vec<(f64, f64)> = (0..=48)
+                    .map(|k| k as f64 * std::f64::consts::TAU / 48.0)
+                    .map(|a| (centre.0 + radius * a.cos(), centre.1 + radius * a.sin()))
+                    .collect();
                 chart.draw_series(LineSeries::new(ring, c.stroke_width(2))).map_err(draw)?;
             }
             Shape::Marker { label, at, colour } => {
                 let c = if *colour == usize::MAX { BLACK } else { COLOURS[colour % COLOURS.len()] };
                 chart.draw_series(std::iter::once(Cross::new(*at, 6, c.stroke_width(2)))).map_err(draw)?;
-                chart.draw_series(std::iter::once(Text::new(label.clone(), (at.0, at.1), ("sans-serif", 13).into_font().color(&c)))).map_err(draw)?;
+                chart
+                    .draw_series(std::iter::once(Text::new(label.clone(), (at.0, at.1), ("sans-serif", 13).into_font().color(&c))))
+                    .map_err(draw)?;
             }
         }
     }

@@ -95,7 +95,15 @@ pub fn write_figures(r: &CaseResult, dir: &Path) -> Result<Vec<PathBuf>, OutputE
             .panels
             .iter()
             .zip(&xs)
-            .map(|(p, xp)| Panel { y_label: p.y_label.clone(), series: p.series.iter().zip(xp).map(|(s, x)| (s.label.clone(), x.as_slice(), col(&s.y).into_iter().map(|v| v * s.scale).collect())).collect() })
+            .map(|(p, xp)| Panel {
+                y_label: p.y_label.clone(),
+                series: p
+                    .series
+                    .iter()
+                    .zip(xp)
+                    .map(|(s, x)| (s.label.clone(), x.as_slice(), col(&s.y).into_iter().map(|v| v * s.scale).collect()))
+                    .collect(),
+            })
             .collect();
         let stem = dir.join(&f.stem);
         let shade = f.shade.as_ref().map_or_else(plot::Shade::default, |s| {
@@ -168,6 +176,10 @@ fn side_view(r: &CaseResult) -> (String, Vec<plot::Shape>) {
     let (gx0, gx1) = (body.position.x - reach, body.position.x + reach);
     shapes.push(Shape::Line { label: String::new(), points: vec![(gx0, 0.0), (gx1, 0.0)], colour: usize::MAX, dashed: false });
     let pitch = m.airframe.pitch(a).to_degrees();
-    let title = format!("Side view at release — pitch {pitch:.2}°, sink {:.2} m/s, lowest tyre {:.0} mm above the runway", a[crate::model::aircraft::state::W], lowest * 1e3);
+    let title = format!(
+        "Side view at release — pitch {pitch:.2}°, sink {:.2} m/s, lowest tyre {:.0} mm above the runway",
+        a[crate::model::aircraft::state::W],
+        lowest * 1e3
+    );
     (title, shapes)
 }

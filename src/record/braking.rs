@@ -106,7 +106,18 @@ impl BrakeMetrics {
 
     fn wheel_channels(&self, w: usize) -> [String; 9] {
         let p = format!("gear.{}.wheel[{w}].", self.leg);
-        ["brake.torque", "brake.power", "brake.surface_temperature", "brake.heat_sink_temperature", "omega", "tyre.rolling_radius", "tyre.friction", "tyre.peak_friction", "tyre.vertical_force"].map(|n| format!("{p}{n}"))
+        [
+            "brake.torque",
+            "brake.power",
+            "brake.surface_temperature",
+            "brake.heat_sink_temperature",
+            "omega",
+            "tyre.rolling_radius",
+            "tyre.friction",
+            "tyre.peak_friction",
+            "tyre.vertical_force",
+        ]
+        .map(|n| format!("{p}{n}"))
     }
 
     pub fn required_channels(&self) -> Vec<String> {
@@ -140,7 +151,8 @@ impl BrakeMetrics {
             self.s.peak_heat_sink_temperature = self.s.peak_heat_sink_temperature.max(row[ih]);
             if judged && row[iv] > 0.0 {
                 let ratio = row[io] * row[ir] / speed;
-                self.s.min_wheel_speed_ratio = if self.s.min_wheel_speed_ratio.is_nan() { ratio } else { self.s.min_wheel_speed_ratio.min(ratio) };
+                self.s.min_wheel_speed_ratio =
+                    if self.s.min_wheel_speed_ratio.is_nan() { ratio } else { self.s.min_wheel_speed_ratio.min(ratio) };
                 if !w.skidding && ratio < SKID_RATIO {
                     w.skidding = true;
                     self.s.skids += 1.0;
@@ -164,7 +176,8 @@ impl BrakeMetrics {
 
     /// Finds its channels in the rows to come.
     pub fn begin(&mut self, channels: &[Channel]) {
-        let find = |n: &String| channels.iter().position(|c| &c.name == n).unwrap_or_else(|| panic!("BrakeMetrics needs channel {n} in the row"));
+        let find =
+            |n: &String| channels.iter().position(|c| &c.name == n).unwrap_or_else(|| panic!("BrakeMetrics needs channel {n} in the row"));
         for w in 0..self.wheels.len() {
             let names = self.wheel_channels(w);
             for (k, n) in names.iter().enumerate() {
@@ -198,14 +211,24 @@ pub struct StopSummary {
 
 impl StopSummary {
     pub fn fields(&self) -> [(&'static str, &'static str, f64); 4] {
-        [("stopping_distance", "m", self.stopping_distance), ("stopping_time", "s", self.stopping_time), ("mean_deceleration", "m/s^2", self.mean_deceleration), ("final_speed", "m/s", self.final_speed)]
+        [
+            ("stopping_distance", "m", self.stopping_distance),
+            ("stopping_time", "s", self.stopping_time),
+            ("mean_deceleration", "m/s^2", self.mean_deceleration),
+            ("final_speed", "m/s", self.final_speed),
+        ]
     }
 }
 
 impl StopMetrics {
     /// One [`BrakeMetrics`] per braked leg of the model.
     pub fn new(model: &crate::system::Model) -> Self {
-        let brakes = model.legs.iter().filter(|l| l.wheels.iter().any(|w| w.brake.is_some())).map(|l| BrakeMetrics::new(&l.name, l.wheels.len())).collect();
+        let brakes = model
+            .legs
+            .iter()
+            .filter(|l| l.wheels.iter().any(|w| w.brake.is_some()))
+            .map(|l| BrakeMetrics::new(&l.name, l.wheels.len()))
+            .collect();
         Self { brakes, idx: [0; 3], start: None, end: (0.0, 0.0, 0.0) }
     }
 
@@ -221,20 +244,40 @@ impl StopMetrics {
         let (t0, x0, u0) = self.start.unwrap_or_default();
         let (t1, x1, u1) = self.end;
         let time = t1 - t0;
-        StopSummary { stopping_distance: x1 - x0, stopping_time: time, mean_deceleration: if time > 0.0 { (u0 - u1) / time } else { 0.0 }, final_speed: u1 }
+        StopSummary {
+            stopping_distance: x1 - x0,
+            stopping_time: time,
+            mean_deceleration: if time > 0.0 { (u0 - u1) / time } else { 0.0 },
+            final_speed: u1,
+        }
     }
 
     /// The summary for people, a line each.
     pub fn summary_lines(&self) -> Vec<String> {
         let s = self.summary();
-        let mut out = vec![format!("stopping distance      {:10.1} m in {:.2} s (mean deceleration {:.2} m/s², to {:.2} m/s)", s.stopping_distance, s.stopping_time, s.mean_deceleration, s.final_speed)];
+        let mut out = vec![format!(
+            "stopping distance      {:10.1} m in {:.2} s (mean deceleration {:.2} m/s², to {:.2} m/s)",
+            s.stopping_distance, s.stopping_time, s.mean_deceleration, s.final_speed
+        )];
         for b in &self.brakes {
             let b = b.summary();
             out.push(format!("gear.{} brakes:", b.leg));
-            out.push(format!("  brake torque peak      {:10.1} kN·m (mean {:.1} kN·m while braking)", b.peak_brake_torque * 1e-3, b.mean_brake_torque * 1e-3));
+            out.push(format!(
+                "  brake torque peak      {:10.1} kN·m (mean {:.1} kN·m while braking)",
+                b.peak_brake_torque * 1e-3,
+                b.mean_brake_torque * 1e-3
+            ));
             out.push(format!("  energy per brake       {:10.2} MJ", b.brake_energy * 1e-6));
-            out.push(format!("  peak temperature       {:10.0} °C surface, {:.0} °C heat sink", b.peak_surface_temperature, b.peak_heat_sink_temperature));
-            out.push(format!("  friction used          {:10.1} % of the peak available ({} skids, least wheel-speed ratio {:.2})", b.antiskid_efficiency * 100.0, b.skids, b.min_wheel_speed_ratio));
+            out.push(format!(
+                "  peak temperature       {:10.0} °C surface, {:.0} °C heat sink",
+                b.peak_surface_temperature, b.peak_heat_sink_temperature
+            ));
+            out.push(format!(
+                "  friction used          {:10.1} % of the peak available ({} skids, least wheel-speed ratio {:.2})",
+                b.antiskid_efficiency * 100.0,
+                b.skids,
+                b.min_wheel_speed_ratio
+            ));
         }
         out
     }
@@ -253,7 +296,8 @@ impl StopMetrics {
 
 impl Recorder for StopMetrics {
     fn begin(&mut self, channels: &[Channel]) {
-        let find = |n: &str| channels.iter().position(|c| c.name == n).unwrap_or_else(|| panic!("StopMetrics needs channel {n} in the row"));
+        let find =
+            |n: &str| channels.iter().position(|c| c.name == n).unwrap_or_else(|| panic!("StopMetrics needs channel {n} in the row"));
         self.idx = [find("time"), find("aircraft.x"), find("aircraft.u")];
         for b in &mut self.brakes {
             b.begin(channels);

@@ -74,7 +74,6 @@ impl DropSummary {
             ("gear_efficiency", "-", self.gear_efficiency),
         ]
     }
-
 }
 
 /// Reduces one leg's channels into a [`DropSummary`].
@@ -158,7 +157,8 @@ impl DropMetrics {
         // The least margin of any tyre to its own rim (a burst tyre's is not an intact one's).
         s.tyre_bottoming_margin = self.bottoming.iter().zip(&self.tyre_max).map(|(b, d)| b - d).fold(f64::INFINITY, f64::min);
         s.strut_energy = self.strut_work;
-        s.strut_efficiency = if s.peak_strut_force > 0.0 && s.max_stroke > 0.0 { self.strut_work / (s.peak_strut_force * s.max_stroke) } else { 0.0 };
+        s.strut_efficiency =
+            if s.peak_strut_force > 0.0 && s.max_stroke > 0.0 { self.strut_work / (s.peak_strut_force * s.max_stroke) } else { 0.0 };
         s.gear_energy = self.gear_work;
         let denom = self.peak_vertical_in_compression * self.peak_gear_closure;
         s.gear_efficiency = if denom > 0.0 { self.gear_work / denom } else { 0.0 };

@@ -56,7 +56,15 @@ pub struct Response {
 impl HarmonicFit {
     pub fn new(ex: Excitation, channels: Vec<String>) -> Self {
         let n = channels.len();
-        Self { ex, names: channels, idx: vec![0; n], m: [[0.0; 3]; 3], rhs: vec![[0.0; 3]; n], rest: vec![f64::NAN; n], peak: vec![(0.0, f64::NAN); n] }
+        Self {
+            ex,
+            names: channels,
+            idx: vec![0; n],
+            m: [[0.0; 3]; 3],
+            rhs: vec![[0.0; 3]; n],
+            rest: vec![f64::NAN; n],
+            peak: vec![(0.0, f64::NAN); n],
+        }
     }
 
     pub fn channels(&self) -> &[String] {
@@ -85,7 +93,10 @@ impl HarmonicFit {
 
 /// Solves the 3×3 system M·c = r (Cramer's rule; none if singular).
 fn solve3(m: [[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |a: [[f64; 3]; 3]| a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    let det = |a: [[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
     let d = det(m);
     if !(d.abs() > 1e-300) {
         return None;

@@ -52,7 +52,19 @@ struct Acc {
 
 impl Default for Acc {
     fn default() -> Self {
-        Self { max: f64::NEG_INFINITY, t_max: 0.0, min: f64::INFINITY, t_min: 0.0, max_abs: 0.0, last: f64::NAN, integral: 0.0, integral_sq: 0.0, t0: 0.0, t_last: 0.0, n: 0 }
+        Self {
+            max: f64::NEG_INFINITY,
+            t_max: 0.0,
+            min: f64::INFINITY,
+            t_min: 0.0,
+            max_abs: 0.0,
+            last: f64::NAN,
+            integral: 0.0,
+            integral_sq: 0.0,
+            t0: 0.0,
+            t_last: 0.0,
+            n: 0,
+        }
     }
 }
 
@@ -67,7 +79,12 @@ pub struct ChannelReducers {
 
 impl ChannelReducers {
     pub fn new(specs: &[(String, Reduce)]) -> Self {
-        Self { channels: specs.iter().map(|s| s.0.clone()).collect(), reduce: specs.iter().map(|s| s.1).collect(), index: Vec::new(), acc: vec![Acc::default(); specs.len()] }
+        Self {
+            channels: specs.iter().map(|s| s.0.clone()).collect(),
+            reduce: specs.iter().map(|s| s.1).collect(),
+            index: Vec::new(),
+            acc: vec![Acc::default(); specs.len()],
+        }
     }
 
     pub fn values(&self) -> Vec<f64> {
@@ -83,8 +100,20 @@ impl ChannelReducers {
                     Reduce::TimeOfMax => a.t_max,
                     Reduce::TimeOfMin => a.t_min,
                     Reduce::Final => a.last,
-                    Reduce::Mean => if span > 0.0 { a.integral / span } else { a.last },
-                    Reduce::Rms => if span > 0.0 { (a.integral_sq / span).sqrt() } else { a.last.abs() },
+                    Reduce::Mean => {
+                        if span > 0.0 {
+                            a.integral / span
+                        } else {
+                            a.last
+                        }
+                    }
+                    Reduce::Rms => {
+                        if span > 0.0 {
+                            (a.integral_sq / span).sqrt()
+                        } else {
+                            a.last.abs()
+                        }
+                    }
                     Reduce::Integral => a.integral,
                 }
             })
@@ -94,7 +123,8 @@ impl ChannelReducers {
 
 impl Recorder for ChannelReducers {
     fn begin(&mut self, channels: &[Channel]) {
-        self.index = self.channels.iter().map(|n| channels.iter().position(|c| &c.name == n).expect("reducer channel in the row")).collect();
+        self.index =
+            self.channels.iter().map(|n| channels.iter().position(|c| &c.name == n).expect("reducer channel in the row")).collect();
         self.acc = vec![Acc::default(); self.channels.len()];
     }
 
@@ -134,7 +164,10 @@ mod tests {
     #[test]
     fn reducers_on_a_sine() {
         let specs: Vec<(String, Reduce)> =
-            [Reduce::Max, Reduce::TimeOfMax, Reduce::Integral, Reduce::Mean, Reduce::Rms, Reduce::Final, Reduce::Min, Reduce::MaxAbs].iter().map(|r| ("x".to_string(), *r)).collect();
+            [Reduce::Max, Reduce::TimeOfMax, Reduce::Integral, Reduce::Mean, Reduce::Rms, Reduce::Final, Reduce::Min, Reduce::MaxAbs]
+                .iter()
+                .map(|r| ("x".to_string(), *r))
+                .collect();
         let mut r = ChannelReducers::new(&specs);
         r.begin(&[Channel { name: "x".into(), unit: "m", source: Source::Time }]);
         let n = 10_000;

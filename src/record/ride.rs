@@ -177,7 +177,10 @@ impl RideMetrics {
 
     /// (metric name, unit, value).
     pub fn fields(&self) -> Vec<(String, &'static str, f64)> {
-        let mut v = vec![("cg_vertical_acceleration_rms".to_string(), "g", self.cg.rms()), ("cg_vertical_acceleration_peak".to_string(), "g", self.cg.peak())];
+        let mut v = vec![
+            ("cg_vertical_acceleration_rms".to_string(), "g", self.cg.rms()),
+            ("cg_vertical_acceleration_peak".to_string(), "g", self.cg.peak()),
+        ];
         if self.arm.is_some() {
             v.push(("cockpit_vertical_acceleration_rms".to_string(), "g", self.cockpit.rms()));
             v.push(("cockpit_vertical_acceleration_peak".to_string(), "g", self.cockpit.peak()));
@@ -277,7 +280,10 @@ mod tests {
         let (span, sum, sum_sq) = p.integrals();
         // ∫₀² (1 + t³ − t)² dt = 2 + 128/7 + 8/3 + 8 − 4 − 2·32/5 = 14.1524…
         let sq = 2.0 + 128.0 / 7.0 + 8.0 / 3.0 + 8.0 - 4.0 - 64.0 / 5.0;
-        assert!((span - 2.0).abs() < 1e-15 && (sum - 4.0).abs() < 1e-12 && (sum_sq - sq).abs() < 1e-11, "{span} {sum} {sum_sq} against {sq}");
+        assert!(
+            (span - 2.0).abs() < 1e-15 && (sum - 4.0).abs() < 1e-12 && (sum_sq - sq).abs() < 1e-11,
+            "{span} {sum} {sum_sq} against {sq}"
+        );
     }
 
     /// A ringing of 22 rows a period (15.2 Hz on rows 3 ms apart, as a bump's response on

@@ -53,7 +53,18 @@ pub struct ShimmySummary {
 
 impl ShimmyMetrics {
     pub fn new(leg: &str, wheels: usize, fit_from: f64) -> Self {
-        Self { leg: leg.to_string(), fit_from, idx: Vec::new(), wheels, last: [(0.0, 0.0); 2], n: 0, crests: Vec::with_capacity(MAX_CRESTS + 1), peak_angle: 0.0, peak_side: 0.0, peak_torsion: 0.0 }
+        Self {
+            leg: leg.to_string(),
+            fit_from,
+            idx: Vec::new(),
+            wheels,
+            last: [(0.0, 0.0); 2],
+            n: 0,
+            crests: Vec::with_capacity(MAX_CRESTS + 1),
+            peak_angle: 0.0,
+            peak_side: 0.0,
+            peak_torsion: 0.0,
+        }
     }
 
     pub fn leg(&self) -> &str {
@@ -69,7 +80,14 @@ impl ShimmyMetrics {
 
     pub fn summary(&self) -> ShimmySummary {
         let (damping_ratio, frequency, crests) = fit_decay(&self.crests);
-        ShimmySummary { damping_ratio, frequency, crests, peak_swivel_angle: self.peak_angle.to_degrees(), peak_side_load: self.peak_side, peak_torsion: self.peak_torsion }
+        ShimmySummary {
+            damping_ratio,
+            frequency,
+            crests,
+            peak_swivel_angle: self.peak_angle.to_degrees(),
+            peak_side_load: self.peak_side,
+            peak_torsion: self.peak_torsion,
+        }
     }
 
     /// (metric name, unit, value), named under the leg.
@@ -110,7 +128,10 @@ pub fn fit_decay(crests: &[(f64, f64)]) -> (f64, f64, usize) {
 impl Recorder for ShimmyMetrics {
     fn begin(&mut self, channels: &[Channel]) {
         let names = self.required_channels();
-        self.idx = names.iter().map(|n| channels.iter().position(|c| &c.name == n).unwrap_or_else(|| panic!("ShimmyMetrics needs channel {n} in the row"))).collect();
+        self.idx = names
+            .iter()
+            .map(|n| channels.iter().position(|c| &c.name == n).unwrap_or_else(|| panic!("ShimmyMetrics needs channel {n} in the row")))
+            .collect();
     }
 
     #[inline]

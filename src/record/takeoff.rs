@@ -36,7 +36,20 @@ pub struct TakeOffMetrics {
 
 impl TakeOffMetrics {
     pub fn new(legs: &[String], screen_height: f64, tail_arm: Option<[f64; 2]>) -> Self {
-        Self { legs: legs.to_vec(), screen_height, tail_arm, idx: [0; 4], loads: Vec::new(), axles: Vec::new(), tip: None, start: None, on_ground: false, liftoff: None, screen: None, min_tail: f64::INFINITY }
+        Self {
+            legs: legs.to_vec(),
+            screen_height,
+            tail_arm,
+            idx: [0; 4],
+            loads: Vec::new(),
+            axles: Vec::new(),
+            tip: None,
+            start: None,
+            on_ground: false,
+            liftoff: None,
+            screen: None,
+            min_tail: f64::INFINITY,
+        }
     }
 
     pub fn required_channels(&self) -> Vec<String> {
@@ -137,7 +150,11 @@ impl VmcgMetrics {
     /// (metric name, unit, value): NaN when the engine never failed.
     pub fn fields(&self) -> Vec<(String, &'static str, f64)> {
         let (m, w) = if self.failed.is_some() { (self.max, self.when) } else { (f64::NAN, f64::NAN) };
-        vec![("max_lateral_deviation".to_string(), "m", m), ("time_of_max_lateral_deviation".to_string(), "s", w), ("lateral_deviation_margin".to_string(), "m", VMCG_DEVIATION_LIMIT - m)]
+        vec![
+            ("max_lateral_deviation".to_string(), "m", m),
+            ("time_of_max_lateral_deviation".to_string(), "s", w),
+            ("lateral_deviation_margin".to_string(), "m", VMCG_DEVIATION_LIMIT - m),
+        ]
     }
 }
 
@@ -191,7 +208,8 @@ mod tests {
         m.loads = vec![4];
         for k in 0..=3000 {
             let t = k as f64 * 0.01;
-            let (z, load, pitch) = if t <= 10.0 { (-3.0, 1e5, if t > 9.0 { 10.0 } else { 0.0 }) } else { (-3.0 - 2.0 * (t - 10.0), 0.0, 10.0) };
+            let (z, load, pitch) =
+                if t <= 10.0 { (-3.0, 1e5, if t > 9.0 { 10.0 } else { 0.0 }) } else { (-3.0 - 2.0 * (t - 10.0), 0.0, 10.0) };
             m.record(t, &[50.0 * t, 50.0, z, pitch, load]);
         }
         let f = m.fields();

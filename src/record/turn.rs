@@ -79,7 +79,21 @@ impl TurnMetrics {
         Self {
             window_start,
             idx: [0; 2],
-            legs: legs.iter().map(|(n, w)| LegTurn { name: n.clone(), wheels: *w, idx: Vec::new(), yaw: 0, peak_yaw: 0.0, ratio_integral: 0.0, side_integral: 0.0, yaw_integral: 0.0, vertical_integral: 0.0, last: None }).collect(),
+            legs: legs
+                .iter()
+                .map(|(n, w)| LegTurn {
+                    name: n.clone(),
+                    wheels: *w,
+                    idx: Vec::new(),
+                    yaw: 0,
+                    peak_yaw: 0.0,
+                    ratio_integral: 0.0,
+                    side_integral: 0.0,
+                    yaw_integral: 0.0,
+                    vertical_integral: 0.0,
+                    last: None,
+                })
+                .collect(),
             chi: 0.0,
             start: None,
             end: (0.0, 0.0),
@@ -102,7 +116,9 @@ impl TurnMetrics {
     }
 
     pub fn summary(&self) -> TurnSummary {
-        let Some((t0, chi0)) = self.start else { return TurnSummary { lateral_acceleration: f64::NAN, radius: f64::NAN, speed: f64::NAN, legs: Vec::new() } };
+        let Some((t0, chi0)) = self.start else {
+            return TurnSummary { lateral_acceleration: f64::NAN, radius: f64::NAN, speed: f64::NAN, legs: Vec::new() };
+        };
         let (t1, chi1) = self.end;
         let span = t1 - t0;
         let rate = (chi1 - chi0) / span;
@@ -129,7 +145,11 @@ impl TurnMetrics {
     /// (metric name, unit, value).
     pub fn fields(&self) -> Vec<(String, &'static str, f64)> {
         let s = self.summary();
-        let mut v = vec![("turn_lateral_acceleration".to_string(), "g", s.lateral_acceleration), ("turn_radius".to_string(), "m", s.radius), ("turn_speed".to_string(), "m/s", s.speed)];
+        let mut v = vec![
+            ("turn_lateral_acceleration".to_string(), "g", s.lateral_acceleration),
+            ("turn_radius".to_string(), "m", s.radius),
+            ("turn_speed".to_string(), "m/s", s.speed),
+        ];
         for l in &self.legs {
             let f = s.legs.iter().find(|x| x.name == l.name).cloned().unwrap_or(LegTurnSummary {
                 side_load_ratio: f64::NAN,
@@ -153,7 +173,14 @@ impl Recorder for TurnMetrics {
         let find = |n: &str| c.iter().position(|ch| ch.name == n).unwrap_or_else(|| panic!("TurnMetrics needs channel {n} in the row"));
         self.idx = [find("aircraft.u"), find("aircraft.v")];
         for l in &mut self.legs {
-            l.idx = (0..l.wheels).map(|w| (find(&format!("gear.{}.wheel[{w}].tyre.side_force", l.name)), find(&format!("gear.{}.wheel[{w}].tyre.vertical_force", l.name)))).collect();
+            l.idx = (0..l.wheels)
+                .map(|w| {
+                    (
+                        find(&format!("gear.{}.wheel[{w}].tyre.side_force", l.name)),
+                        find(&format!("gear.{}.wheel[{w}].tyre.vertical_force", l.name)),
+                    )
+                })
+                .collect();
             l.yaw = find(&format!("gear.{}.yaw_moment", l.name));
         }
     }

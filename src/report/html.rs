@@ -103,7 +103,11 @@ pub fn page(title: &str, subtitle: &str, sections: &[Section], footer: &str) -> 
     for x in sections {
         let _ = write!(s, "<section id=\"{}\">\n<h2>{}</h2>\n{}\n</section>\n", esc(&x.id), esc(&x.title), x.body);
     }
-    let _ = write!(s, "</main>\n<footer class=\"muted\" style=\"padding:0 28px 20px\">{}</footer>\n<script>{SCRIPT}</script>\n</body>\n</html>\n", esc(footer));
+    let _ = write!(
+        s,
+        "</main>\n<footer class=\"muted\" style=\"padding:0 28px 20px\">{}</footer>\n<script>{SCRIPT}</script>\n</body>\n</html>\n",
+        esc(footer)
+    );
     s
 }
 

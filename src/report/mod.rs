@@ -83,7 +83,13 @@ pub fn write(dir: &Path, out: Option<&Path>) -> Result<Written, ReportError> {
         std::fs::create_dir_all(parent).map_err(|e| OutputError::write(parent, e))?;
     }
     write_atomic(&out, page.as_bytes())?;
-    Ok(Written { bytes: page.len(), kind, charts: page.matches("<svg").count(), sections: sections.iter().map(|s| s.title.clone()).collect(), path: out })
+    Ok(Written {
+        bytes: page.len(),
+        kind,
+        charts: page.matches("<svg").count(),
+        sections: sections.iter().map(|s| s.title.clone()).collect(),
+        path: out,
+    })
 }
 
 fn has_study_manifest(dir: &Path) -> bool {
@@ -109,7 +115,9 @@ fn read_json(path: &Path) -> Result<Json, ReportError> {
 }
 
 fn read_parquet(path: &Path) -> Result<DataFrame, ReportError> {
-    LazyFrame::scan_parquet(PlRefPath::new(path.to_string_lossy().as_ref()), ScanArgsParquet::default()).and_then(|l| l.collect()).map_err(read_err(path))
+    LazyFrame::scan_parquet(PlRefPath::new(path.to_string_lossy().as_ref()), ScanArgsParquet::default())
+        .and_then(|l| l.collect())
+        .map_err(read_err(path))
 }
 
 fn jstr<'a>(v: &'a Json, k: &str) -> &'a str {
@@ -219,13 +227,17 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
     let manifests = shard_manifests(dir);
     let ms: Vec<Json> = manifests.iter().map(|p| read_json(p)).collect::<Result<_, _>>()?;
     let m = &ms[0];
-    let study: StudyFile = toml::from_str(jstr(m, "study_text")).map_err(|e| ReportError::Read { file: manifests[0].clone(), message: format!("its study_text is not a study file: {e}") })?;
+    let study: StudyFile = toml::from_str(jstr(m, "study_text"))
+        .map_err(|e| ReportError::Read { file: manifests[0].clone(), message: format!("its study_text is not a study file: {e}") })?;
     let columns: Vec<(String, String)> = m.get("columns").and_then(|c| serde_json::from_value(c.clone()).ok()).unwrap_or_default();
     let unit_of = |n: &str| columns.iter().find(|c| c.0 == n).map(|c| c.1.clone()).unwrap_or_default();
     let total = m.get("cases").and_then(Json::as_u64).unwrap_or(0);
     let cases_dir = crate::study::dataset::cases_dir(dir);
     if crate::study::dataset::parts(dir).is_empty() {
-        return Err(ReportError::NotResults { dir: dir.to_path_buf(), reason: format!("{} holds no Parquet parts yet", cases_dir.display()) });
+        return Err(ReportError::NotResults {
+            dir: dir.to_path_buf(),
+            reason: format!("{} holds no Parquet parts yet", cases_dir.display()),
+        });
     }
     let lazy = crate::study::envelope::scan(dir).map_err(|e| ReportError::Read { file: cases_dir.clone(), message: e.to_string() })?;
     let df = lazy.sort(["case_id"], SortMultipleOptions::default()).collect().map_err(read_err(&cases_dir))?;
@@ -277,10 +289,17 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
             b.push_str(&format!("<p>{}</p>", esc(&study.description)));
         }
         let failed = n - ok.len();
-        let done = format!("{n} of {total} cases in the dataset{}; {} completed, {failed} failed or diverged", if (n as u64) < total { " (incomplete: run the remaining shards or resume)" } else { "" }, ok.len());
+        let done = format!(
+            "{n} of {total} cases in the dataset{}; {} completed, {failed} failed or diverged",
+            if (n as u64) < total { " (incomplete: run the remaining shards or resume)" } else { "" },
+            ok.len()
+        );
         b.push_str(&format!("<p class=\"{}\">{}</p>", if failed == 0 && n as u64 == total { "ok" } else { "bad" }, esc(&done)));
         b.push_str("<h3>Design</h3>");
-        let plan: Vec<String> = m.get("plan").and_then(|p| serde_json::from_value(p.clone()).ok()).unwrap_or_else(|| m.get("design").and_then(|p| serde_json::from_value(p.clone()).ok()).unwrap_or_default());
+        let plan: Vec<String> = m
+            .get("plan")
+            .and_then(|p| serde_json::from_value(p.clone()).ok())
+            .unwrap_or_else(|| m.get("design").and_then(|p| serde_json::from_value(p.clone()).ok()).unwrap_or_default());
         b.push_str(&format!("<pre>{}</pre>", esc(&plan.join("\n"))));
         let rows: Vec<Vec<Td>> = study
             .parameters
@@ -299,10 +318,30 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
                 vec![Td::Text(p.name.clone()), Td::Text(paths), Td::Text(unit_of(&p.name)), Td::Text(how)]
             })
             .collect();
-        b.push_str(&table("data", &["parameter".into(), "configuration path".into(), "unit".into(), "values or distribution".into()], &rows));
+        b.push_str(&table(
+            "data",
+            &["parameter".into(), "configuration path".into(), "unit".into(), "values or distribution".into()],
+            &rows,
+        ));
         b.push_str("<h3>Provenance</h3>");
         let (version, rev) = version_parts(jstr(m, "gearsim_version"));
-        let shards: Vec<String> = ms.iter().map(|s| format!("{}/{} ({} ran, {} resumed, {} failed, {:.1} s on {} threads, {} → {})", s["shard"]["index"], s["shard"]["count"], s["report"]["ran"], s["report"]["resumed"], s["report"]["failed"], s["report"]["wall_time_s"].as_f64().unwrap_or(f64::NAN), s["threads"], jstr(s, "started_utc"), jstr(s, "finished_utc"))).collect();
+        let shards: Vec<String> = ms
+            .iter()
+            .map(|s| {
+                format!(
+                    "{}/{} ({} ran, {} resumed, {} failed, {:.1} s on {} threads, {} → {})",
+                    s["shard"]["index"],
+                    s["shard"]["count"],
+                    s["report"]["ran"],
+                    s["report"]["resumed"],
+                    s["report"]["failed"],
+                    s["report"]["wall_time_s"].as_f64().unwrap_or(f64::NAN),
+                    s["threads"],
+                    jstr(s, "started_utc"),
+                    jstr(s, "finished_utc")
+                )
+            })
+            .collect();
         b.push_str(&kv_table(&[
             ("gearsim version", version),
             ("git revision", rev),
@@ -326,14 +365,21 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
         let ep = dir.join("envelope.parquet");
         if ep.exists() {
             let e = read_parquet(&ep)?;
-            let (metric, stat, unit, value, case) = (texts(&e, "metric"), texts(&e, "stat"), texts(&e, "unit"), floats(&e, "value"), floats(&e, "case_id"));
+            let (metric, stat, unit, value, case) =
+                (texts(&e, "metric"), texts(&e, "stat"), texts(&e, "unit"), floats(&e, "value"), floats(&e, "case_id"));
             let mut header: Vec<String> = ["metric", "stat", "value", "unit", "critical case"].map(String::from).to_vec();
             header.extend(param_names.iter().map(|p| with_unit(p, &unit_of(p))));
             let mut rows = Vec::new();
             for i in 0..e.height() {
                 let id = case[i] as u64;
                 let link = if histories.contains_key(&id) { format!("<a href=\"#case-{id}\">case {id}</a>") } else { format!("case {id}") };
-                let mut r = vec![Td::Text(metric[i].clone()), Td::Text(stat[i].clone()), Td::Num(value[i]), Td::Text(unit[i].clone()), Td::Html(link)];
+                let mut r = vec![
+                    Td::Text(metric[i].clone()),
+                    Td::Text(stat[i].clone()),
+                    Td::Num(value[i]),
+                    Td::Text(unit[i].clone()),
+                    Td::Html(link),
+                ];
                 r.extend(param_names.iter().map(|p| cell(&e, p, i)));
                 rows.push(r);
                 critical.entry(id).or_default().push(format!("{} {}", stat[i], metric[i]));
@@ -349,7 +395,13 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
 
     // Grouped envelopes.
     {
-        let mut grouped: Vec<PathBuf> = std::fs::read_dir(dir).into_iter().flatten().flatten().map(|e| e.path()).filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("envelope_") && n.ends_with(".parquet"))).collect();
+        let mut grouped: Vec<PathBuf> = std::fs::read_dir(dir)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("envelope_") && n.ends_with(".parquet")))
+            .collect();
         grouped.sort();
         if !grouped.is_empty() {
             let mut b = String::new();
@@ -380,9 +432,11 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
 
     // Distributions and scatter plots.
     {
-        let varying: Vec<&Param> = params.iter().filter(|p| p.categories.as_ref().map_or_else(|| is_varying(&p.numbers, &ok), |c| c.1.len() > 1)).collect();
+        let varying: Vec<&Param> =
+            params.iter().filter(|p| p.categories.as_ref().map_or_else(|| is_varying(&p.numbers, &ok), |c| c.1.len() > 1)).collect();
         // Each metric column read once; the constant ones are named, not drawn.
-        let plotted: Vec<(&String, Vec<f64>)> = metric_names.iter().map(|m| (m, floats(&df, m))).filter(|(_, v)| is_varying(v, &ok)).collect();
+        let plotted: Vec<(&String, Vec<f64>)> =
+            metric_names.iter().map(|m| (m, floats(&df, m))).filter(|(_, v)| is_varying(v, &ok)).collect();
         let pairs = (plotted.len() * varying.len()).max(1);
         let per = (120_000 / pairs).clamp(60, SCATTER_POINTS);
         let sample: Vec<usize> = if ok.len() <= per { ok.clone() } else { (0..per).map(|k| ok[k * ok.len() / per]).collect() };
@@ -395,11 +449,19 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
         for (k, (mname, y)) in plotted.iter().enumerate() {
             let unit = unit_of(mname);
             let label = with_unit(mname, &unit);
-            let crit: Vec<(usize, String)> = marks.get(*mname).map(|v| v.iter().filter_map(|(id, st)| row_of.get(id).map(|&r| (r, format!("{st}: case {id}")))).collect()).unwrap_or_default();
+            let crit: Vec<(usize, String)> = marks
+                .get(*mname)
+                .map(|v| v.iter().filter_map(|(id, st)| row_of.get(id).map(|&r| (r, format!("{st}: case {id}")))).collect())
+                .unwrap_or_default();
             let crit_ref: Vec<(usize, &str)> = crit.iter().map(|(r, l)| (*r, l.as_str())).collect();
             let yok: Vec<f64> = ok.iter().map(|&i| y[i]).collect();
             let hmarks: Vec<(f64, &str)> = crit.iter().map(|(r, l)| (y[*r], l.as_str())).collect();
-            b.push_str(&format!("<details id=\"metric-{}\"{}><summary>{}</summary><div class=\"charts\">", esc(mname), if k < 2 { " open" } else { "" }, esc(&label)));
+            b.push_str(&format!(
+                "<details id=\"metric-{}\"{}><summary>{}</summary><div class=\"charts\">",
+                esc(mname),
+                if k < 2 { " open" } else { "" },
+                esc(&label)
+            ));
             b.push_str(&svg::histogram(&format!("Distribution of {mname}"), &yok, 30, &label, &hmarks));
             for p in &varying {
                 let xl = with_unit(&p.name, &p.unit);
@@ -419,7 +481,10 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
     if sp.exists() {
         let s = read_parquet(&sp)?;
         let (metric, param) = (texts(&s, "metric"), texts(&s, "parameter"));
-        let cols: Vec<Vec<f64>> = ["first_order", "first_order_low", "first_order_high", "total", "total_low", "total_high"].iter().map(|c| floats(&s, c)).collect();
+        let cols: Vec<Vec<f64>> = ["first_order", "first_order_low", "first_order_high", "total", "total_low", "total_high"]
+            .iter()
+            .map(|c| floats(&s, c))
+            .collect();
         let mut b = String::from("<p>Sobol' first-order (S<sub>i</sub>) and total (S<sub>Ti</sub>) indices from the Saltelli design (Saltelli 2010, Jansen 1999 estimators), with bootstrap 95 % intervals.</p><div class=\"charts\">");
         let mut metrics_seen: Vec<&String> = Vec::new();
         for mm in &metric {
@@ -430,8 +495,15 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
         for mm in metrics_seen {
             let rows: Vec<usize> = (0..s.height()).filter(|&i| &metric[i] == mm).collect();
             let labels: Vec<String> = rows.iter().map(|&i| param[i].clone()).collect();
-            let bar = |v: usize, lo: usize, hi: usize| rows.iter().map(|&i| svg::Bar { value: cols[v][i], low: cols[lo][i], high: cols[hi][i] }).collect::<Vec<_>>();
-            b.push_str(&svg::bars(&format!("Sobol' indices of {mm}"), &labels, &[("first order", bar(0, 1, 2)), ("total", bar(3, 4, 5))], mm));
+            let bar = |v: usize, lo: usize, hi: usize| {
+                rows.iter().map(|&i| svg::Bar { value: cols[v][i], low: cols[lo][i], high: cols[hi][i] }).collect::<Vec<_>>()
+            };
+            b.push_str(&svg::bars(
+                &format!("Sobol' indices of {mm}"),
+                &labels,
+                &[("first order", bar(0, 1, 2)), ("total", bar(3, 4, 5))],
+                mm,
+            ));
         }
         b.push_str("</div>");
         b.push_str("<details><summary>Table</summary>");
@@ -452,7 +524,16 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
             for &i in &bad {
                 *by.entry(status[i].as_str()).or_default() += 1;
             }
-            b.push_str(&format!("<p class=\"bad\">{} cases did not complete: {}.{}</p>", bad.len(), by.iter().map(|(k, v)| format!("{v} {k}")).collect::<Vec<_>>().join(", "), if bad.len() > MAX_FAILURES { format!(" The first {MAX_FAILURES} are listed; the dataset has them all.") } else { String::new() }));
+            b.push_str(&format!(
+                "<p class=\"bad\">{} cases did not complete: {}.{}</p>",
+                bad.len(),
+                by.iter().map(|(k, v)| format!("{v} {k}")).collect::<Vec<_>>().join(", "),
+                if bad.len() > MAX_FAILURES {
+                    format!(" The first {MAX_FAILURES} are listed; the dataset has them all.")
+                } else {
+                    String::new()
+                }
+            ));
             let mut header: Vec<String> = ["case", "status", "reason"].map(String::from).to_vec();
             header.extend(param_names.iter().map(|p| with_unit(p, &unit_of(p))));
             let rows: Vec<Vec<Td>> = bad
@@ -478,9 +559,24 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
         }
         for id in shown {
             let why = critical.get(&id).map(|v| v.join(", ")).unwrap_or_default();
-            b.push_str(&format!("<details id=\"case-{id}\"><summary>case {id}{}</summary>", if why.is_empty() { String::new() } else { format!(" — {}", esc(&why)) }));
+            b.push_str(&format!(
+                "<details id=\"case-{id}\"><summary>case {id}{}</summary>",
+                if why.is_empty() { String::new() } else { format!(" — {}", esc(&why)) }
+            ));
             if let Some(&r) = row_of.get(&id) {
-                let kv: Vec<(&str, String)> = param_names.iter().map(|p| (p.as_str(), match cell(&df, p, r) { Td::Num(v) => format!("{} {}", svg::num(v), unit_of(p).trim_start_matches('-')), Td::Text(t) => t, Td::Html(h) => h })).collect();
+                let kv: Vec<(&str, String)> = param_names
+                    .iter()
+                    .map(|p| {
+                        (
+                            p.as_str(),
+                            match cell(&df, p, r) {
+                                Td::Num(v) => format!("{} {}", svg::num(v), unit_of(p).trim_start_matches('-')),
+                                Td::Text(t) => t,
+                                Td::Html(h) => h,
+                            },
+                        )
+                    })
+                    .collect();
                 b.push_str(&kv_table(&kv));
             }
             if b.len() > HISTORY_BYTES {
@@ -494,7 +590,11 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
     }
 
     let title = format!("Study {}", study.name);
-    let subtitle = format!("{} cases · {}", total, if study.description.is_empty() { jstr(m, "study").to_string() } else { study.description.clone() });
+    let subtitle = format!(
+        "{} cases · {}",
+        total,
+        if study.description.is_empty() { jstr(m, "study").to_string() } else { study.description.clone() }
+    );
     Ok((title, subtitle, sections))
 }
 
@@ -531,7 +631,12 @@ fn history_figures(dir: &Path) -> Result<String, ReportError> {
     for f in &figures {
         let mut panels_data: Vec<(String, Vec<(String, Vec<f64>, Vec<f64>)>)> = Vec::new();
         for p in &f.panels {
-            let series: Vec<(String, Vec<f64>, Vec<f64>)> = p.series.iter().filter(|sr| names.contains(&sr.x) && names.contains(&sr.y)).map(|sr| (sr.label.clone(), col(&sr.x), col(&sr.y).into_iter().map(|v| v * sr.scale).collect())).collect();
+            let series: Vec<(String, Vec<f64>, Vec<f64>)> = p
+                .series
+                .iter()
+                .filter(|sr| names.contains(&sr.x) && names.contains(&sr.y))
+                .map(|sr| (sr.label.clone(), col(&sr.x), col(&sr.y).into_iter().map(|v| v * sr.scale).collect()))
+                .collect();
             if !series.is_empty() {
                 panels_data.push((p.y_label.clone(), series));
             }
@@ -539,7 +644,13 @@ fn history_figures(dir: &Path) -> Result<String, ReportError> {
         if panels_data.is_empty() {
             continue;
         }
-        let panels: Vec<svg::LinePanel> = panels_data.iter().map(|(yl, ser)| svg::LinePanel { y_label: yl.clone(), lines: ser.iter().map(|(l, x, y)| svg::Line { label: l.clone(), x, y: y.clone() }).collect() }).collect();
+        let panels: Vec<svg::LinePanel> = panels_data
+            .iter()
+            .map(|(yl, ser)| svg::LinePanel {
+                y_label: yl.clone(),
+                lines: ser.iter().map(|(l, x, y)| svg::Line { label: l.clone(), x, y: y.clone() }).collect(),
+            })
+            .collect();
         s.push_str(&svg::line_panels(&f.title, &f.x_label, &panels, 640.0));
         drawn += 1;
     }
@@ -548,7 +659,10 @@ fn history_figures(dir: &Path) -> Result<String, ReportError> {
         let t = col("time");
         let chosen: Vec<&String> = names.iter().filter(|n| *n != "time").take(6).collect();
         let data: Vec<(String, Vec<f64>)> = chosen.iter().map(|n| (n.to_string(), col(n))).collect();
-        let panels: Vec<svg::LinePanel> = data.iter().map(|(n, y)| svg::LinePanel { y_label: n.clone(), lines: vec![svg::Line { label: String::new(), x: &t, y: y.clone() }] }).collect();
+        let panels: Vec<svg::LinePanel> = data
+            .iter()
+            .map(|(n, y)| svg::LinePanel { y_label: n.clone(), lines: vec![svg::Line { label: String::new(), x: &t, y: y.clone() }] })
+            .collect();
         if !panels.is_empty() {
             s.push_str(&svg::line_panels("Time history", "time (s)", &panels, 640.0));
         }
@@ -571,7 +685,20 @@ fn optimisation_report(dir: &Path) -> Result<Sections, ReportError> {
     {
         let mut b = String::new();
         let feasible = r["feasible"].as_bool().unwrap_or(false);
-        b.push_str(&format!("<p class=\"{}\">{}</p>", if feasible { "ok" } else { "bad" }, esc(&format!("{}: {} — objective {} → {} {} ({:+.2} %), {}", if feasible { "feasible" } else { "infeasible" }, jstr(r, "termination"), svg::num(r["baseline_objective"].as_f64().unwrap_or(f64::NAN)), svg::num(r["optimum_objective"].as_f64().unwrap_or(f64::NAN)), jstr(r, "objective_unit"), 100.0 * (r["optimum_objective"].as_f64().unwrap_or(f64::NAN) / r["baseline_objective"].as_f64().unwrap_or(f64::NAN) - 1.0), if feasible { "every constraint holds" } else { "a constraint is violated" }))));
+        b.push_str(&format!(
+            "<p class=\"{}\">{}</p>",
+            if feasible { "ok" } else { "bad" },
+            esc(&format!(
+                "{}: {} — objective {} → {} {} ({:+.2} %), {}",
+                if feasible { "feasible" } else { "infeasible" },
+                jstr(r, "termination"),
+                svg::num(r["baseline_objective"].as_f64().unwrap_or(f64::NAN)),
+                svg::num(r["optimum_objective"].as_f64().unwrap_or(f64::NAN)),
+                jstr(r, "objective_unit"),
+                100.0 * (r["optimum_objective"].as_f64().unwrap_or(f64::NAN) / r["baseline_objective"].as_f64().unwrap_or(f64::NAN) - 1.0),
+                if feasible { "every constraint holds" } else { "a constraint is violated" }
+            ))
+        ));
         let (version, rev) = version_parts(jstr(&m, "gearsim_version"));
         b.push_str(&kv_table(&[
             ("problem file", jstr(&m, "problem").to_string()),
@@ -594,12 +721,17 @@ fn optimisation_report(dir: &Path) -> Result<Sections, ReportError> {
         let it = floats(&h, "iteration");
         let obj_col = names.get(2 + variables.len()).cloned().unwrap_or_default();
         let mut panels_data = vec![(with_unit(&obj_col, jstr(r, "objective_unit")), floats(&h, &obj_col))];
-        for (c, label) in [("max_violation", "worst constraint violation (scaled)"), ("merit", "merit"), ("radius", "trust radius (scaled)")] {
+        for (c, label) in
+            [("max_violation", "worst constraint violation (scaled)"), ("merit", "merit"), ("radius", "trust radius (scaled)")]
+        {
             if names.iter().any(|n| n == c) {
                 panels_data.push((label.to_string(), floats(&h, c)));
             }
         }
-        let panels: Vec<svg::LinePanel> = panels_data.iter().map(|(l, y)| svg::LinePanel { y_label: l.clone(), lines: vec![svg::Line { label: String::new(), x: &it, y: y.clone() }] }).collect();
+        let panels: Vec<svg::LinePanel> = panels_data
+            .iter()
+            .map(|(l, y)| svg::LinePanel { y_label: l.clone(), lines: vec![svg::Line { label: String::new(), x: &it, y: y.clone() }] })
+            .collect();
         let mut b = format!("<div class=\"charts\">{}</div>", svg::line_panels("Convergence", "iteration", &panels, 720.0));
         b.push_str("<details><summary>Iteration history</summary>");
         b.push_str(&frame_table(&h));
@@ -607,7 +739,8 @@ fn optimisation_report(dir: &Path) -> Result<Sections, ReportError> {
         sections.push(Section { id: "convergence".into(), title: "Convergence".into(), body: b });
     }
     {
-        let rows: Vec<Vec<Td>> = variables.iter().map(|(n, a, b)| vec![Td::Text(n.clone()), Td::Num(*a), Td::Num(*b), Td::Num(100.0 * (b / a - 1.0))]).collect();
+        let rows: Vec<Vec<Td>> =
+            variables.iter().map(|(n, a, b)| vec![Td::Text(n.clone()), Td::Num(*a), Td::Num(*b), Td::Num(100.0 * (b / a - 1.0))]).collect();
         let mut b = table("data", &["variable".into(), "baseline".into(), "optimum".into(), "change (%)".into()], &rows);
         let comps = r.get("comparisons").and_then(Json::as_array).cloned().unwrap_or_default();
         let rows: Vec<Vec<Td>> = comps
@@ -615,17 +748,37 @@ fn optimisation_report(dir: &Path) -> Result<Sections, ReportError> {
             .map(|c| {
                 let f = |k: &str| c[k].as_f64().unwrap_or(f64::NAN);
                 let bound = jstr(c, "bound");
-                let margin = bound.split_whitespace().nth(1).and_then(|v| v.parse::<f64>().ok()).map(|bv| if bound.starts_with('≤') { bv - f("optimum") } else { f("optimum") - bv });
+                let margin = bound.split_whitespace().nth(1).and_then(|v| v.parse::<f64>().ok()).map(|bv| {
+                    if bound.starts_with('≤') {
+                        bv - f("optimum")
+                    } else {
+                        f("optimum") - bv
+                    }
+                });
                 let holds = match c["holds"].as_bool() {
                     Some(true) => "<span class=\"ok\">holds</span>".to_string(),
                     Some(false) => "<span class=\"bad\">violated</span>".to_string(),
                     None => "objective".to_string(),
                 };
-                vec![Td::Text(jstr(c, "case").into()), Td::Text(jstr(c, "metric").into()), Td::Text(jstr(c, "unit").into()), Td::Num(f("baseline")), Td::Num(f("optimum")), Td::Num(f("recheck")), Td::Text(bound.into()), margin.map_or(Td::Text("–".into()), Td::Num), Td::Html(holds)]
+                vec![
+                    Td::Text(jstr(c, "case").into()),
+                    Td::Text(jstr(c, "metric").into()),
+                    Td::Text(jstr(c, "unit").into()),
+                    Td::Num(f("baseline")),
+                    Td::Num(f("optimum")),
+                    Td::Num(f("recheck")),
+                    Td::Text(bound.into()),
+                    margin.map_or(Td::Text("–".into()), Td::Num),
+                    Td::Html(holds),
+                ]
             })
             .collect();
         b.push_str("<h3>Load cases: baseline, optimum and the study-engine re-check</h3>");
-        b.push_str(&table("data", &["case", "metric", "unit", "baseline", "optimum", "re-check", "bound", "margin", ""].map(String::from), &rows));
+        b.push_str(&table(
+            "data",
+            &["case", "metric", "unit", "baseline", "optimum", "re-check", "bound", "margin", ""].map(String::from),
+            &rows,
+        ));
         if let Ok(text) = std::fs::read_to_string(dir.join("before_after.svg")) {
             b.push_str(&format!("<h3>Baseline against optimum</h3>{}", inline_svg(&text)));
         }
@@ -651,7 +804,10 @@ fn run_report(dir: &Path) -> Result<Sections, ReportError> {
         }
         b.push_str(&kv_table(&[
             ("configuration", jstr(&m, "configuration").to_string()),
-            ("overrides", m["overrides"].as_array().map(|a| a.iter().filter_map(Json::as_str).collect::<Vec<_>>().join(", ")).unwrap_or_default()),
+            (
+                "overrides",
+                m["overrides"].as_array().map(|a| a.iter().filter_map(Json::as_str).collect::<Vec<_>>().join(", ")).unwrap_or_default(),
+            ),
             ("status", status),
             ("steps", m["steps"].to_string()),
             ("derivative evaluations", m["derivative_evaluations"].to_string()),
@@ -668,7 +824,8 @@ fn run_report(dir: &Path) -> Result<Sections, ReportError> {
     {
         let mut rows = Vec::new();
         flatten("", &summary, &mut rows);
-        let r: Vec<Vec<Td>> = rows.into_iter().filter(|(k, _)| k != "name" && !k.starts_with("status")).map(|(k, v)| vec![Td::Text(k), v]).collect();
+        let r: Vec<Vec<Td>> =
+            rows.into_iter().filter(|(k, _)| k != "name" && !k.starts_with("status")).map(|(k, v)| vec![Td::Text(k), v]).collect();
         let b = table("data", &["quantity".into(), "value".into()], &r);
         sections.push(Section { id: "summary".into(), title: "Summary".into(), body: b });
     }
@@ -687,7 +844,10 @@ fn flatten(prefix: &str, v: &Json, out: &mut Vec<(String, Td)>) {
                 flatten(&join(k), x, out);
             }
         }
-        Json::Array(a) if a.iter().all(Json::is_number) && !a.is_empty() => out.push((prefix.to_string(), Td::Text(a.iter().map(|x| svg::num(x.as_f64().unwrap_or(f64::NAN))).collect::<Vec<_>>().join(", ")))),
+        Json::Array(a) if a.iter().all(Json::is_number) && !a.is_empty() => out.push((
+            prefix.to_string(),
+            Td::Text(a.iter().map(|x| svg::num(x.as_f64().unwrap_or(f64::NAN))).collect::<Vec<_>>().join(", ")),
+        )),
         Json::Array(a) => {
             for (i, x) in a.iter().enumerate() {
                 let key = x.get("leg").or_else(|| x.get("name")).and_then(Json::as_str).map(String::from).unwrap_or_else(|| i.to_string());

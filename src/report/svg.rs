@@ -14,7 +14,13 @@ const MARGIN: (f64, f64, f64, f64) = (58.0, 12.0, 22.0, 36.0);
 /// A number as a short tick or table label.
 pub fn num(v: f64) -> String {
     if !v.is_finite() {
-        return if v.is_nan() { "–".into() } else if v > 0.0 { "∞".into() } else { "−∞".into() };
+        return if v.is_nan() {
+            "–".into()
+        } else if v > 0.0 {
+            "∞".into()
+        } else {
+            "−∞".into()
+        };
     }
     let a = v.abs();
     if a != 0.0 && !(1e-3..1e6).contains(&a) {
@@ -32,7 +38,11 @@ pub fn num(v: f64) -> String {
         let decimals = (5 - a.max(1e-300).log10().floor() as i32).clamp(0, 4) as usize;
         let s = format!("{v:.decimals$}");
         let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
-        if s == "-0" { "0".into() } else { s }
+        if s == "-0" {
+            "0".into()
+        } else {
+            s
+        }
     }
 }
 
@@ -45,7 +55,11 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     let mag = 10f64.powf(raw.log10().floor());
     // Of 1, 2 and 5 × 10ⁿ, the step whose tick count is nearest to n.
     let count = |s: f64| ((hi / s).floor() - (lo / s).ceil() + 1.0).max(0.0);
-    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).min_by(|a, b| (count(*a) - n as f64).abs().total_cmp(&(count(*b) - n as f64).abs())).unwrap_or(mag);
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .min_by(|a, b| (count(*a) - n as f64).abs().total_cmp(&(count(*b) - n as f64).abs()))
+        .unwrap_or(mag);
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
     // k·m / 10^-e rather than k·(m·10^e): 3 × 0.2 is 0.6, not 0.6000000000000001.
@@ -100,7 +114,13 @@ impl Frame {
         let (l, t, w, h) = (self.left, self.top, self.w, self.h);
         for v in ticks(self.y.0, self.y.1, 4) {
             let y = self.py(v);
-            let _ = write!(s, r#"<path class="grid" d="M{l:.1} {y:.1}h{w:.1}"/><text class="tick" x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#, l - 4.0, y + 3.5, num(v));
+            let _ = write!(
+                s,
+                r#"<path class="grid" d="M{l:.1} {y:.1}h{w:.1}"/><text class="tick" x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#,
+                l - 4.0,
+                y + 3.5,
+                num(v)
+            );
         }
         if x_ticks {
             // As many ticks as the widest label leaves room for (about 6.5 px a character),
@@ -109,12 +129,23 @@ impl Frame {
             let n = ((w / (6.5 * chars + 16.0)) as usize).clamp(2, 6);
             for v in ticks(self.x.0, self.x.1, n) {
                 let x = self.px(v);
-                let _ = write!(s, r#"<path class="grid" d="M{x:.1} {t:.1}v{h:.1}"/><text class="tick" x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"#, t + h + 13.0, num(v));
+                let _ = write!(
+                    s,
+                    r#"<path class="grid" d="M{x:.1} {t:.1}v{h:.1}"/><text class="tick" x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+                    t + h + 13.0,
+                    num(v)
+                );
             }
         }
         let _ = write!(s, r#"<rect class="frame" x="{l:.1}" y="{t:.1}" width="{w:.1}" height="{h:.1}"/>"#);
         if !x_label.is_empty() {
-            let _ = write!(s, r#"<text class="label" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#, l + w / 2.0, t + h + 29.0, esc(x_label));
+            let _ = write!(
+                s,
+                r#"<text class="label" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+                l + w / 2.0,
+                t + h + 29.0,
+                esc(x_label)
+            );
         }
         if !y_label.is_empty() {
             let _ = write!(s, r#"<text class="label" x="{:.1}" y="{:.1}">{}</text>"#, 4.0, t - 7.0, esc(y_label));
@@ -123,7 +154,11 @@ impl Frame {
 }
 
 fn open(s: &mut String, width: f64, height: f64, title: &str) {
-    let _ = write!(s, r#"<svg class="chart" xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" role="img"><title>{}</title>"#, esc(title));
+    let _ = write!(
+        s,
+        r#"<svg class="chart" xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" role="img"><title>{}</title>"#,
+        esc(title)
+    );
 }
 
 /// A histogram of `values` (non-finite ones left out) in `bins` equal bins, with vertical
@@ -153,7 +188,13 @@ pub fn histogram(title: &str, values: &[f64], bins: usize, x_label: &str, marks:
     for &(v, label) in marks {
         if v.is_finite() {
             let x = f.px(v);
-            let _ = write!(s, r#"<path class="mark" d="M{x:.1} {:.1}v{:.1}"><title>{}</title></path>"#, f.top, f.h, esc(&format!("{label} {}", num(v))));
+            let _ = write!(
+                s,
+                r#"<path class="mark" d="M{x:.1} {:.1}v{:.1}"><title>{}</title></path>"#,
+                f.top,
+                f.h,
+                esc(&format!("{label} {}", num(v)))
+            );
         }
     }
     let _ = write!(s, r#"<text class="note" x="{:.1}" y="14" text-anchor="end">{} cases</text></svg>"#, w - MARGIN.1, finite.len());
@@ -176,7 +217,9 @@ pub fn scatter(title: &str, x: XAxis, y: &[f64], sample: &[usize], marked: &[(us
     let xv = |i: usize| match &x {
         XAxis::Numbers(v) => v[i],
         // A small deterministic jitter spreads a category's points.
-        XAxis::Categories { index, .. } => index[i] as f64 + 0.3 * ((((i as u64).wrapping_mul(2_654_435_761) % 1000) as f64 / 1000.0) - 0.5),
+        XAxis::Categories { index, .. } => {
+            index[i] as f64 + 0.3 * ((((i as u64).wrapping_mul(2_654_435_761) % 1000) as f64 / 1000.0) - 0.5)
+        }
     };
     let rows = || sample.iter().copied().chain(marked.iter().map(|m| m.0));
     let xr = match &x {
@@ -187,10 +230,22 @@ pub fn scatter(title: &str, x: XAxis, y: &[f64], sample: &[usize], marked: &[(us
     f.axes(&mut s, "", y_label, matches!(x, XAxis::Numbers(_)));
     if let XAxis::Categories { names, .. } = &x {
         for (k, n) in names.iter().enumerate() {
-            let _ = write!(s, r#"<text class="tick" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#, f.px(k as f64), f.top + f.h + 13.0, esc(n));
+            let _ = write!(
+                s,
+                r#"<text class="tick" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+                f.px(k as f64),
+                f.top + f.h + 13.0,
+                esc(n)
+            );
         }
     }
-    let _ = write!(s, r#"<text class="label" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#, f.left + f.w / 2.0, f.top + f.h + 29.0, esc(x_label));
+    let _ = write!(
+        s,
+        r#"<text class="label" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+        f.left + f.w / 2.0,
+        f.top + f.h + 29.0,
+        esc(x_label)
+    );
     s.push_str(r#"<path class="dots" d=""#);
     for &i in sample {
         let (px, py) = (xv(i), y[i]);
@@ -201,7 +256,13 @@ pub fn scatter(title: &str, x: XAxis, y: &[f64], sample: &[usize], marked: &[(us
     s.push_str(r#""/>"#);
     for &(i, label) in marked {
         if xv(i).is_finite() && y[i].is_finite() {
-            let _ = write!(s, r#"<circle class="critical" cx="{:.1}" cy="{:.1}" r="4"><title>{}</title></circle>"#, f.px(xv(i)), f.py(y[i]), esc(label));
+            let _ = write!(
+                s,
+                r#"<circle class="critical" cx="{:.1}" cy="{:.1}" r="4"><title>{}</title></circle>"#,
+                f.px(xv(i)),
+                f.py(y[i]),
+                esc(label)
+            );
         }
     }
     s.push_str("</svg>");
@@ -230,7 +291,13 @@ pub fn bars(title: &str, labels: &[String], series: &[(&str, Vec<Bar>)], y_label
     let group = f.w / labels.len().max(1) as f64;
     let bw = group * 0.8 / series.len().max(1) as f64;
     for (k, l) in labels.iter().enumerate() {
-        let _ = write!(s, r#"<text class="tick" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#, f.left + (k as f64 + 0.5) * group, f.top + f.h + 13.0, esc(l));
+        let _ = write!(
+            s,
+            r#"<text class="tick" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+            f.left + (k as f64 + 0.5) * group,
+            f.top + f.h + 13.0,
+            esc(l)
+        );
     }
     for (j, (name, bars)) in series.iter().enumerate() {
         for (k, b) in bars.iter().enumerate() {
@@ -250,7 +317,16 @@ pub fn bars(title: &str, labels: &[String], series: &[(&str, Vec<Bar>)], y_label
             );
             if b.low.is_finite() && b.high.is_finite() {
                 let cx = x + bw / 2.0 - 0.5;
-                let _ = write!(s, r#"<path class="whisker" d="M{cx:.1} {:.1}V{:.1}M{:.1} {:.1}h6M{:.1} {:.1}h6"/>"#, f.py(b.low), f.py(b.high), cx - 3.0, f.py(b.low), cx - 3.0, f.py(b.high));
+                let _ = write!(
+                    s,
+                    r#"<path class="whisker" d="M{cx:.1} {:.1}V{:.1}M{:.1} {:.1}h6M{:.1} {:.1}h6"/>"#,
+                    f.py(b.low),
+                    f.py(b.high),
+                    cx - 3.0,
+                    f.py(b.low),
+                    cx - 3.0,
+                    f.py(b.high)
+                );
             }
         }
     }
@@ -261,7 +337,13 @@ pub fn bars(title: &str, labels: &[String], series: &[(&str, Vec<Bar>)], y_label
 
 fn legend(s: &mut String, mut x: f64, y: f64, names: &[&str]) {
     for (j, n) in names.iter().enumerate() {
-        let _ = write!(s, r#"<rect class="s{j}" x="{x:.1}" y="{:.1}" width="10" height="8"/><text class="tick" x="{:.1}" y="{y:.1}">{}</text>"#, y - 8.0, x + 14.0, esc(n));
+        let _ = write!(
+            s,
+            r#"<rect class="s{j}" x="{x:.1}" y="{:.1}" width="10" height="8"/><text class="tick" x="{:.1}" y="{y:.1}">{}</text>"#,
+            y - 8.0,
+            x + 14.0,
+            esc(n)
+        );
         x += 22.0 + 6.5 * n.chars().count() as f64;
     }
 }
@@ -308,7 +390,15 @@ pub fn line_panels(title: &str, x_label: &str, panels: &[LinePanel], width: f64)
         if names.iter().any(|n| !n.is_empty()) {
             let mut x = f.left + f.w - 8.0 - names.iter().map(|n| 22.0 + 6.5 * n.chars().count() as f64).sum::<f64>();
             for (j, n) in names.iter().enumerate() {
-                let _ = write!(s, r#"<path class="l{}" d="M{x:.1} {:.1}h12"/><text class="tick" x="{:.1}" y="{:.1}">{}</text>"#, j % 4, f.top + 10.0, x + 15.0, f.top + 13.5, esc(n));
+                let _ = write!(
+                    s,
+                    r#"<path class="l{}" d="M{x:.1} {:.1}h12"/><text class="tick" x="{:.1}" y="{:.1}">{}</text>"#,
+                    j % 4,
+                    f.top + 10.0,
+                    x + 15.0,
+                    f.top + 13.5,
+                    esc(n)
+                );
                 x += 22.0 + 6.5 * n.chars().count() as f64;
             }
         }

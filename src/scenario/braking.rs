@@ -86,7 +86,12 @@ impl OwnFigures for StopMetrics {
     fn summary_lines(&self, legs: &DropMetricSet) -> Vec<String> {
         let mut out = StopMetrics::summary_lines(self);
         for s in legs.summaries() {
-            out.push(format!("gear.{}: peak drag load {:.1} kN, peak vertical load {:.1} kN", s.leg, s.spin_up_load * 1e-3, s.peak_vertical_load * 1e-3));
+            out.push(format!(
+                "gear.{}: peak drag load {:.1} kN, peak vertical load {:.1} kN",
+                s.leg,
+                s.spin_up_load * 1e-3,
+                s.peak_vertical_load * 1e-3
+            ));
         }
         out
     }
@@ -138,9 +143,14 @@ impl Scenario for Braking {
             } else if self.brake_pressure > 0.0 {
                 // A step at brake_at: an event of the schedule, so the step is located in
                 // time like any other (once, however often the case is trimmed).
-                let ev = Event { trigger: Trigger::Time(self.brake_at), input: b, action: Action::Set(self.brake_pressure), fired_at: None };
+                let ev =
+                    Event { trigger: Trigger::Time(self.brake_at), input: b, action: Action::Set(self.brake_pressure), fired_at: None };
                 let events = &mut sim.ws.inputs.events;
-                if !events.iter().any(|e| e.input == b && matches!(e.trigger, Trigger::Time(t) if t == self.brake_at) && matches!(e.action, Action::Set(p) if p == self.brake_pressure)) {
+                if !events.iter().any(|e| {
+                    e.input == b
+                        && matches!(e.trigger, Trigger::Time(t) if t == self.brake_at)
+                        && matches!(e.action, Action::Set(p) if p == self.brake_pressure)
+                }) {
                     events.push(ev);
                 }
             }
@@ -161,7 +171,14 @@ impl Scenario for Braking {
                     v.push(format!("gear.{n}.wheel[{w}].{q}"));
                 }
                 if node.brake.is_some() {
-                    for q in ["brake.pressure", "brake.torque", "brake.capacity", "brake.friction", "brake.surface_temperature", "brake.heat_sink_temperature"] {
+                    for q in [
+                        "brake.pressure",
+                        "brake.torque",
+                        "brake.capacity",
+                        "brake.friction",
+                        "brake.surface_temperature",
+                        "brake.heat_sink_temperature",
+                    ] {
                         v.push(format!("gear.{n}.wheel[{w}].{q}"));
                     }
                     if let Some(b) = &node.brake {
@@ -251,7 +268,8 @@ pub fn braking_figures(model: &Model, title: &str) -> Vec<Figure> {
     let s = |label: String, y: String, scale: f64| SeriesSpec { label, x: "time".into(), y, scale };
     let mut speed = PanelSpec { y_label: "speed (m/s)".into(), series: vec![s("ground".into(), "aircraft.u".into(), 1.0)] };
     let mut slip = PanelSpec { y_label: "slip (-)".into(), series: vec![] };
-    let mut pressure = PanelSpec { y_label: "brake pressure (MPa)".into(), series: vec![s("command".into(), "input.brake_command".into(), 1e-6)] };
+    let mut pressure =
+        PanelSpec { y_label: "brake pressure (MPa)".into(), series: vec![s("command".into(), "input.brake_command".into(), 1e-6)] };
     let mut torque = PanelSpec { y_label: "brake torque (kN·m)".into(), series: vec![] };
     let mut mu = PanelSpec { y_label: "friction (-)".into(), series: vec![] };
     let mut temp = PanelSpec { y_label: "temperature (°C)".into(), series: vec![] };
@@ -278,13 +296,29 @@ pub fn braking_figures(model: &Model, title: &str) -> Vec<Figure> {
     // The runway's patches of another surface or friction, shaded while the aircraft is on
     // them.
     let rw = &model.runway;
-    let ranges: Vec<(f64, f64)> = rw.friction_patches.iter().filter(|p| p.surface.is_some_and(|s| s != rw.surface) || p.friction_scale != rw.friction_scale).map(|p| (p.start, p.start + p.length)).collect();
+    let ranges: Vec<(f64, f64)> = rw
+        .friction_patches
+        .iter()
+        .filter(|p| p.surface.is_some_and(|s| s != rw.surface) || p.friction_scale != rw.friction_scale)
+        .map(|p| (p.start, p.start + p.length))
+        .collect();
     let shade = (!ranges.is_empty()).then(|| {
-        let kinds: Vec<String> = rw.friction_patches.iter().map(|p| match p.surface {
-            Some(s) if s != rw.surface => format!("{s:?}").to_lowercase(),
-            _ => format!("friction × {}", p.friction_scale),
-        }).collect();
+        let kinds: Vec<String> = rw
+            .friction_patches
+            .iter()
+            .map(|p| match p.surface {
+                Some(s) if s != rw.surface => format!("{s:?}").to_lowercase(),
+                _ => format!("friction × {}", p.friction_scale),
+            })
+            .collect();
         super::ShadeSpec { channel: "aircraft.x".into(), ranges, label: format!("on the {} patch", kinds.join(", ")) }
     });
-    vec![Figure { stem: "braking".into(), title: format!("{title} — wheel and ground speed, slip, pressure, torque, friction, temperature, distance"), x_label: "time (s)".into(), size: (1000, 1600), panels: vec![speed, slip, pressure, torque, mu, temp, distance], shade }]
+    vec![Figure {
+        stem: "braking".into(),
+        title: format!("{title} — wheel and ground speed, slip, pressure, torque, friction, temperature, distance"),
+        x_label: "time (s)".into(),
+        size: (1000, 1600),
+        panels: vec![speed, slip, pressure, torque, mu, temp, distance],
+        shade,
+    }]
 }

@@ -18,7 +18,9 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use super::Solver;
-use crate::integrate::{AdaptiveOptions, Direction, Dopri5, EventFunctions, FixedStep, NoEvents, OdeSystem, Rosenbrock, Stepper, Switching};
+use crate::integrate::{
+    AdaptiveOptions, Direction, Dopri5, EventFunctions, FixedStep, NoEvents, OdeSystem, Rosenbrock, Stepper, Switching,
+};
 use crate::record::Recorder;
 use crate::system::{Channel, Model, Scratch, Sim, Source, Trigger};
 
@@ -28,9 +30,14 @@ use crate::system::{Channel, Model, Scratch, Sim, Source, Trigger};
 pub enum RunStatus {
     Completed,
     /// The state went non-finite or past a physical limit; a result, not a crash.
-    Diverged { time: f64, reason: String },
+    Diverged {
+        time: f64,
+        reason: String,
+    },
     /// The observer asked to stop.
-    Cancelled { time: f64 },
+    Cancelled {
+        time: f64,
+    },
 }
 
 /// The end of a run.
@@ -66,7 +73,16 @@ const SAMPLE_TOLERANCE: f64 = 1e-9;
 
 /// Integrates the case from (t0, x0) for `duration` seconds, pushing a row of the given
 /// channels at every stop of the stepper to `rec`.
-pub fn simulate<R: Recorder>(sim: &mut Sim, x0: &[f64], t0: f64, duration: f64, solver: &Solver, channels: &[Channel], rec: &mut R, observer: &mut dyn Observer) -> RunOutcome {
+pub fn simulate<R: Recorder>(
+    sim: &mut Sim,
+    x0: &[f64],
+    t0: f64,
+    duration: f64,
+    solver: &Solver,
+    channels: &[Channel],
+    rec: &mut R,
+    observer: &mut dyn Observer,
+) -> RunOutcome {
     let n = x0.len();
     match *solver {
         Solver::Rk4 { step, .. } => drive(sim, FixedStep::new(n, step), &mut NoEvents, x0, t0, duration, channels, 1, rec, observer),
@@ -126,7 +142,13 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
     // controllers (or the end), so samples need no event location.
     // A sample within the controllers' tolerance of the end is taken at the end, not a
     // hair before it with a roundoff-sized interval left over.
-    let horizon = |sim: &Sim, t: f64| if S::EXACT_STOPS { sim.ws.controllers.next_instants().iter().fold(t_end, |a, &b| if b > t && b < t_end - SAMPLE_TOLERANCE { a.min(b) } else { a }) } else { t_end };
+    let horizon = |sim: &Sim, t: f64| {
+        if S::EXACT_STOPS {
+            sim.ws.controllers.next_instants().iter().fold(t_end, |a, &b| if b > t && b < t_end - SAMPLE_TOLERANCE { a.min(b) } else { a })
+        } else {
+            t_end
+        }
+    };
     stepper.start(sim, events, t0, x0, horizon(sim, t0));
     let mut status = RunStatus::Completed;
     let mut passes = 0usize;
@@ -199,7 +221,15 @@ impl Between {
 
     /// Rows evenly between the last row at `t_row` and the stepper's present time, where
     /// the step just taken covers them.
-    fn rows<S: Stepper, R: Recorder>(&mut self, sim: &mut Sim, stepper: &mut S, t_row: f64, sources: &[Source], row: &mut [f64], rec: &mut R) {
+    fn rows<S: Stepper, R: Recorder>(
+        &mut self,
+        sim: &mut Sim,
+        stepper: &mut S,
+        t_row: f64,
+        sources: &[Source],
+        row: &mut [f64],
+        rec: &mut R,
+    ) {
         let t_new = stepper.time();
         let Some((a, b)) = stepper.dense_span() else { return };
         let slack = 1e-12 * t_new.abs().max(1.0);
@@ -242,7 +272,15 @@ impl Located {
     fn new(sim: &Sim) -> Self {
         let contacts = sim.model.legs.iter().map(|l| 2 + l.wheels.len()).sum();
         let n = sim.model.legs.len();
-        Self { model: sim.model.clone(), x_start: 0.0, triggers: Vec::new(), reads_pitch: false, contacts, deflection: vec![0.0; n], stroke: vec![0.0; n] }
+        Self {
+            model: sim.model.clone(),
+            x_start: 0.0,
+            triggers: Vec::new(),
+            reads_pitch: false,
+            contacts,
+            deflection: vec![0.0; n],
+            stroke: vec![0.0; n],
+        }
     }
 }
 

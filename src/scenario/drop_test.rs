@@ -91,13 +91,7 @@ impl crate::model::NumberFields for DropTest {
 
 /// A fresh [`DropMetrics`] for every leg of the model.
 fn leg_metrics(model: &Model) -> Vec<DropMetrics> {
-    model
-        .legs
-        .iter()
-        .map(|l| {
-            DropMetrics::new(&l.name, l.oleo.stroke, l.wheels.iter().map(|w| w.tyre.bottoming()).collect())
-        })
-        .collect()
+    model.legs.iter().map(|l| DropMetrics::new(&l.name, l.oleo.stroke, l.wheels.iter().map(|w| w.tyre.bottoming()).collect())).collect()
 }
 
 /// The drop test's metric set: one [`DropMetrics`] per leg.
@@ -163,12 +157,21 @@ impl MetricSet for DropMetricSet {
         let mut out = Vec::new();
         for s in self.summaries() {
             out.push(format!("gear.{}:", s.leg));
-            out.push(format!("  peak vertical load   {:10.1} kN at {:.3} s (load factor {:.2} g)", s.peak_vertical_load * 1e-3, s.time_of_peak_vertical_load, s.peak_load_factor));
+            out.push(format!(
+                "  peak vertical load   {:10.1} kN at {:.3} s (load factor {:.2} g)",
+                s.peak_vertical_load * 1e-3,
+                s.time_of_peak_vertical_load,
+                s.peak_load_factor
+            ));
             out.push(format!("  spin-up (aft) load   {:10.1} kN at {:.3} s", s.spin_up_load * 1e-3, s.time_of_spin_up_load));
             out.push(format!("  spring-back (fwd)    {:10.1} kN at {:.3} s", s.spring_back_load * 1e-3, s.time_of_spring_back_load));
             out.push(format!("  max stroke           {:10.4} m  (margin to stop {:.4} m)", s.max_stroke, s.stroke_margin));
             out.push(format!("  max tyre deflection  {:10.4} m  (margin to rim {:.4} m)", s.max_tyre_deflection, s.tyre_bottoming_margin));
-            out.push(format!("  strut efficiency     {:10.1} %  ({:.1} kJ absorbed in compression)", s.strut_efficiency * 100.0, s.strut_energy * 1e-3));
+            out.push(format!(
+                "  strut efficiency     {:10.1} %  ({:.1} kJ absorbed in compression)",
+                s.strut_efficiency * 100.0,
+                s.strut_energy * 1e-3
+            ));
             out.push(format!("  gear efficiency      {:10.1} %", s.gear_efficiency * 100.0));
         }
         out
@@ -268,7 +271,8 @@ impl Scenario for DropTest {
     }
 
     fn default_channels(&self, model: &Model) -> Vec<String> {
-        let mut v: Vec<String> = ["aircraft.z", "aircraft.w", "aircraft.u", "aircraft.load_factor", "input.lift_factor"].iter().map(|s| s.to_string()).collect();
+        let mut v: Vec<String> =
+            ["aircraft.z", "aircraft.w", "aircraft.u", "aircraft.load_factor", "input.lift_factor"].iter().map(|s| s.to_string()).collect();
         for leg in &model.legs {
             let n = &leg.name;
             for q in [
@@ -303,7 +307,12 @@ impl Scenario for DropTest {
     fn figures(&self, model: &Model, metrics: &DropMetricSet) -> Vec<Figure> {
         let many = model.legs.len() > 1;
         let label = |leg: &str, what: &str| if many { format!("{leg} {what}").trim().to_string() } else { what.to_string() };
-        let series = |leg: &str, what: &str, x: &str, y: &str, scale: f64| SeriesSpec { label: label(leg, what), x: x.to_string(), y: format!("gear.{leg}.{y}"), scale };
+        let series = |leg: &str, what: &str, x: &str, y: &str, scale: f64| SeriesSpec {
+            label: label(leg, what),
+            x: x.to_string(),
+            y: format!("gear.{leg}.{y}"),
+            scale,
+        };
         let mut panels = vec![
             PanelSpec { y_label: "vertical load (kN)".into(), series: vec![] },
             PanelSpec { y_label: "fore-aft load (kN)".into(), series: vec![] },
@@ -326,12 +335,31 @@ impl Scenario for DropTest {
         }
         let names: Vec<&str> = model.legs.iter().map(|l| l.name.as_str()).collect();
         let title = match metrics.summaries().as_slice() {
-            [s] => format!("Load–stroke — absorbed {:.1} kJ, strut efficiency {:.1} %, gear efficiency {:.1} %", s.strut_energy * 1e-3, s.strut_efficiency * 100.0, s.gear_efficiency * 100.0),
+            [s] => format!(
+                "Load–stroke — absorbed {:.1} kJ, strut efficiency {:.1} %, gear efficiency {:.1} %",
+                s.strut_energy * 1e-3,
+                s.strut_efficiency * 100.0,
+                s.gear_efficiency * 100.0
+            ),
             _ => "Load–stroke".to_string(),
         };
         vec![
-            Figure { stem: "time_history".into(), title: format!("Drop test — gear.{}", names.join(", gear.")), x_label: "time (s)".into(), size: (1000, 1200), panels, shade: None },
-            Figure { stem: "load_stroke".into(), title, x_label: "oleo closure (m)".into(), size: (1000, 700), panels: vec![ls], shade: None },
+            Figure {
+                stem: "time_history".into(),
+                title: format!("Drop test — gear.{}", names.join(", gear.")),
+                x_label: "time (s)".into(),
+                size: (1000, 1200),
+                panels,
+                shade: None,
+            },
+            Figure {
+                stem: "load_stroke".into(),
+                title,
+                x_label: "oleo closure (m)".into(),
+                size: (1000, 700),
+                panels: vec![ls],
+                shade: None,
+            },
         ]
     }
 }

@@ -228,7 +228,12 @@ pub fn modes_of(a: &DMatrix<f64>, states: &[String]) -> Vec<LinearMode> {
             let mag = l.norm();
             let shape = shape_of(a, l, scale);
             let top = shape.iter().fold(0.0f64, |m, v| m.max(*v));
-            let mut part: Vec<(String, f64)> = shape.iter().enumerate().filter(|(_, v)| top > 0.0 && **v / top > 0.01).map(|(i, v)| (states[i].clone(), v / top)).collect();
+            let mut part: Vec<(String, f64)> = shape
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| top > 0.0 && **v / top > 0.01)
+                .map(|(i, v)| (states[i].clone(), v / top))
+                .collect();
             part.sort_by(|p, q| q.1.total_cmp(&p.1));
             part.truncate(8);
             LinearMode {
@@ -314,9 +319,15 @@ pub fn linearise_case(cfg: &crate::config::Config, at: Option<f64>, outputs: &[S
     crate::with_scenario!(&cfg.scenario, s => case(s, cfg, at, outputs))
 }
 
-fn case<S: super::Scenario>(s: &S, cfg: &crate::config::Config, at: Option<f64>, outputs: &[String]) -> Result<Linearisation, super::RunError> {
+fn case<S: super::Scenario>(
+    s: &S,
+    cfg: &crate::config::Config,
+    at: Option<f64>,
+    outputs: &[String],
+) -> Result<Linearisation, super::RunError> {
     let model = super::run::assemble(cfg)?;
-    let channels: Vec<Channel> = super::run::select_channels(&model, outputs, &cfg.path)?.into_iter().filter(|c| c.name != "time").collect();
+    let channels: Vec<Channel> =
+        super::run::select_channels(&model, outputs, &cfg.path)?.into_iter().filter(|c| c.name != "time").collect();
     let mut sim = Sim::new(model);
     let (mut x0, _) = s.initial_state(&mut sim).map_err(|source| super::RunError::Trim { file: cfg.path.clone(), source })?;
     if at.is_none() {

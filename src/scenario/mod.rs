@@ -155,7 +155,13 @@ fn default_stiff_hmax() -> f64 {
 
 impl Default for Solver {
     fn default() -> Self {
-        Solver::Dopri5 { rtol: default_rtol(), atol: default_atol(), max_step: default_hmax(), max_steps: default_max_steps(), rows_per_step: one_row() }
+        Solver::Dopri5 {
+            rtol: default_rtol(),
+            atol: default_atol(),
+            max_step: default_hmax(),
+            max_steps: default_max_steps(),
+            rows_per_step: one_row(),
+        }
     }
 }
 
@@ -288,7 +294,12 @@ impl ScenarioSpec {
     pub fn check(&self, legs: usize, c: &mut Checks) {
         with_scenario!(self, s => s.check(legs, c));
         if let ScenarioSpec::Rollout(r) = self {
-            c.rule(r.stop.is_some(), "stop", "none", "a roll-out runs to its stop condition: give stop = { speed_below = … } (m/s) or { pitch_below = … } (deg)");
+            c.rule(
+                r.stop.is_some(),
+                "stop",
+                "none",
+                "a roll-out runs to its stop condition: give stop = { speed_below = … } (m/s) or { pitch_below = … } (deg)",
+            );
         }
     }
     pub fn ground_speed(&self) -> f64 {
@@ -305,7 +316,12 @@ impl ScenarioSpec {
     /// The release roll angle (deg) and side velocity (m/s) of a whole-aircraft case.
     pub fn lateral_release(&self) -> Option<(f64, f64)> {
         match self {
-            ScenarioSpec::DropTest(_) | ScenarioSpec::Braking(_) | ScenarioSpec::SteeringRig(_) | ScenarioSpec::Shaker(_) | ScenarioSpec::Taxi(_) | ScenarioSpec::Takeoff(_) => None,
+            ScenarioSpec::DropTest(_)
+            | ScenarioSpec::Braking(_)
+            | ScenarioSpec::SteeringRig(_)
+            | ScenarioSpec::Shaker(_)
+            | ScenarioSpec::Taxi(_)
+            | ScenarioSpec::Takeoff(_) => None,
             ScenarioSpec::Touchdown(t) | ScenarioSpec::Rollout(t) => Some((t.roll.unwrap_or(0.0), t.side_velocity)),
         }
     }

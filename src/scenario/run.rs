@@ -101,7 +101,12 @@ pub fn run_metrics(cfg: &Config, model: &Arc<Model>, reducers: &[(String, Reduce
     with_scenario!(&cfg.scenario, s => metrics_of(s, cfg, model, reducers))
 }
 
-fn metrics_of<S: Scenario>(s: &S, cfg: &Config, model: &Arc<Model>, reducers: &[(String, Reduce)]) -> Result<(RunOutcome, Vec<f64>), RunError> {
+fn metrics_of<S: Scenario>(
+    s: &S,
+    cfg: &Config,
+    model: &Arc<Model>,
+    reducers: &[(String, Reduce)],
+) -> Result<(RunOutcome, Vec<f64>), RunError> {
     let mut sim = Sim::new(model.clone());
     let mut metrics = s.metrics(model);
     let mut names = metrics.required_channels();
@@ -129,7 +134,12 @@ pub fn run_case<R: Recorder>(cfg: &Config, writer: Option<R>, observer: &mut dyn
 /// to add a sampled controller of your own — an anti-skid law you wrote, say — to
 /// `sim.ws.controllers`, or to replace the configured ones (see
 /// `examples/custom_antiskid.rs`).
-pub fn run_case_with<R: Recorder>(cfg: &Config, writer: Option<R>, observer: &mut dyn Observer, setup: &mut dyn FnMut(&mut Sim)) -> Result<CaseResult, RunError> {
+pub fn run_case_with<R: Recorder>(
+    cfg: &Config,
+    writer: Option<R>,
+    observer: &mut dyn Observer,
+    setup: &mut dyn FnMut(&mut Sim),
+) -> Result<CaseResult, RunError> {
     with_scenario!(&cfg.scenario, s => case_of(s, cfg, writer, observer, setup))
 }
 
@@ -161,7 +171,13 @@ impl<R: Recorder> Recorder for Select<'_, R> {
 /// Most rows the figures' in-memory history keeps (it thins itself past this).
 const PLOT_ROWS: usize = 20_000;
 
-fn case_of<S: Scenario, R: Recorder>(s: &S, cfg: &Config, writer: Option<R>, observer: &mut dyn Observer, setup: &mut dyn FnMut(&mut Sim)) -> Result<CaseResult, RunError> {
+fn case_of<S: Scenario, R: Recorder>(
+    s: &S,
+    cfg: &Config,
+    writer: Option<R>,
+    observer: &mut dyn Observer,
+    setup: &mut dyn FnMut(&mut Sim),
+) -> Result<CaseResult, RunError> {
     let start = std::time::Instant::now();
     let model = assemble(cfg)?;
     let mut sim = Sim::new(model.clone());

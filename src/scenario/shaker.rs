@@ -183,7 +183,12 @@ impl Scenario for ShakerRig {
     type Metrics = ShakerMetricSet;
 
     fn check(&self, legs: usize, c: &mut Checks) {
-        c.rule(self.amplitude.is_finite() && self.amplitude != 0.0, "amplitude", self.amplitude, "must be a finite number other than 0 (m for the ground, N for a force)");
+        c.rule(
+            self.amplitude.is_finite() && self.amplitude != 0.0,
+            "amplitude",
+            self.amplitude,
+            "must be a finite number other than 0 (m for the ground, N for a force)",
+        );
         c.rule(self.frequency > 0.0 && self.frequency <= 500.0, "frequency", self.frequency, "must lie in (0, 500] Hz");
         if let Some(f) = self.to_frequency {
             c.rule(f > 0.0 && f <= 500.0 && f != self.frequency, "to_frequency", f, "must lie in (0, 500] Hz and differ from `frequency`");
@@ -195,7 +200,12 @@ impl Scenario for ShakerRig {
         c.rule(self.settle >= 0.0 && self.settle < self.duration, "settle", self.settle, "must lie in [0, duration)");
         c.rule(self.fit_cycles >= 1.0, "fit_cycles", self.fit_cycles, "must be at least 1");
         if self.to_frequency.is_none() && self.fit_cycles.is_finite() && self.frequency > 0.0 {
-            c.rule(self.settle + self.fit_cycles / self.frequency <= self.duration, "duration", self.duration, "must leave `fit_cycles` whole cycles of the sine after `settle`");
+            c.rule(
+                self.settle + self.fit_cycles / self.frequency <= self.duration,
+                "duration",
+                self.duration,
+                "must leave `fit_cycles` whole cycles of the sine after `settle`",
+            );
         }
         c.rule(legs == 1, "kind", format!("\"shaker\" with {legs} legs"), "the shaker rig carries exactly one leg");
     }
@@ -225,7 +235,8 @@ impl Scenario for ShakerRig {
 
     fn default_channels(&self, model: &Model) -> Vec<String> {
         let leg = &model.legs[0];
-        let mut v = vec![format!("input.{}", model.inputs().names()[self.input(model)]), "aircraft.z".into(), "aircraft.load_factor".into()];
+        let mut v =
+            vec![format!("input.{}", model.inputs().names()[self.input(model)]), "aircraft.z".into(), "aircraft.load_factor".into()];
         for q in ["vertical_load", "oleo.stroke", "oleo.force", "oleo.friction_force"] {
             v.push(format!("gear.{}.{q}", leg.name));
         }
@@ -257,6 +268,13 @@ impl Scenario for ShakerRig {
             Some(f1) => format!("swept {}–{f1} Hz", self.frequency),
             None => format!("at {} Hz", self.frequency),
         };
-        vec![Figure { stem: "shaker".into(), title: format!("Shaker rig {what} — excitation, vertical load, stroke, load factor"), x_label: "time (s)".into(), size: (1000, 1100), panels, shade: None }]
+        vec![Figure {
+            stem: "shaker".into(),
+            title: format!("Shaker rig {what} — excitation, vertical load, stroke, load factor"),
+            x_label: "time (s)".into(),
+            size: (1000, 1100),
+            panels,
+            shade: None,
+        }]
     }
 }

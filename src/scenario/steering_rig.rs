@@ -144,13 +144,25 @@ impl OwnFigures for ShimmySet {
                 z if z > 0.0 => "decays".to_string(),
                 _ => "GROWS: shimmy".to_string(),
             };
-            out.push(format!("gear.{}: shimmy damping {:.4} at {:.2} Hz over {} crests ({verdict})", m.leg(), s.damping_ratio, s.frequency, s.crests));
-            out.push(format!("  peak swivel angle {:.3}°, peak side load {:.2} kN, peak torsion {:.2} kN·m", s.peak_swivel_angle, s.peak_side_load * 1e-3, s.peak_torsion * 1e-3));
+            out.push(format!(
+                "gear.{}: shimmy damping {:.4} at {:.2} Hz over {} crests ({verdict})",
+                m.leg(),
+                s.damping_ratio,
+                s.frequency,
+                s.crests
+            ));
+            out.push(format!(
+                "  peak swivel angle {:.3}°, peak side load {:.2} kN, peak torsion {:.2} kN·m",
+                s.peak_swivel_angle,
+                s.peak_side_load * 1e-3,
+                s.peak_torsion * 1e-3
+            ));
         }
         out
     }
     fn summary_json(&self) -> serde_json::Map<String, serde_json::Value> {
-        let shimmy: serde_json::Map<String, serde_json::Value> = self.0.iter().map(|s| (s.leg().to_string(), serde_json::to_value(s.summary()).unwrap_or_default())).collect();
+        let shimmy: serde_json::Map<String, serde_json::Value> =
+            self.0.iter().map(|s| (s.leg().to_string(), serde_json::to_value(s.summary()).unwrap_or_default())).collect();
         let mut m = serde_json::Map::new();
         m.insert("shimmy".into(), serde_json::Value::Object(shimmy));
         m
@@ -171,7 +183,12 @@ impl Scenario for SteeringRig {
         c.in_range("kick_angle", self.kick_angle, -20.0, 20.0);
         c.finite("kick_torque", self.kick_torque);
         c.in_range("kick_at", self.kick_at, 0.0, self.duration);
-        c.rule(self.kick_duration > 0.0 && self.kick_duration <= self.duration, "kick_duration", self.kick_duration, "must lie in (0, duration]");
+        c.rule(
+            self.kick_duration > 0.0 && self.kick_duration <= self.duration,
+            "kick_duration",
+            self.kick_duration,
+            "must lie in (0, duration]",
+        );
         c.rule(self.duration > 0.0 && self.duration <= 600.0, "duration", self.duration, "must lie in (0, 600] s");
         c.rule(legs == 1, "kind", format!("\"steering_rig\" with {legs} legs"), "the steering rig carries exactly one leg");
     }
@@ -199,7 +216,17 @@ impl Scenario for SteeringRig {
         let mut v: Vec<String> = ["aircraft.x", "aircraft.u"].map(String::from).to_vec();
         for leg in &model.legs {
             let n = &leg.name;
-            for q in ["vertical_load", "oleo.stroke", "steering.angle", "steering.rate", "steering.actuator_angle", "steering.command", "steering.torsion", "steering.damper_torque", "steering.tyre_torque"] {
+            for q in [
+                "vertical_load",
+                "oleo.stroke",
+                "steering.angle",
+                "steering.rate",
+                "steering.actuator_angle",
+                "steering.command",
+                "steering.torsion",
+                "steering.damper_torque",
+                "steering.tyre_torque",
+            ] {
                 v.push(format!("gear.{n}.{q}"));
             }
             v.push(format!("input.gear.{n}.yaw_torque"));
@@ -245,6 +272,13 @@ impl Scenario for SteeringRig {
             torque.series.push(s(format!("{n} damper"), format!("{p}steering.damper_torque"), 1e-3));
             load.series.push(s(n.clone(), format!("{p}vertical_load"), 1e-3));
         }
-        vec![Figure { stem: "shimmy".into(), title: format!("Steering rig at {} m/s — swivel angle, side force, torques, vertical load", self.speed), x_label: "time (s)".into(), size: (1000, 1100), panels: vec![angle, side, torque, load], shade: None }]
+        vec![Figure {
+            stem: "shimmy".into(),
+            title: format!("Steering rig at {} m/s — swivel angle, side force, torques, vertical load", self.speed),
+            x_label: "time (s)".into(),
+            size: (1000, 1100),
+            panels: vec![angle, side, torque, load],
+            shade: None,
+        }]
     }
 }

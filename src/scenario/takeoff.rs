@@ -232,7 +232,12 @@ impl OwnFigures for TakeOffFigures {
         if get("liftoff_time").is_nan() {
             out.push("no lift-off within the run".to_string());
         } else {
-            out.push(format!("lift-off: {:.1} s, {:.0} m from the release at {:.1} m/s", get("liftoff_time"), get("liftoff_distance"), get("liftoff_speed")));
+            out.push(format!(
+                "lift-off: {:.1} s, {:.0} m from the release at {:.1} m/s",
+                get("liftoff_time"),
+                get("liftoff_distance"),
+                get("liftoff_speed")
+            ));
             out.push(format!("screen:   {:.1} s, {:.0} m at {:.1} m/s", get("screen_time"), get("screen_distance"), get("screen_speed")));
         }
         if f.iter().any(|x| x.0 == "min_tail_clearance") {
@@ -241,14 +246,18 @@ impl OwnFigures for TakeOffFigures {
         if let Some(m) = self.vmcg.as_ref().filter(|m| !m.fields()[0].2.is_nan()) {
             let g = m.fields();
             let verdict = if g[2].2 >= 0.0 { "within" } else { "beyond" };
-            out.push(format!("engine failure: largest lateral deviation {:.2} m, {:.1} s after it — {verdict} CS 25.149(e)'s 9.14 m (margin {:.2} m)", g[0].2, g[1].2, g[2].2));
+            out.push(format!(
+                "engine failure: largest lateral deviation {:.2} m, {:.1} s after it — {verdict} CS 25.149(e)'s 9.14 m (margin {:.2} m)",
+                g[0].2, g[1].2, g[2].2
+            ));
         } else if self.vmcg.is_some() {
             out.push("engine failure: its speed was not reached within the run".to_string());
         }
         out
     }
     fn summary_json(&self) -> serde_json::Map<String, serde_json::Value> {
-        let mut m: serde_json::Map<String, serde_json::Value> = self.takeoff.fields().into_iter().map(|(n, _, v)| (n, serde_json::json!(v))).collect();
+        let mut m: serde_json::Map<String, serde_json::Value> =
+            self.takeoff.fields().into_iter().map(|(n, _, v)| (n, serde_json::json!(v))).collect();
         if let Some(s) = &self.stop {
             m.insert("stop".into(), serde_json::to_value(s.summary()).unwrap_or_default());
             m.insert("brakes".into(), serde_json::to_value(s.brakes.iter().map(|b| b.summary()).collect::<Vec<_>>()).unwrap_or_default());
@@ -266,7 +275,12 @@ impl Scenario for TakeOff {
 
     fn check(&self, _legs: usize, c: &mut Checks) {
         c.in_range("throttle", self.throttle, 0.0, 1.0);
-        c.rule(self.start_speed > 0.0 && self.start_speed < self.rotate_speed, "start_speed", self.start_speed, "must lie in (0, rotate_speed) m/s");
+        c.rule(
+            self.start_speed > 0.0 && self.start_speed < self.rotate_speed,
+            "start_speed",
+            self.start_speed,
+            "must lie in (0, rotate_speed) m/s",
+        );
         c.rule(self.rotate_speed > 0.0 && self.rotate_speed <= 150.0, "rotate_speed", self.rotate_speed, "must lie in (0, 150] m/s");
         c.in_range("rotation_elevator", self.rotation_elevator, -0.6, 0.6);
         c.positive("rotation_time", self.rotation_time);
@@ -281,8 +295,18 @@ impl Scenario for TakeOff {
         c.in_range("reverse", self.reverse, 0.0, 1.0);
         if let Some(v) = self.engine_failure_speed {
             c.rule(v > self.start_speed && v <= 150.0, "engine_failure_speed", v, "must lie in (start_speed, 150] m/s");
-            c.rule(self.reject_speed.is_none(), "engine_failure_speed", v, "a take-off either goes on after an engine failure or is rejected at reject_speed: give one");
-            c.rule(self.failed_engine > 0, "failed_engine", self.failed_engine, "an engine failure needs the engine: 1 for the aircraft file's first");
+            c.rule(
+                self.reject_speed.is_none(),
+                "engine_failure_speed",
+                v,
+                "a take-off either goes on after an engine failure or is rejected at reject_speed: give one",
+            );
+            c.rule(
+                self.failed_engine > 0,
+                "failed_engine",
+                self.failed_engine,
+                "an engine failure needs the engine: 1 for the aircraft file's first",
+            );
         }
         if let Some(d) = &self.directional {
             d.check("directional", c);
@@ -314,7 +338,11 @@ impl Scenario for TakeOff {
             }
         };
         match self.reject_speed {
-            None => schedule("elevator", Trigger::SpeedAbove(self.rotate_speed), Action::RampBy { by: self.rotation_elevator, duration: self.rotation_time }),
+            None => schedule(
+                "elevator",
+                Trigger::SpeedAbove(self.rotate_speed),
+                Action::RampBy { by: self.rotation_elevator, duration: self.rotation_time },
+            ),
             Some(v1) => {
                 let at = Trigger::SpeedAbove(v1);
                 // After the pilot's delay: each action as a table from V₁, held first.
@@ -322,7 +350,9 @@ impl Scenario for TakeOff {
                 let later = |from: f64, to: f64, ramp: f64| match d > 0.0 {
                     false if ramp > 0.0 => Action::Ramp { to, duration: ramp },
                     false => Action::Set(to),
-                    true => Action::Table(crate::table::Table1::new(vec![0.0, d, d + ramp.max(1e-3)], vec![from, from, to]).expect("increasing")),
+                    true => Action::Table(
+                        crate::table::Table1::new(vec![0.0, d, d + ramp.max(1e-3)], vec![from, from, to]).expect("increasing"),
+                    ),
                 };
                 schedule("throttle", at, later(self.throttle, 0.0, r));
                 schedule("spoiler", at, later(0.0, 1.0, r));
@@ -354,7 +384,22 @@ impl Scenario for TakeOff {
     }
 
     fn default_channels(&self, model: &Model) -> Vec<String> {
-        let mut v: Vec<String> = ["aircraft.x", "aircraft.z", "aircraft.u", "aircraft.pitch", "aircraft.lift", "input.elevator", "input.throttle", "aircraft.y", "aircraft.heading", "input.rudder", "input.failed_engine", "input.reverse"].map(String::from).to_vec();
+        let mut v: Vec<String> = [
+            "aircraft.x",
+            "aircraft.z",
+            "aircraft.u",
+            "aircraft.pitch",
+            "aircraft.lift",
+            "input.elevator",
+            "input.throttle",
+            "aircraft.y",
+            "aircraft.heading",
+            "input.rudder",
+            "input.failed_engine",
+            "input.reverse",
+        ]
+        .map(String::from)
+        .to_vec();
         for leg in &model.legs {
             v.push(format!("gear.{}.vertical_load", leg.name));
             v.push(format!("gear.{}.oleo.stroke", leg.name));
@@ -367,21 +412,47 @@ impl Scenario for TakeOff {
         let legs: Vec<String> = model.legs.iter().map(|l| l.name.clone()).collect();
         let stop = self.reject_speed.map(|_| StopMetrics::new(model));
         let vmcg = (self.engine_failure_speed.is_some() && model.airframe.lateral()).then(VmcgMetrics::default);
-        WithLegs::new(TakeOffFigures { takeoff: TakeOffMetrics::new(&legs, self.screen_height, self.tail_arm), stop, vmcg, rotate_speed: self.rotate_speed }, model)
+        WithLegs::new(
+            TakeOffFigures {
+                takeoff: TakeOffMetrics::new(&legs, self.screen_height, self.tail_arm),
+                stop,
+                vmcg,
+                rotate_speed: self.rotate_speed,
+            },
+            model,
+        )
     }
 
     fn figures(&self, model: &Model, _metrics: &TakeOffMetricSet) -> Vec<Figure> {
         let s = |label: String, x: &str, y: String, scale: f64| SeriesSpec { label, x: x.into(), y, scale };
-        let height = PanelSpec { y_label: "CG height change (m, up)".into(), series: vec![s("CG".into(), "aircraft.x", "aircraft.z".into(), -1.0)] };
+        let height =
+            PanelSpec { y_label: "CG height change (m, up)".into(), series: vec![s("CG".into(), "aircraft.x", "aircraft.z".into(), -1.0)] };
         let speed = PanelSpec { y_label: "ground speed (m/s)".into(), series: vec![s("u".into(), "aircraft.x", "aircraft.u".into(), 1.0)] };
-        let pitch = PanelSpec { y_label: "pitch (deg)".into(), series: vec![s("pitch".into(), "aircraft.x", "aircraft.pitch".into(), 1.0)] };
-        let loads = PanelSpec { y_label: "vertical load (kN)".into(), series: model.legs.iter().map(|l| s(l.name.clone(), "aircraft.x", format!("gear.{}.vertical_load", l.name), 1e-3)).collect() };
+        let pitch =
+            PanelSpec { y_label: "pitch (deg)".into(), series: vec![s("pitch".into(), "aircraft.x", "aircraft.pitch".into(), 1.0)] };
+        let loads = PanelSpec {
+            y_label: "vertical load (kN)".into(),
+            series: model.legs.iter().map(|l| s(l.name.clone(), "aircraft.x", format!("gear.{}.vertical_load", l.name), 1e-3)).collect(),
+        };
         let mut panels = vec![speed, pitch, height, loads];
         if model.airframe.lateral() {
-            panels.push(PanelSpec { y_label: "lateral position (m, right)".into(), series: vec![s("CG".into(), "aircraft.x", "aircraft.y".into(), 1.0)] });
-            panels.push(PanelSpec { y_label: "rudder (deg)".into(), series: vec![s("rudder".into(), "aircraft.x", "input.rudder".into(), 1f64.to_degrees())] });
+            panels.push(PanelSpec {
+                y_label: "lateral position (m, right)".into(),
+                series: vec![s("CG".into(), "aircraft.x", "aircraft.y".into(), 1.0)],
+            });
+            panels.push(PanelSpec {
+                y_label: "rudder (deg)".into(),
+                series: vec![s("rudder".into(), "aircraft.x", "input.rudder".into(), 1f64.to_degrees())],
+            });
         }
         let h = 300 * panels.len() as u32;
-        vec![Figure { stem: "takeoff".into(), title: format!("Take-off, rotation at {} m/s", self.rotate_speed), x_label: "distance (m)".into(), size: (1000, h), panels, shade: None }]
+        vec![Figure {
+            stem: "takeoff".into(),
+            title: format!("Take-off, rotation at {} m/s", self.rotate_speed),
+            x_label: "distance (m)".into(),
+            size: (1000, h),
+            panels,
+            shade: None,
+        }]
     }
 }

@@ -20,6 +20,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::drop_test::DropMetricSet;
+use super::steering_rig::{schedule_kick, ShimmySet};
 use super::touchdown::Touchdown;
 use super::trim::{TrimError, TrimReport};
 use super::with_legs::{OwnFigures, WithLegs};
@@ -27,7 +28,6 @@ use super::{Figure, PanelSpec, Scenario, SeriesSpec};
 use crate::model::aircraft::state as ac;
 use crate::model::autothrottle::{Autothrottle, SpeedHold};
 use crate::model::Checks;
-use super::steering_rig::{schedule_kick, ShimmySet};
 use crate::record::{Recorder, RideMetrics, TurnMetrics};
 use crate::system::{Action, Channel, Event, Model, Sim, Trigger};
 
@@ -154,7 +154,10 @@ impl OwnFigures for TaxiFigures {
     }
     fn summary_lines(&self, legs: &DropMetricSet) -> Vec<String> {
         let s = self.turn.summary();
-        let mut out = vec![format!("turn: {:.3} g lateral, radius {:.1} m at {:.2} m/s (over the closing window)", s.lateral_acceleration, s.radius, s.speed)];
+        let mut out = vec![format!(
+            "turn: {:.3} g lateral, radius {:.1} m at {:.2} m/s (over the closing window)",
+            s.lateral_acceleration, s.radius, s.speed
+        )];
         for l in &s.legs {
             out.push(format!(
                 "  gear.{}: side load {:.1} kN, {:.3} of its vertical load {:.1} kN; yaw moment {:.1} kN·m mean, {:.1} peak",
@@ -196,7 +199,12 @@ impl Scenario for Taxi {
         c.finite("kick_torque", self.kick_torque);
         if self.kick_torque != 0.0 {
             c.in_range("kick_at", self.kick_at, 0.0, self.duration);
-            c.rule(self.kick_duration > 0.0 && self.kick_duration <= self.duration, "kick_duration", self.kick_duration, "must lie in (0, duration]");
+            c.rule(
+                self.kick_duration > 0.0 && self.kick_duration <= self.duration,
+                "kick_duration",
+                self.kick_duration,
+                "must lie in (0, duration]",
+            );
         }
     }
 
@@ -216,7 +224,12 @@ impl Scenario for Taxi {
             let events = &mut sim.ws.inputs.events;
             // Once, however often the case is started.
             if self.steering != 0.0 && !events.iter().any(|e| e.input == i) {
-                events.push(Event { trigger: Trigger::Time(self.steer_at), input: i, action: Action::Set(self.steering.to_radians()), fired_at: None });
+                events.push(Event {
+                    trigger: Trigger::Time(self.steer_at),
+                    input: i,
+                    action: Action::Set(self.steering.to_radians()),
+                    fired_at: None,
+                });
             }
         }
         schedule_kick(sim, self.kick_torque, self.kick_at, self.kick_duration);
@@ -231,10 +244,13 @@ impl Scenario for Taxi {
     }
 
     fn default_channels(&self, model: &Model) -> Vec<String> {
-        let mut v: Vec<String> = ["aircraft.x", "aircraft.y", "aircraft.u", "aircraft.v", "aircraft.pitch", "input.throttle"].map(String::from).to_vec();
+        let mut v: Vec<String> =
+            ["aircraft.x", "aircraft.y", "aircraft.u", "aircraft.v", "aircraft.pitch", "input.throttle"].map(String::from).to_vec();
         for leg in &model.legs {
             let n = &leg.name;
-            for q in ["vertical_load", "drag_load", "axle.side_force", "oleo.stroke", "steering.angle", "steering.command", "steering.torsion"] {
+            for q in
+                ["vertical_load", "drag_load", "axle.side_force", "oleo.stroke", "steering.angle", "steering.command", "steering.torsion"]
+            {
                 v.push(format!("gear.{n}.{q}"));
             }
             for w in 0..leg.wheels.len() {
@@ -252,12 +268,21 @@ impl Scenario for Taxi {
         // Every steered leg's shimmy figures, fitted from the kick's end on (the columns are
         // there without a kick too, so a study may sweep it; unkicked, too few crests: NaN).
         let shimmy = ShimmySet::for_model(model, self.kick_at + self.kick_duration);
-        WithLegs::new(TaxiFigures { turn: TurnMetrics::new(&legs, self.duration - self.window), ride: RideMetrics::new(self.duration - self.window, self.cockpit_arm), shimmy, kicked: self.kick_torque != 0.0 }, model)
+        WithLegs::new(
+            TaxiFigures {
+                turn: TurnMetrics::new(&legs, self.duration - self.window),
+                ride: RideMetrics::new(self.duration - self.window, self.cockpit_arm),
+                shimmy,
+                kicked: self.kick_torque != 0.0,
+            },
+            model,
+        )
     }
 
     fn figures(&self, model: &Model, _metrics: &TaxiMetricSet) -> Vec<Figure> {
         let s = |label: String, x: &str, y: String, scale: f64| SeriesSpec { label, x: x.into(), y, scale };
-        let track = PanelSpec { y_label: "y (m, right)".into(), series: vec![s("ground track".into(), "aircraft.x", "aircraft.y".into(), 1.0)] };
+        let track =
+            PanelSpec { y_label: "y (m, right)".into(), series: vec![s("ground track".into(), "aircraft.x", "aircraft.y".into(), 1.0)] };
         let mut side = PanelSpec { y_label: "side load (kN)".into(), series: vec![] };
         let mut vertical = PanelSpec { y_label: "vertical load (kN)".into(), series: vec![] };
         let mut steer = PanelSpec { y_label: "steering (deg)".into(), series: vec![] };
@@ -273,8 +298,22 @@ impl Scenario for Taxi {
             }
         }
         vec![
-            Figure { stem: "ground_track".into(), title: "Taxi — ground track".into(), x_label: "x along the runway (m)".into(), size: (900, 700), panels: vec![track], shade: None },
-            Figure { stem: "turn".into(), title: format!("Taxi at {} m/s, {}° nose-wheel steering — loads and steering", self.speed, self.steering), x_label: "time (s)".into(), size: (1000, 1000), panels: vec![steer, side, vertical], shade: None },
+            Figure {
+                stem: "ground_track".into(),
+                title: "Taxi — ground track".into(),
+                x_label: "x along the runway (m)".into(),
+                size: (900, 700),
+                panels: vec![track],
+                shade: None,
+            },
+            Figure {
+                stem: "turn".into(),
+                title: format!("Taxi at {} m/s, {}° nose-wheel steering — loads and steering", self.speed, self.steering),
+                x_label: "time (s)".into(),
+                size: (1000, 1000),
+                panels: vec![steer, side, vertical],
+                shade: None,
+            },
         ]
     }
 }

@@ -22,6 +22,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::drop_test::DropMetricSet;
 use super::trim::{trim, Target, TrimError, TrimProblem, TrimReport};
 use super::{Figure, MetricSet, PanelSpec, Scenario, SeriesSpec};
 use crate::model::aircraft::state as ac;
@@ -29,8 +30,7 @@ use crate::model::airframe::Airframe;
 use crate::model::longitudinal::LiftModel;
 use crate::model::rigid_body::RigidBodyModel;
 use crate::model::Checks;
-use super::drop_test::DropMetricSet;
-use crate::record::{StopMetrics, DropSummary, Peak, Recorder};
+use crate::record::{DropSummary, Peak, Recorder, StopMetrics};
 use crate::system::{Channel, Model, Signal, Sim, Trigger};
 
 /// Touchdown settings in a configuration file's `[scenario]`.
@@ -230,7 +230,11 @@ impl TouchdownMetricSet {
         &self.air
     }
     fn airframe_channels(&self) -> Vec<String> {
-        let mut v: Vec<String> = ["aircraft.load_factor", "aircraft.pitch", "aircraft.pitch_rate", "aircraft.x", "aircraft.u", "aircraft.z"].iter().map(|s| s.to_string()).collect();
+        let mut v: Vec<String> =
+            ["aircraft.load_factor", "aircraft.pitch", "aircraft.pitch_rate", "aircraft.x", "aircraft.u", "aircraft.z"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect();
         v.extend(self.legs.leg_names().map(|l| format!("gear.{l}.vertical_load")));
         v
     }
@@ -242,8 +246,17 @@ impl Recorder for TouchdownMetricSet {
         if let Some(s) = &mut self.stop {
             s.begin(c);
         }
-        self.idx = self.airframe_channels().iter().map(|n| c.iter().position(|ch| &ch.name == n).expect("touchdown metrics need their channels in the row")).collect();
-        self.air = AirframeSummary { max_pitch: f64::NEG_INFINITY, min_tail_clearance: f64::NAN, time_of_min_tail_clearance: f64::NAN, ..Default::default() };
+        self.idx = self
+            .airframe_channels()
+            .iter()
+            .map(|n| c.iter().position(|ch| &ch.name == n).expect("touchdown metrics need their channels in the row"))
+            .collect();
+        self.air = AirframeSummary {
+            max_pitch: f64::NEG_INFINITY,
+            min_tail_clearance: f64::NAN,
+            time_of_min_tail_clearance: f64::NAN,
+            ..Default::default()
+        };
         self.peaks = [Peak::new(0.0); 2];
         self.started = false;
         self.touched = false;
@@ -329,7 +342,12 @@ impl MetricSet for TouchdownMetricSet {
             if s.peak_vertical_load <= 0.0 {
                 // A leg that never touched (the nose held off): its fore-aft leg loads are
                 // its unsprung mass's inertia, not a spin-up.
-                out.push(format!("gear.{}: no ground contact (fore-aft leg load {:.1} kN aft, {:.1} kN forward: the unsprung mass's inertia)", s.leg, s.spin_up_load * 1e-3, s.spring_back_load * 1e-3));
+                out.push(format!(
+                    "gear.{}: no ground contact (fore-aft leg load {:.1} kN aft, {:.1} kN forward: the unsprung mass's inertia)",
+                    s.leg,
+                    s.spin_up_load * 1e-3,
+                    s.spring_back_load * 1e-3
+                ));
                 continue;
             }
             out.push(format!("gear.{}:", s.leg));
@@ -341,7 +359,11 @@ impl MetricSet for TouchdownMetricSet {
             out.push(format!("  spring-back (fwd)    {:10.1} kN at {:.3} s", s.spring_back_load * 1e-3, s.time_of_spring_back_load));
             out.push(format!("  max stroke           {:10.4} m  (margin to stop {:.4} m)", s.max_stroke, s.stroke_margin));
             out.push(format!("  max tyre deflection  {:10.4} m  (margin to rim {:.4} m)", s.max_tyre_deflection, s.tyre_bottoming_margin));
-            out.push(format!("  energy absorbed      {:10.1} kJ in first compression (strut efficiency {:.1} %)", s.strut_energy * 1e-3, s.strut_efficiency * 100.0));
+            out.push(format!(
+                "  energy absorbed      {:10.1} kJ in first compression (strut efficiency {:.1} %)",
+                s.strut_energy * 1e-3,
+                s.strut_efficiency * 100.0
+            ));
         }
         if let Some(s) = &self.stop {
             out.extend(s.summary_lines());
@@ -350,7 +372,9 @@ impl MetricSet for TouchdownMetricSet {
     }
     fn summary_json(&self) -> serde_json::Value {
         match &self.stop {
-            Some(s) => serde_json::json!({ "aircraft": self.air, "legs": self.summaries(), "stop": s.summary(), "brakes": s.brakes.iter().map(|b| b.summary()).collect::<Vec<_>>() }),
+            Some(s) => {
+                serde_json::json!({ "aircraft": self.air, "legs": self.summaries(), "stop": s.summary(), "brakes": s.brakes.iter().map(|b| b.summary()).collect::<Vec<_>>() })
+            }
             None => serde_json::json!({ "aircraft": self.air, "legs": self.summaries() }),
         }
     }
@@ -436,8 +460,16 @@ impl Touchdown {
             let r = leg.wheels.iter().map(|w| w.tyre.radius).fold(0.0, f64::max);
             leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke()) + nalgebra::Vector3::new(0.0, 0.0, r)
         };
-        let fore = model.legs.iter().map(bottom).fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x > m.x { p } else { m })));
-        let aft = model.legs.iter().map(bottom).fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x < m.x { p } else { m })));
+        let fore = model
+            .legs
+            .iter()
+            .map(bottom)
+            .fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x > m.x { p } else { m })));
+        let aft = model
+            .legs
+            .iter()
+            .map(bottom)
+            .fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x < m.x { p } else { m })));
         let pitch = match (self.pitch, fore, aft) {
             (None, Some(f), Some(b)) if f.x - b.x > 1e-3 => ((f.z - b.z + elevation(&f) - elevation(&b)) / (f.x - b.x)).atan(),
             _ => pitch,
@@ -470,7 +502,16 @@ impl Touchdown {
             tolerance: 1e-6,
             max_iterations: 100,
         };
-        let mut t = ApproachTrim { sim: &mut *sim, base: x, d: vec![0.0; model.dim()], dims: dims.len(), roll_trim: false, airframe_var: Some(Var::Ground), inputs: vec![], bogies };
+        let mut t = ApproachTrim {
+            sim: &mut *sim,
+            base: x,
+            d: vec![0.0; model.dim()],
+            dims: dims.len(),
+            roll_trim: false,
+            airframe_var: Some(Var::Ground),
+            inputs: vec![],
+            bogies,
+        };
         let report = trim(&mut t, 0.0, &mut v, &problem)?;
         let mut x = t.state(&v);
         for leg in &model.legs {
@@ -553,7 +594,12 @@ impl Scenario for Touchdown {
         if let Some(p) = self.pitch {
             c.in_range("pitch", p, -10.0, 25.0);
         }
-        c.rule(self.start == Start::Ground || self.forward_speed.is_some() || self.speed_over_stall.is_some() || self.pitch.is_some(), "forward_speed", "none (nor pitch)", "give the forward speed (or speed_over_stall), the pitch attitude, or both");
+        c.rule(
+            self.start == Start::Ground || self.forward_speed.is_some() || self.speed_over_stall.is_some() || self.pitch.is_some(),
+            "forward_speed",
+            "none (nor pitch)",
+            "give the forward speed (or speed_over_stall), the pitch attitude, or both",
+        );
         if let Some(k) = self.speed_over_stall {
             c.rule(k > 1.0 && k <= 3.0, "speed_over_stall", k, "must lie in (1, 3]: the approach speed over the 1-g stall speed");
             c.rule(self.forward_speed.is_none(), "speed_over_stall", k, "give forward_speed or speed_over_stall, not both");
@@ -571,8 +617,16 @@ impl Scenario for Touchdown {
         c.rule(self.duration > 0.0 && self.duration <= 600.0, "duration", self.duration, "must lie in (0, 600] s");
         c.rule(legs >= 1, "kind", "\"touchdown\" with no legs", "needs at least one leg");
         if let Some(s) = &self.stop {
-            let given: Vec<String> = [("speed_below", s.speed_below), ("pitch_below", s.pitch_below)].iter().filter_map(|(n, v)| v.map(|v| format!("{n} = {v}"))).collect();
-            c.rule(s.trigger().is_some(), "stop", format!("{{ {} }}", given.join(", ")), "give exactly one of speed_below (m/s), pitch_below (deg)");
+            let given: Vec<String> = [("speed_below", s.speed_below), ("pitch_below", s.pitch_below)]
+                .iter()
+                .filter_map(|(n, v)| v.map(|v| format!("{n} = {v}")))
+                .collect();
+            c.rule(
+                s.trigger().is_some(),
+                "stop",
+                format!("{{ {} }}", given.join(", ")),
+                "give exactly one of speed_below (m/s), pitch_below (deg)",
+            );
         }
     }
 
@@ -600,7 +654,9 @@ impl Scenario for Touchdown {
         }
         let forward_speed = match self.speed_over_stall {
             None => self.forward_speed,
-            Some(k) => Some(k * model.airframe.aero_params().and_then(|p| p.stall_speed(model.drop_weight())).ok_or(TrimError::NoStallSpeed)?),
+            Some(k) => {
+                Some(k * model.airframe.aero_params().and_then(|p| p.stall_speed(model.drop_weight())).ok_or(TrimError::NoStallSpeed)?)
+            }
         };
         let a = model.airframe_offset;
         let mut x = model.rest_state();
@@ -695,7 +751,15 @@ impl Scenario for Touchdown {
             tolerance: 1e-7,
             max_iterations: 60,
         };
-        fn trim_system<'s>(sim: &'s mut Sim, base: Vec<f64>, dims: usize, airframe_var: Option<Var>, roll_trim: bool, inputs: &[(usize, Zeroes)], bogies: &[usize]) -> ApproachTrim<'s> {
+        fn trim_system<'s>(
+            sim: &'s mut Sim,
+            base: Vec<f64>,
+            dims: usize,
+            airframe_var: Option<Var>,
+            roll_trim: bool,
+            inputs: &[(usize, Zeroes)],
+            bogies: &[usize],
+        ) -> ApproachTrim<'s> {
             let n = base.len();
             ApproachTrim { sim, base, d: vec![0.0; n], dims, airframe_var, roll_trim, inputs: inputs.to_vec(), bogies: bogies.to_vec() }
         }
@@ -786,7 +850,17 @@ impl Scenario for Touchdown {
     fn metrics(&self, model: &Model) -> TouchdownMetricSet {
         let legs = DropMetricSet::new(model);
         let braked = model.legs.iter().any(|l| l.wheels.iter().any(|w| w.brake.is_some()));
-        TouchdownMetricSet { legs, idx: Vec::new(), air: AirframeSummary::default(), peaks: [Peak::new(0.0); 2], touched: false, started: false, x0: 0.0, stop: braked.then(|| StopMetrics::new(model)), tail_arm: self.tail_arm }
+        TouchdownMetricSet {
+            legs,
+            idx: Vec::new(),
+            air: AirframeSummary::default(),
+            peaks: [Peak::new(0.0); 2],
+            touched: false,
+            started: false,
+            x0: 0.0,
+            stop: braked.then(|| StopMetrics::new(model)),
+            tail_arm: self.tail_arm,
+        }
     }
 
     fn figures(&self, model: &Model, _metrics: &TouchdownMetricSet) -> Vec<Figure> {
@@ -808,8 +882,22 @@ impl Scenario for Touchdown {
             PanelSpec { y_label: "CG load factor (g)".into(), series: vec![s("n_z", "aircraft.load_factor", 1.0)] },
         ];
         let mut figures = vec![
-            Figure { stem: "time_history".into(), title: "Touchdown — gear loads and strokes".into(), x_label: "time (s)".into(), size: (1000, 900), panels, shade: None },
-            Figure { stem: "aircraft".into(), title: "Touchdown — aircraft pitch and load factor".into(), x_label: "time (s)".into(), size: (1000, 800), panels: aircraft, shade: None },
+            Figure {
+                stem: "time_history".into(),
+                title: "Touchdown — gear loads and strokes".into(),
+                x_label: "time (s)".into(),
+                size: (1000, 900),
+                panels,
+                shade: None,
+            },
+            Figure {
+                stem: "aircraft".into(),
+                title: "Touchdown — aircraft pitch and load factor".into(),
+                x_label: "time (s)".into(),
+                size: (1000, 800),
+                panels: aircraft,
+                shade: None,
+            },
         ];
         if model.brake_input().is_some() {
             figures.extend(super::braking::braking_figures(model, "Roll-out"));

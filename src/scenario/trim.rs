@@ -49,7 +49,9 @@ pub enum TrimError {
     NotSquare { free: usize, targets: usize },
     #[error("trim Jacobian is singular at iteration {iteration}: the targets do not depend on the free states")]
     Singular { iteration: usize },
-    #[error("trim did not converge in {iterations} iterations: residual {residual:e} (tolerance {tolerance:e}), largest in target `{worst}`")]
+    #[error(
+        "trim did not converge in {iterations} iterations: residual {residual:e} (tolerance {tolerance:e}), largest in target `{worst}`"
+    )]
     NotConverged { iterations: usize, residual: f64, tolerance: f64, worst: String },
     /// An approach trimmed past the top of the lift curve: flying, but stalled.
     #[error("the approach trim at {speed:.1} m/s finds an angle of attack of {alpha_deg:.1}°, past the top of the lift curve (C_L {cl_max} at {peak_deg:.1}°): the aircraft is stalled. The aero data's 1-g stall speed out of ground effect is about {stall_speed:.1} m/s; raise scenario.forward_speed (or lower scenario.pitch)")]
@@ -97,7 +99,12 @@ pub fn trim<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &mut [f64], p: &TrimP
     let mut iterations = 0;
     while r.amax() > p.tolerance {
         if iterations >= p.max_iterations {
-            return Err(TrimError::NotConverged { iterations, residual: r.amax(), tolerance: p.tolerance, worst: p.targets[r.iamax()].name.clone() });
+            return Err(TrimError::NotConverged {
+                iterations,
+                residual: r.amax(),
+                tolerance: p.tolerance,
+                worst: p.targets[r.iamax()].name.clone(),
+            });
         }
         iterations += 1;
         let mut jac = DMatrix::zeros(n, n);
@@ -169,7 +176,13 @@ mod tests {
     #[test]
     fn reports_a_mismatched_problem() {
         let mut x = [0.0, 0.0];
-        let p = TrimProblem { free: vec![], typical: vec![], targets: vec![Target { name: "a".into(), terms: vec![(1, 1.0)] }], tolerance: 1e-9, max_iterations: 5 };
+        let p = TrimProblem {
+            free: vec![],
+            typical: vec![],
+            targets: vec![Target { name: "a".into(), terms: vec![(1, 1.0)] }],
+            tolerance: 1e-9,
+            max_iterations: 5,
+        };
         assert_eq!(trim(&mut Cubic, 0.0, &mut x, &p).unwrap_err(), TrimError::NotSquare { free: 0, targets: 1 });
     }
 }

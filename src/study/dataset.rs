@@ -80,8 +80,12 @@ pub fn write_part(path: &Path, schema: &SchemaRef, columns: &[Column], rows: &[V
         .map(|(k, c)| -> ArrayRef {
             match c.kind {
                 ColumnKind::Id => Arc::new(UInt64Array::from_iter_values(rows.iter().map(|r| if let Cell::Id(v) = r[k] { v } else { 0 }))),
-                ColumnKind::Float => Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| if let Cell::Float(v) = r[k] { v } else { f64::NAN }))),
-                ColumnKind::Text => Arc::new(StringArray::from_iter_values(rows.iter().map(|r| if let Cell::Text(s) = &r[k] { s.as_str() } else { "" }))),
+                ColumnKind::Float => {
+                    Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| if let Cell::Float(v) = r[k] { v } else { f64::NAN })))
+                }
+                ColumnKind::Text => {
+                    Arc::new(StringArray::from_iter_values(rows.iter().map(|r| if let Cell::Text(s) = &r[k] { s.as_str() } else { "" })))
+                }
             }
         })
         .collect();

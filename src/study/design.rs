@@ -37,17 +37,31 @@ pub enum Sample {
 #[derive(Debug, Clone, PartialEq)]
 pub enum BlockKind {
     /// Full factorial over the parameters' levels; the last parameter varies fastest.
-    Grid { levels: Vec<usize> },
+    Grid {
+        levels: Vec<usize>,
+    },
     /// Explicit rows.
-    List { rows: Vec<Vec<Sample>> },
+    List {
+        rows: Vec<Vec<Sample>>,
+    },
     /// Independent uniforms per case, or with `common` per block row (common random
     /// numbers across the cells of the blocks it is crossed with).
-    MonteCarlo { samples: usize, common: bool },
-    LatinHypercube { samples: usize, maximin: bool },
-    Sobol { samples: usize },
+    MonteCarlo {
+        samples: usize,
+        common: bool,
+    },
+    LatinHypercube {
+        samples: usize,
+        maximin: bool,
+    },
+    Sobol {
+        samples: usize,
+    },
     /// Saltelli's scheme for Sobol' indices from N base samples: rows are A (N), B (N),
     /// then A with column i taken from B (N each, i = 1..d): N·(d + 2) rows.
-    Saltelli { base_samples: usize },
+    Saltelli {
+        base_samples: usize,
+    },
 }
 
 /// A block with its parameter indices and, for built-up-front kinds, its uniforms.
@@ -240,7 +254,12 @@ mod tests {
     #[test]
     fn common_random_numbers_repeat_across_cells() {
         for common in [false, true] {
-            let d = Design { blocks: vec![Block::new(BlockKind::Grid { levels: vec![3] }, vec![0], 1, 0), Block::new(BlockKind::MonteCarlo { samples: 4, common }, vec![1], 1, 1)] };
+            let d = Design {
+                blocks: vec![
+                    Block::new(BlockKind::Grid { levels: vec![3] }, vec![0], 1, 0),
+                    Block::new(BlockKind::MonteCarlo { samples: 4, common }, vec![1], 1, 1),
+                ],
+            };
             let value = |case: u64| {
                 let rows = d.rows_of(case);
                 d.blocks[1].sample(rows[1], 0, case, 42)
@@ -267,7 +286,10 @@ mod tests {
     #[test]
     fn crossed_design_decomposes_case_ids() {
         let d = Design {
-            blocks: vec![Block::new(BlockKind::Grid { levels: vec![2, 3] }, vec![0, 1], 1, 0), Block::new(BlockKind::MonteCarlo { samples: 4, common: false }, vec![2], 1, 1)],
+            blocks: vec![
+                Block::new(BlockKind::Grid { levels: vec![2, 3] }, vec![0, 1], 1, 0),
+                Block::new(BlockKind::MonteCarlo { samples: 4, common: false }, vec![2], 1, 1),
+            ],
         };
         assert_eq!(d.cases(), 24);
         let mut seen = std::collections::HashSet::new();

@@ -11,15 +11,36 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Distribution {
-    Uniform { low: f64, high: f64 },
-    Normal { mean: f64, sd: f64 },
+    Uniform {
+        low: f64,
+        high: f64,
+    },
+    Normal {
+        mean: f64,
+        sd: f64,
+    },
     /// A normal truncated to [low, high].
-    TruncatedNormal { mean: f64, sd: f64, low: f64, high: f64 },
+    TruncatedNormal {
+        mean: f64,
+        sd: f64,
+        low: f64,
+        high: f64,
+    },
     /// exp(N(mu, sigma)): `mu` and `sigma` are of the logarithm.
-    Lognormal { mu: f64, sigma: f64 },
-    Triangular { low: f64, mode: f64, high: f64 },
+    Lognormal {
+        mu: f64,
+        sigma: f64,
+    },
+    Triangular {
+        low: f64,
+        mode: f64,
+        high: f64,
+    },
     /// Weibull with shape k and scale λ: F(x) = 1 − exp(−(x/λ)^k).
-    Weibull { shape: f64, scale: f64 },
+    Weibull {
+        shape: f64,
+        scale: f64,
+    },
     /// One of the values, with optional weights (equal when omitted).
     Choice {
         values: Vec<f64>,
@@ -43,13 +64,21 @@ impl Distribution {
         match self {
             Distribution::Uniform { low, high } => ok(low < high, "uniform needs low < high"),
             Distribution::Normal { sd, mean } => ok(*sd > 0.0 && mean.is_finite(), "normal needs sd > 0"),
-            Distribution::TruncatedNormal { sd, low, high, .. } => ok(*sd > 0.0 && low < high, "truncated_normal needs sd > 0 and low < high"),
+            Distribution::TruncatedNormal { sd, low, high, .. } => {
+                ok(*sd > 0.0 && low < high, "truncated_normal needs sd > 0 and low < high")
+            }
             Distribution::Lognormal { sigma, mu } => ok(*sigma > 0.0 && mu.is_finite(), "lognormal needs sigma > 0"),
-            Distribution::Triangular { low, mode, high } => ok(low <= mode && mode <= high && low < high, "triangular needs low ≤ mode ≤ high, low < high"),
+            Distribution::Triangular { low, mode, high } => {
+                ok(low <= mode && mode <= high && low < high, "triangular needs low ≤ mode ≤ high, low < high")
+            }
             Distribution::Weibull { shape, scale } => ok(*shape > 0.0 && *scale > 0.0, "weibull needs shape > 0 and scale > 0"),
             Distribution::Choice { values, weights } => {
                 ok(!values.is_empty(), "choice needs at least one value")?;
-                ok(weights.is_empty() || (weights.len() == values.len() && weights.iter().all(|w| *w >= 0.0) && weights.iter().sum::<f64>() > 0.0), "choice weights must match the values, be ≥ 0 and not all 0")
+                ok(
+                    weights.is_empty()
+                        || (weights.len() == values.len() && weights.iter().all(|w| *w >= 0.0) && weights.iter().sum::<f64>() > 0.0),
+                    "choice weights must match the values, be ≥ 0 and not all 0",
+                )
             }
         }
     }
@@ -106,7 +135,9 @@ impl Distribution {
                 let v = sd * sd * (1.0 + (a * pa - b * pb) / z - ((pa - pb) / z).powi(2));
                 (m, v)
             }
-            Distribution::Lognormal { mu, sigma } => ((mu + 0.5 * sigma * sigma).exp(), ((sigma * sigma).exp() - 1.0) * (2.0 * mu + sigma * sigma).exp()),
+            Distribution::Lognormal { mu, sigma } => {
+                ((mu + 0.5 * sigma * sigma).exp(), ((sigma * sigma).exp() - 1.0) * (2.0 * mu + sigma * sigma).exp())
+            }
             Distribution::Triangular { low, mode, high } => {
                 let (a, c, b) = (*low, *mode, *high);
                 ((a + b + c) / 3.0, (a * a + b * b + c * c - a * b - a * c - b * c) / 18.0)
@@ -140,19 +171,67 @@ pub fn normal_quantile(p: f64) -> f64 {
     let q = p - 0.5;
     if q.abs() <= 0.425 {
         let r = 0.180625 - q * q;
-        return q * (((((((r * 2509.0809287301226727 + 33430.575583588128105) * r + 67265.770927008700853) * r + 45921.953931549871457) * r + 13731.693765509461125) * r + 1971.5909503065514427) * r + 133.14166789178437745) * r + 3.387132872796366608)
-            / (((((((r * 5226.495278852545925 + 28729.085735721942674) * r + 39307.89580009271061) * r + 21213.794301586595867) * r + 5394.1960214247511077) * r + 687.1870074920579083) * r + 42.313330701600911252) * r + 1.0);
+        return q
+            * (((((((r * 2509.0809287301226727 + 33430.575583588128105) * r + 67265.770927008700853) * r + 45921.953931549871457) * r
+                + 13731.693765509461125)
+                * r
+                + 1971.5909503065514427)
+                * r
+                + 133.14166789178437745)
+                * r
+                + 3.387132872796366608)
+            / (((((((r * 5226.495278852545925 + 28729.085735721942674) * r + 39307.89580009271061) * r + 21213.794301586595867) * r
+                + 5394.1960214247511077)
+                * r
+                + 687.1870074920579083)
+                * r
+                + 42.313330701600911252)
+                * r
+                + 1.0);
     }
     let mut r = if q < 0.0 { p } else { 1.0 - p };
     r = (-r.ln()).sqrt();
     let val = if r <= 5.0 {
         r -= 1.6;
-        (((((((r * 7.7454501427834140764e-4 + 0.0227238449892691845833) * r + 0.24178072517745061177) * r + 1.27045825245236838258) * r + 3.64784832476320460504) * r + 5.7694972214606914055) * r + 4.6303378461565452959) * r + 1.42343711074968357734)
-            / (((((((r * 1.05075007164441684324e-9 + 5.475938084995344946e-4) * r + 0.0151986665636164571966) * r + 0.14810397642748007459) * r + 0.68976733498510000455) * r + 1.6763848301838038494) * r + 2.05319162663775882187) * r + 1.0)
+        (((((((r * 7.7454501427834140764e-4 + 0.0227238449892691845833) * r + 0.24178072517745061177) * r + 1.27045825245236838258) * r
+            + 3.64784832476320460504)
+            * r
+            + 5.7694972214606914055)
+            * r
+            + 4.6303378461565452959)
+            * r
+            + 1.42343711074968357734)
+            / (((((((r * 1.05075007164441684324e-9 + 5.475938084995344946e-4) * r + 0.0151986665636164571966) * r
+                + 0.14810397642748007459)
+                * r
+                + 0.68976733498510000455)
+                * r
+                + 1.6763848301838038494)
+                * r
+                + 2.05319162663775882187)
+                * r
+                + 1.0)
     } else {
         r -= 5.0;
-        (((((((r * 2.01033439929228813265e-7 + 2.71155556874348757815e-5) * r + 0.0012426609473880784386) * r + 0.026532189526576123093) * r + 0.29656057182850489123) * r + 1.7848265399172913358) * r + 5.4637849111641143699) * r + 6.6579046435011037772)
-            / (((((((r * 2.04426310338993978564e-15 + 1.4215117583164458887e-7) * r + 1.8463183175100546818e-5) * r + 7.868691311456132591e-4) * r + 0.0148753612908506148525) * r + 0.13692988092273580531) * r + 0.59983220655588793769) * r + 1.0)
+        (((((((r * 2.01033439929228813265e-7 + 2.71155556874348757815e-5) * r + 0.0012426609473880784386) * r + 0.026532189526576123093)
+            * r
+            + 0.29656057182850489123)
+            * r
+            + 1.7848265399172913358)
+            * r
+            + 5.4637849111641143699)
+            * r
+            + 6.6579046435011037772)
+            / (((((((r * 2.04426310338993978564e-15 + 1.4215117583164458887e-7) * r + 1.8463183175100546818e-5) * r
+                + 7.868691311456132591e-4)
+                * r
+                + 0.0148753612908506148525)
+                * r
+                + 0.13692988092273580531)
+                * r
+                + 0.59983220655588793769)
+                * r
+                + 1.0)
     };
     if q < 0.0 {
         -val

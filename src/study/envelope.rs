@@ -65,7 +65,8 @@ pub fn extremes(dir: &Path, study: &Study, metrics: &[String]) -> Result<Vec<Ext
     }
     // best[metric][0 = max, 1 = min] = (value, case id)
     let mut best: Vec<[Option<(f64, u64)>; 2]> = vec![[None, None]; metrics.len()];
-    let names: Vec<[(String, String); 2]> = metrics.iter().map(|m| ["max", "min"].map(|stat| (format!("{m}__{stat}"), format!("{m}__{stat}_case")))).collect();
+    let names: Vec<[(String, String); 2]> =
+        metrics.iter().map(|m| ["max", "min"].map(|stat| (format!("{m}__{stat}"), format!("{m}__{stat}_case")))).collect();
     for part in super::dataset::parts(dir) {
         let df = scan_part(&part)?.filter(col("status").eq(lit("ok"))).select(exprs.clone()).collect().map_err(pl(&part))?;
         for (k, pair) in names.iter().enumerate() {
@@ -106,7 +107,13 @@ pub fn write_extremes(path: &Path, ex: &[Extreme], units: &dyn Fn(&str) -> Strin
     let rows: Vec<Vec<Cell>> = ex
         .iter()
         .map(|e| {
-            let mut r = vec![Cell::Text(e.metric.clone()), Cell::Text(e.stat.into()), Cell::Text(units(&e.metric)), Cell::Float(e.value), Cell::Id(e.case_id)];
+            let mut r = vec![
+                Cell::Text(e.metric.clone()),
+                Cell::Text(e.stat.into()),
+                Cell::Text(units(&e.metric)),
+                Cell::Float(e.value),
+                Cell::Id(e.case_id),
+            ];
             r.extend(e.params.iter().cloned());
             r
         })
@@ -122,7 +129,11 @@ pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Res
     let mut frames = Vec::new();
     let legs: Vec<String> = study.base_config.as_ref().map(|c| c.system.legs.iter().map(|l| l.name.clone()).collect()).unwrap_or_default();
     for e in &study.file.envelopes {
-        let per_leg: Vec<String> = if e.per_leg { legs.iter().flat_map(|l| e.metrics.iter().map(move |m| format!("{l}_{m}"))).filter(|m| metrics.contains(m)).collect() } else { Vec::new() };
+        let per_leg: Vec<String> = if e.per_leg {
+            legs.iter().flat_map(|l| e.metrics.iter().map(move |m| format!("{l}_{m}"))).filter(|m| metrics.contains(m)).collect()
+        } else {
+            Vec::new()
+        };
         let ms: Vec<&String> = if e.per_leg {
             per_leg.iter().collect()
         } else if e.metrics.is_empty() {
@@ -132,16 +143,27 @@ pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Res
         };
         let by: Vec<Expr> = e.by.iter().map(|b| col(b.as_str())).collect();
         // A metric's statistic: min for those listed (per leg, by the name without the leg).
-        let least = |m: &str| e.minimum.iter().any(|n| n == m || (e.per_leg && legs.iter().any(|l| m.strip_prefix(l.as_str()).and_then(|r| r.strip_prefix('_')) == Some(n.as_str()))));
+        let least = |m: &str| {
+            e.minimum.iter().any(|n| {
+                n == m
+                    || (e.per_leg && legs.iter().any(|l| m.strip_prefix(l.as_str()).and_then(|r| r.strip_prefix('_')) == Some(n.as_str())))
+            })
+        };
         let stat = |m: &str| if least(m) { "min" } else { "max" };
         let reduce = |x: Expr, m: &str| if least(m) { x.min() } else { x.max() };
-        let mut aggs: Vec<Expr> = ms.iter().map(|m| reduce(col(m.as_str()).fill_nan(lit(NULL)), m).alias(format!("{}_{m}", stat(m)))).collect();
+        let mut aggs: Vec<Expr> =
+            ms.iter().map(|m| reduce(col(m.as_str()).fill_nan(lit(NULL)), m).alias(format!("{}_{m}", stat(m)))).collect();
         aggs.push(len().cast(DataType::UInt64).alias("cases"));
         // Per part, then the per-part groups merged (a max of maxima, a sum of counts), so
         // memory stays that of one part.
         let mut partial = Vec::new();
         for part in super::dataset::parts(dir) {
-            let df = scan_part(&part)?.filter(col("status").eq(lit("ok"))).group_by(by.clone()).agg(aggs.clone()).collect().map_err(pl(&part))?;
+            let df = scan_part(&part)?
+                .filter(col("status").eq(lit("ok")))
+                .group_by(by.clone())
+                .agg(aggs.clone())
+                .collect()
+                .map_err(pl(&part))?;
             partial.push(df.lazy());
         }
         if partial.is_empty() {
@@ -176,7 +198,11 @@ pub fn grouped(dir: &Path, study: &Study, metrics: &[String], out: &Path) -> Res
             }
             let mut keys: Vec<&str> = e.by.iter().map(|s| s.as_str()).collect();
             keys.push("leg");
-            df = concat(long, UnionArgs::default()).map_err(pl(dir))?.sort(keys, SortMultipleOptions::default()).collect().map_err(pl(dir))?;
+            df = concat(long, UnionArgs::default())
+                .map_err(pl(dir))?
+                .sort(keys, SortMultipleOptions::default())
+                .collect()
+                .map_err(pl(dir))?;
         }
         let path = out.join(format!("envelope_{}.parquet", e.name));
         let tmp = path.with_extension("parquet.partial");
@@ -216,7 +242,10 @@ pub fn plot(dir: &Path, p: &super::spec::PlotSpec, unit: &str, x_label: &str) ->
             (name, k.iter().map(|&i| xs[i]).collect(), k.iter().map(|&i| ys[i]).collect())
         })
         .collect();
-    let panel = crate::output::plot::Panel { y_label: format!("max {} ({unit})", p.y), series: series.iter().map(|(l, x, y)| (l.clone(), x.as_slice(), y.clone())).collect() };
+    let panel = crate::output::plot::Panel {
+        y_label: format!("max {} ({unit})", p.y),
+        series: series.iter().map(|(l, x, y)| (l.clone(), x.as_slice(), y.clone())).collect(),
+    };
     let stem = dir.join(format!("plot_{}", p.name));
     let title = match &p.series {
         Some(s) => format!("{} against {} by {s}", p.y, p.x),
@@ -316,9 +345,17 @@ pub fn boundary_plot(dir: &Path, p: &super::spec::PlotSpec, x_label: &str, acros
         let name = level_name(l);
         series.push((if name.is_empty() { format!("{} = 0", p.y) } else { name }, bx, by));
     }
-    let panel = crate::output::plot::Panel { y_label: format!("{across_label} at {} = 0", p.y), series: series.iter().map(|(l, x, y)| (l.clone(), x.as_slice(), y.clone())).collect() };
+    let panel = crate::output::plot::Panel {
+        y_label: format!("{across_label} at {} = 0", p.y),
+        series: series.iter().map(|(l, x, y)| (l.clone(), x.as_slice(), y.clone())).collect(),
+    };
     let stem = dir.join(format!("plot_{}", p.name));
-    let title = format!("Boundary {} = 0: {across} against {}{} (unstable below)", p.y, p.x, p.series.as_ref().map_or(String::new(), |s| format!(" by {s}")));
+    let title = format!(
+        "Boundary {} = 0: {across} against {}{} (unstable below)",
+        p.y,
+        p.x,
+        p.series.as_ref().map_or(String::new(), |s| format!(" by {s}"))
+    );
     crate::output::plot::panels(&stem, &title, x_label, &[panel], (900, 600))?;
     Ok(vec![stem.with_extension("png"), stem.with_extension("svg")])
 }
@@ -354,7 +391,11 @@ pub fn format_table(df: &DataFrame) -> Vec<String> {
                 .collect()
         })
         .collect();
-    let widths: Vec<usize> = cols.iter().zip(&cells).map(|(c, v)| v.iter().map(|s| s.chars().count()).chain([c.name().chars().count()]).max().unwrap_or(1)).collect();
+    let widths: Vec<usize> = cols
+        .iter()
+        .zip(&cells)
+        .map(|(c, v)| v.iter().map(|s| s.chars().count()).chain([c.name().chars().count()]).max().unwrap_or(1))
+        .collect();
     let mut out = vec![cols.iter().zip(&widths).map(|(c, w)| format!("{:>w$}", c.name().as_str())).collect::<Vec<_>>().join("  ")];
     for i in 0..df.height() {
         out.push(cells.iter().zip(&widths).map(|(v, w)| format!("{:>w$}", v[i])).collect::<Vec<_>>().join("  "));

@@ -54,16 +54,24 @@ pub fn post_process(study: &Study, dir: &Path) -> Result<PostProcess, StudyError
     pp.grouped = envelope::grouped(dir, study, &names, dir).map_err(env)?;
     for p in &study.file.plots {
         if !names.contains(&p.y) {
-            return Err(StudyError::Many(vec![StudyError::Invalid { file: study.path.clone(), field: format!("plots.{}.y", p.name), value: format!("\"{}\"", p.y), rule: format!("is not a metric of this study ({})", names.join(", ")) }]));
+            return Err(StudyError::Many(vec![StudyError::Invalid {
+                file: study.path.clone(),
+                field: format!("plots.{}.y", p.name),
+                value: format!("\"{}\"", p.y),
+                rule: format!("is not a metric of this study ({})", names.join(", ")),
+            }]));
         }
         let labelled = |n: &str| match study.params.iter().find(|q| q.name == n) {
             Some(q) if !q.unit.is_empty() => format!("{n} ({})", q.unit),
             _ => n.to_string(),
         };
-        pp.plots.extend(match p.kind {
-            spec::PlotKind::Lines => envelope::plot(dir, p, &unit_of(&p.y), &labelled(&p.x)),
-            spec::PlotKind::Boundary => envelope::boundary_plot(dir, p, &labelled(&p.x), &labelled(p.across.as_deref().unwrap_or(""))),
-        }.map_err(env)?);
+        pp.plots.extend(
+            match p.kind {
+                spec::PlotKind::Lines => envelope::plot(dir, p, &unit_of(&p.y), &labelled(&p.x)),
+                spec::PlotKind::Boundary => envelope::boundary_plot(dir, p, &labelled(&p.x), &labelled(p.across.as_deref().unwrap_or(""))),
+            }
+            .map_err(env)?,
+        );
     }
     // Sobol' indices from a Saltelli design, with its sample matrices kept beside them.
     if let [b] = study.design.blocks.as_slice() {
@@ -90,13 +98,24 @@ pub fn post_process(study: &Study, dir: &Path) -> Result<PostProcess, StudyError
             }
             let text = |n: &str| Column { name: n.into(), unit: String::new(), kind: ColumnKind::Text };
             let float = |n: &str| Column { name: n.into(), unit: "-".into(), kind: ColumnKind::Float };
-            let sc = vec![text("metric"), text("parameter"), float("first_order"), float("first_order_low"), float("first_order_high"), float("total"), float("total_low"), float("total_high")];
+            let sc = vec![
+                text("metric"),
+                text("parameter"),
+                float("first_order"),
+                float("first_order_low"),
+                float("first_order_high"),
+                float("total"),
+                float("total_low"),
+                float("total_high"),
+            ];
             let sch = dataset::schema(&sc, &format!("gearsim {}", crate::version()));
             dataset::write_part(&dir.join("sensitivity.parquet"), &sch, &sc, &rows).map_err(|e| io(e.to_string()))?;
             // The A and B sample matrices (parameter values), so the indices can be
             // recomputed with any tool: rows 0..N of the dataset are A, N..2N are B.
             for (name, offset) in [("A", 0u64), ("B", base_samples as u64)] {
-                let mc: Vec<Column> = std::iter::once(Column { name: "case_id".into(), unit: String::new(), kind: ColumnKind::Id }).chain(params.iter().cloned()).collect();
+                let mc: Vec<Column> = std::iter::once(Column { name: "case_id".into(), unit: String::new(), kind: ColumnKind::Id })
+                    .chain(params.iter().cloned())
+                    .collect();
                 let mrows: Vec<Vec<Cell>> = (0..base_samples as u64)
                     .map(|j| {
                         let c = offset + j;
@@ -151,7 +170,8 @@ pub fn post_process(study: &Study, dir: &Path) -> Result<PostProcess, StudyError
 pub fn write_history(study: &Study, case: u64, dir: &Path) -> Result<PathBuf, StudyError> {
     let cfg = study.case_config_from_document(case)?;
     let out = dir.join("histories").join(format!("case_{case}"));
-    crate::output::run_to_folder(&cfg, &out, &mut crate::scenario::driver::Quiet).map_err(|e| StudyError::Io { file: out.clone(), message: e.to_string() })?;
+    crate::output::run_to_folder(&cfg, &out, &mut crate::scenario::driver::Quiet)
+        .map_err(|e| StudyError::Io { file: out.clone(), message: e.to_string() })?;
     Ok(out)
 }
 
@@ -178,6 +198,11 @@ pub fn describe_plan(study: &Study) -> Vec<String> {
     for q in &study.copulas {
         lines.push(format!("         correlated (Gaussian copula) within block {}", q.block));
     }
-    lines.push(format!("{:>8} cases in all (blocks crossed), seed {}, batches of {}", study.cases(), study.file.seed, study.file.batch_size));
+    lines.push(format!(
+        "{:>8} cases in all (blocks crossed), seed {}, batches of {}",
+        study.cases(),
+        study.file.seed,
+        study.file.batch_size
+    ));
     lines
 }

@@ -175,7 +175,12 @@ pub fn columns(study: &Study) -> Result<Vec<Column>, StudyError> {
     let mut seen = std::collections::HashSet::new();
     for col in &c {
         if !seen.insert(col.name.clone()) {
-            return Err(StudyError::Invalid { file: study.path.clone(), field: "parameters/metrics".into(), value: format!("\"{}\"", col.name), rule: "names a column twice".into() });
+            return Err(StudyError::Invalid {
+                file: study.path.clone(),
+                field: "parameters/metrics".into(),
+                value: format!("\"{}\"", col.name),
+                rule: "names a column twice".into(),
+            });
         }
     }
     Ok(c)
@@ -186,7 +191,12 @@ pub fn columns(study: &Study) -> Result<Vec<Column>, StudyError> {
 /// (declared in `file`).
 pub fn metric_columns(cfg: &crate::config::Config, metrics: &[MetricSpec], file: &Path) -> Result<Vec<Column>, StudyError> {
     let mut c = Vec::new();
-    let sys = crate::scenario::run::assemble(cfg).map_err(|e| StudyError::Invalid { file: file.to_path_buf(), field: "config".into(), value: cfg.path.display().to_string(), rule: e.to_string() })?;
+    let sys = crate::scenario::run::assemble(cfg).map_err(|e| StudyError::Invalid {
+        file: file.to_path_buf(),
+        field: "config".into(),
+        value: cfg.path.display().to_string(),
+        rule: e.to_string(),
+    })?;
     for (name, unit) in cfg.scenario.metric_catalogue(&sys) {
         c.push(Column { name, unit: unit.into(), kind: ColumnKind::Float });
     }
@@ -214,7 +224,11 @@ pub enum CaseError {
 
 /// Simulates one checked configuration into its metric values (in [`metric_columns`]
 /// order) and run status; a panic is caught and returned as an error like any other.
-pub fn evaluate(cfg: &crate::config::Config, reducers: &[(String, Reduce)], cache: &crate::system::ComponentCache) -> Result<(RunStatus, Vec<f64>), CaseError> {
+pub fn evaluate(
+    cfg: &crate::config::Config,
+    reducers: &[(String, Reduce)],
+    cache: &crate::system::ComponentCache,
+) -> Result<(RunStatus, Vec<f64>), CaseError> {
     let run = || -> Result<(RunStatus, Vec<f64>), RunError> {
         let model = crate::scenario::run::assemble_cached(cfg, Some(cache))?;
         let (outcome, m) = run_metrics(cfg, &model, reducers)?;
@@ -233,7 +247,9 @@ pub fn modal_values(cfg: &crate::config::Config, modal: &[super::spec::ModalMetr
     points.dedup();
     let mut lins = Vec::new();
     for at in points {
-        let lin = catch_unwind(AssertUnwindSafe(|| crate::scenario::linearise::linearise_case(cfg, at, &[]))).map_err(|p| format!("linearisation panicked: {}", panic_message(p.as_ref())))?.map_err(|e| e.to_string())?;
+        let lin = catch_unwind(AssertUnwindSafe(|| crate::scenario::linearise::linearise_case(cfg, at, &[])))
+            .map_err(|p| format!("linearisation panicked: {}", panic_message(p.as_ref())))?
+            .map_err(|e| e.to_string())?;
         lins.push((at, lin));
     }
     Ok(modal.iter().map(|s| s.value(&lins.iter().find(|(a, _)| *a == s.at).expect("linearised").1.modes)).collect())
@@ -326,7 +342,8 @@ pub fn run(study: &Study, opts: &RunOptions, observer: &dyn StudyObserver) -> Re
             rule: "already holds parts of an earlier run: pass --resume to finish it, or remove the folder".into(),
         });
     }
-    std::fs::create_dir_all(&shard_dir).map_err(|e| StudyError::Config(crate::config::ConfigError::Io { file: shard_dir.clone(), message: e.to_string() }))?;
+    std::fs::create_dir_all(&shard_dir)
+        .map_err(|e| StudyError::Config(crate::config::ConfigError::Io { file: shard_dir.clone(), message: e.to_string() }))?;
     let threads = opts.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
     observer.start(range.end - range.start);
@@ -393,7 +410,12 @@ pub fn run(study: &Study, opts: &RunOptions, observer: &dyn StudyObserver) -> Re
         configuration_files: study.base.files().iter().map(|(p, t)| (p.display().to_string(), t.clone())).collect(),
         seed: study.file.seed,
         cases: total,
-        design: study.design.blocks.iter().map(|b| format!("{:?} over {:?}", b.kind_name(), b.params.iter().map(|&i| study.params[i].name.as_str()).collect::<Vec<_>>())).collect(),
+        design: study
+            .design
+            .blocks
+            .iter()
+            .map(|b| format!("{:?} over {:?}", b.kind_name(), b.params.iter().map(|&i| study.params[i].name.as_str()).collect::<Vec<_>>()))
+            .collect(),
         plan: super::describe_plan(study),
         shard: opts.shard,
         batch_size: study.file.batch_size,
@@ -404,7 +426,8 @@ pub fn run(study: &Study, opts: &RunOptions, observer: &dyn StudyObserver) -> Re
         columns: cols.iter().map(|c| (c.name.clone(), c.unit.clone())).collect(),
     };
     let mp = opts.out.join(format!("manifest-shard-{}-of-{}.json", opts.shard.index, opts.shard.count));
-    write_atomic(&mp, serde_json::to_string_pretty(&manifest).expect("serialisable").as_bytes()).map_err(|e| StudyError::Io { file: mp.clone(), message: e.to_string() })?;
+    write_atomic(&mp, serde_json::to_string_pretty(&manifest).expect("serialisable").as_bytes())
+        .map_err(|e| StudyError::Io { file: mp.clone(), message: e.to_string() })?;
     Ok(report)
 }
 
@@ -444,10 +467,20 @@ mod tests {
     #[test]
     fn shard_from_scheduler_environment() {
         let env = |pairs: &'static [(&'static str, &'static str)]| move |k: &str| pairs.iter().find(|p| p.0 == k).map(|p| p.1.to_string());
-        assert_eq!(Shard::from_env(env(&[("SLURM_ARRAY_TASK_ID", "3"), ("SLURM_ARRAY_TASK_COUNT", "8")]), None).unwrap(), Some(Shard { index: 3, count: 8 }));
-        assert_eq!(Shard::from_env(env(&[("SLURM_ARRAY_TASK_ID", "4"), ("SLURM_ARRAY_TASK_MIN", "1"), ("SLURM_ARRAY_TASK_COUNT", "8")]), None).unwrap(), Some(Shard { index: 3, count: 8 }));
+        assert_eq!(
+            Shard::from_env(env(&[("SLURM_ARRAY_TASK_ID", "3"), ("SLURM_ARRAY_TASK_COUNT", "8")]), None).unwrap(),
+            Some(Shard { index: 3, count: 8 })
+        );
+        assert_eq!(
+            Shard::from_env(env(&[("SLURM_ARRAY_TASK_ID", "4"), ("SLURM_ARRAY_TASK_MIN", "1"), ("SLURM_ARRAY_TASK_COUNT", "8")]), None)
+                .unwrap(),
+            Some(Shard { index: 3, count: 8 })
+        );
         assert_eq!(Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "1")]), Some(4)).unwrap(), Some(Shard { index: 1, count: 4 }));
-        assert_eq!(Shard::from_env(env(&[("AWS_BATCH_JOB_ARRAY_INDEX", "0"), ("GEARSIM_SHARD_COUNT", "2")]), None).unwrap(), Some(Shard { index: 0, count: 2 }));
+        assert_eq!(
+            Shard::from_env(env(&[("AWS_BATCH_JOB_ARRAY_INDEX", "0"), ("GEARSIM_SHARD_COUNT", "2")]), None).unwrap(),
+            Some(Shard { index: 0, count: 2 })
+        );
         assert!(Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "1")]), None).is_err());
         assert_eq!(Shard::from_env(env(&[]), None).unwrap(), None);
     }

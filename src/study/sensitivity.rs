@@ -53,7 +53,8 @@ pub fn sobol_indices(f: &[f64], d: usize, bootstrap: usize, seed: u64) -> Vec<In
     let fb = &f[n..2 * n];
     let ok: Vec<usize> = (0..n).filter(|&j| (0..d + 2).all(|b| f[b * n + j].is_finite())).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xB007_5742);
-    let resamples: Vec<Vec<usize>> = (0..bootstrap).map(|_| (0..ok.len()).map(|_| ok[(rng.next_u64() % ok.len() as u64) as usize]).collect()).collect();
+    let resamples: Vec<Vec<usize>> =
+        (0..bootstrap).map(|_| (0..ok.len()).map(|_| ok[(rng.next_u64() % ok.len() as u64) as usize]).collect()).collect();
     (0..d)
         .map(|i| {
             let fab = &f[(2 + i) * n..(3 + i) * n];
@@ -68,7 +69,14 @@ pub fn sobol_indices(f: &[f64], d: usize, bootstrap: usize, seed: u64) -> Vec<In
             b1.sort_by(f64::total_cmp);
             bt.sort_by(f64::total_cmp);
             let ci = |v: &[f64], p: f64| if v.is_empty() { f64::NAN } else { percentile(v, p) };
-            Indices { first_order: s1, first_order_low: ci(&b1, 0.025), first_order_high: ci(&b1, 0.975), total: st, total_low: ci(&bt, 0.025), total_high: ci(&bt, 0.975) }
+            Indices {
+                first_order: s1,
+                first_order_low: ci(&b1, 0.025),
+                first_order_high: ci(&b1, 0.975),
+                total: st,
+                total_low: ci(&bt, 0.025),
+                total_high: ci(&bt, 0.975),
+            }
         })
         .collect()
 }

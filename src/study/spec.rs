@@ -80,8 +80,8 @@ use toml::Value;
 
 use super::design::{Block, BlockKind, Design, Sample};
 use super::distribution::Distribution;
-use crate::record::Reduce;
 use crate::config::{ConfigError, Resolved};
+use crate::record::Reduce;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -222,8 +222,14 @@ impl ModalMetricSpec {
     /// The least damping ratio of the oscillatory modes in the band (led by the state
     /// asked for); NaN if none.
     pub fn value(&self, modes: &[crate::scenario::linearise::LinearMode]) -> f64 {
-        let led = |m: &crate::scenario::linearise::LinearMode| self.state.as_ref().is_none_or(|s| m.participation.iter().any(|p| p.0.contains(s.as_str()) && p.1 >= 0.5));
-        modes.iter().filter(|m| m.imag > 0.0 && m.natural_frequency >= self.band[0] && m.natural_frequency <= self.band[1] && led(m)).map(|m| m.damping_ratio).fold(f64::NAN, f64::min)
+        let led = |m: &crate::scenario::linearise::LinearMode| {
+            self.state.as_ref().is_none_or(|s| m.participation.iter().any(|p| p.0.contains(s.as_str()) && p.1 >= 0.5))
+        };
+        modes
+            .iter()
+            .filter(|m| m.imag > 0.0 && m.natural_frequency >= self.band[0] && m.natural_frequency <= self.band[1] && led(m))
+            .map(|m| m.damping_ratio)
+            .fold(f64::NAN, f64::min)
     }
 }
 
@@ -377,7 +383,12 @@ pub fn parse_overrides(file: &Path, field: &str, specs: &[String], errs: &mut Ve
     for (i, o) in specs.iter().enumerate() {
         match crate::config::parse_override(o) {
             Ok((p, v)) => out.push((o.clone(), p, v)),
-            Err(e) => errs.push(StudyError::Invalid { file: file.to_path_buf(), field: format!("{field}[{i}]"), value: format!("\"{o}\""), rule: e.to_string() }),
+            Err(e) => errs.push(StudyError::Invalid {
+                file: file.to_path_buf(),
+                field: format!("{field}[{i}]"),
+                value: format!("\"{o}\""),
+                rule: e.to_string(),
+            }),
         }
     }
     out
@@ -387,7 +398,10 @@ impl Study {
     /// [`crate::config::mirror_notes`] for each parameter (its path with its `also`) and for
     /// the study's base overrides: where a study varies one leg of a mirrored pair alone.
     pub fn mirror_notes(&self) -> Vec<String> {
-        self.base.grouped_mirror_notes(self.params.iter().map(|p| (format!("parameter `{}`", p.name), p.path.as_str(), p.also.as_slice())), &self.base_overrides)
+        self.base.grouped_mirror_notes(
+            self.params.iter().map(|p| (format!("parameter `{}`", p.name), p.path.as_str(), p.also.as_slice())),
+            &self.base_overrides,
+        )
     }
 
     /// Reads and checks a study file: every problem is reported at once, and a sample of
@@ -401,7 +415,11 @@ impl Study {
         let base = crate::config::resolve(&dir.join(&file.config))?;
         let base_overrides = parse_overrides(path, "overrides", &file.overrides, &mut errs);
         if !is_identifier(&file.name) {
-            errs.push(inv("name".into(), format!("\"{}\"", file.name), "must be letters, digits and _ (it names the results folder and tables)".into()));
+            errs.push(inv(
+                "name".into(),
+                format!("\"{}\"", file.name),
+                "must be letters, digits and _ (it names the results folder and tables)".into(),
+            ));
         }
         if file.batch_size == 0 {
             errs.push(inv("batch_size".into(), "0".into(), "must be at least 1".into()));
@@ -412,7 +430,11 @@ impl Study {
         for (i, p) in file.parameters.iter().enumerate() {
             let f = |k: &str| format!("parameters[{i}].{k}");
             if !is_identifier(&p.name) || reserved.contains(&p.name.as_str()) {
-                errs.push(inv(f("name"), format!("\"{}\"", p.name), format!("must be letters, digits and _, start with a letter, and not be one of {reserved:?}")));
+                errs.push(inv(
+                    f("name"),
+                    format!("\"{}\"", p.name),
+                    format!("must be letters, digits and _, start with a letter, and not be one of {reserved:?}"),
+                ));
             }
             if file.parameters[..i].iter().any(|q| q.name == p.name) {
                 errs.push(inv(f("name"), format!("\"{}\"", p.name), "is given twice".into()));
@@ -425,7 +447,11 @@ impl Study {
                 for (k, rel) in p.files.iter().enumerate() {
                     match Resolved::read_component(&dir.join(rel)) {
                         Ok(v) => tables.push(v),
-                        Err(e) => errs.push(inv(format!("parameters[{i}].files[{k}]"), format!("\"{rel}\""), format!("names a file that cannot be used: {e}"))),
+                        Err(e) => errs.push(inv(
+                            format!("parameters[{i}].files[{k}]"),
+                            format!("\"{rel}\""),
+                            format!("names a file that cannot be used: {e}"),
+                        )),
                     }
                 }
                 ParamKind::File { names: p.files.clone(), tables }
@@ -442,10 +468,21 @@ impl Study {
             };
             for (k, a) in p.also.iter().enumerate() {
                 if *a == p.path || p.also[..k].contains(a) {
-                    errs.push(inv(format!("parameters[{i}].also[{k}]"), format!("\"{a}\""), "names a path this parameter already sets".into()));
+                    errs.push(inv(
+                        format!("parameters[{i}].also[{k}]"),
+                        format!("\"{a}\""),
+                        "names a path this parameter already sets".into(),
+                    ));
                 }
             }
-            params.push(Param { name: p.name.clone(), path: p.path.clone(), also: p.also.clone(), unit: p.unit.clone().unwrap_or_default(), kind, label: format!("study parameter {} ({})", p.name, p.path) });
+            params.push(Param {
+                name: p.name.clone(),
+                path: p.path.clone(),
+                also: p.also.clone(),
+                unit: p.unit.clone().unwrap_or_default(),
+                kind,
+                label: format!("study parameter {} ({})", p.name, p.path),
+            });
         }
         // Design blocks.
         let mut blocks = Vec::new();
@@ -474,7 +511,11 @@ impl Study {
                         ParamKind::File { .. } => true,
                     };
                     if !ok {
-                        errs.push(inv(f("parameters"), format!("\"{}\"", params[i].name), format!("a {} block needs a distribution on each parameter", bs.kind)));
+                        errs.push(inv(
+                            f("parameters"),
+                            format!("\"{}\"", params[i].name),
+                            format!("a {} block needs a distribution on each parameter", bs.kind),
+                        ));
                     }
                 }
             };
@@ -496,7 +537,11 @@ impl Study {
                             ParamKind::File { names, .. } => names.len(),
                         };
                         if n == 0 {
-                            errs.push(inv(f("parameters"), format!("\"{}\"", params[i].name), "a grid needs `values` (or `files`) on each parameter".into()));
+                            errs.push(inv(
+                                f("parameters"),
+                                format!("\"{}\"", params[i].name),
+                                "a grid needs `values` (or `files`) on each parameter".into(),
+                            ));
                         }
                         levels.push(n.max(1));
                     }
@@ -520,7 +565,11 @@ impl Study {
                     let mut out = Vec::new();
                     for (r, row) in rows.iter().enumerate() {
                         if row.len() != idx.len() {
-                            errs.push(inv(format!("design[{b}].rows[{r}]"), format!("{row:?}"), format!("needs {} values, one per parameter", idx.len())));
+                            errs.push(inv(
+                                format!("design[{b}].rows[{r}]"),
+                                format!("{row:?}"),
+                                format!("needs {} values, one per parameter", idx.len()),
+                            ));
                             continue;
                         }
                         let mut s = Vec::new();
@@ -528,7 +577,11 @@ impl Study {
                             match &params[idx[k]].kind {
                                 ParamKind::File { names, .. } => {
                                     if v < 0.0 || v.fract() != 0.0 || v as usize >= names.len() {
-                                        errs.push(inv(format!("design[{b}].rows[{r}][{k}]"), v.to_string(), format!("a file parameter takes a file index 0..{}", names.len())));
+                                        errs.push(inv(
+                                            format!("design[{b}].rows[{r}][{k}]"),
+                                            v.to_string(),
+                                            format!("a file parameter takes a file index 0..{}", names.len()),
+                                        ));
                                     }
                                     s.push(Sample::Level(v as usize));
                                 }
@@ -562,7 +615,11 @@ impl Study {
                     BlockKind::Saltelli { base_samples: count(&mut errs, "base_samples", bs.base_samples) }
                 }
                 other => {
-                    errs.push(inv(f("kind"), format!("\"{other}\""), "must be one of grid, list, monte_carlo, latin_hypercube, sobol, saltelli".into()));
+                    errs.push(inv(
+                        f("kind"),
+                        format!("\"{other}\""),
+                        "must be one of grid, list, monte_carlo, latin_hypercube, sobol, saltelli".into(),
+                    ));
                     continue;
                 }
             };
@@ -583,15 +640,26 @@ impl Study {
             let pos: Vec<Option<(usize, usize)>> = cs
                 .parameters
                 .iter()
-                .map(|n| blocks.iter().enumerate().find_map(|(bi, b)| b.params.iter().position(|&pi| params[pi].name == *n).map(|k| (bi, k))))
+                .map(|n| {
+                    blocks.iter().enumerate().find_map(|(bi, b)| b.params.iter().position(|&pi| params[pi].name == *n).map(|k| (bi, k)))
+                })
                 .collect();
             let (Some((b0, k0)), Some((b1, k1))) = (pos[0], pos[1]) else {
-                errs.push(inv(format!("{f}.parameters"), format!("{:?}", cs.parameters), "both must be parameters of a design block".into()));
+                errs.push(inv(
+                    format!("{f}.parameters"),
+                    format!("{:?}", cs.parameters),
+                    "both must be parameters of a design block".into(),
+                ));
                 continue;
             };
-            let sampled_block = matches!(blocks[b0].kind, BlockKind::MonteCarlo { .. } | BlockKind::LatinHypercube { .. } | BlockKind::Sobol { .. });
+            let sampled_block =
+                matches!(blocks[b0].kind, BlockKind::MonteCarlo { .. } | BlockKind::LatinHypercube { .. } | BlockKind::Sobol { .. });
             if b0 != b1 || k0 == k1 || !sampled_block {
-                errs.push(inv(format!("{f}.parameters"), format!("{:?}", cs.parameters), "must be two different parameters of one monte_carlo, latin_hypercube or sobol block".into()));
+                errs.push(inv(
+                    format!("{f}.parameters"),
+                    format!("{:?}", cs.parameters),
+                    "must be two different parameters of one monte_carlo, latin_hypercube or sobol block".into(),
+                ));
                 continue;
             }
             if !(cs.coefficient > -1.0 && cs.coefficient < 1.0) {
@@ -613,7 +681,9 @@ impl Study {
         for q in &mut copulas {
             match q.chol.clone().cholesky() {
                 Some(ch) => q.chol = ch.l(),
-                None => errs.push(inv("correlations".into(), format!("{}", q.chol), "the correlation matrix is not positive definite".into())),
+                None => {
+                    errs.push(inv("correlations".into(), format!("{}", q.chol), "the correlation matrix is not positive definite".into()))
+                }
             }
         }
         for (m, ms) in file.metrics.iter().enumerate() {
@@ -626,12 +696,20 @@ impl Study {
                 errs.push(inv(format!("modal_metrics[{k}].name"), format!("\"{}\"", mm.name), "must be letters, digits and _".into()));
             }
             if !(mm.band[0] >= 0.0 && mm.band[1] > mm.band[0] && mm.band[1].is_finite()) {
-                errs.push(inv(format!("modal_metrics[{k}].band"), format!("{:?}", mm.band), "must be [low, high] Hz with 0 ≤ low < high".into()));
+                errs.push(inv(
+                    format!("modal_metrics[{k}].band"),
+                    format!("{:?}", mm.band),
+                    "must be [low, high] Hz with 0 ≤ low < high".into(),
+                ));
             }
         }
         for (e, es) in file.envelopes.iter().enumerate() {
             if es.per_leg && es.metrics.is_empty() {
-                errs.push(inv(format!("envelopes[{e}].metrics"), "[]".into(), "a per-leg envelope names its metrics without the leg prefix, e.g. [\"peak_vertical_load\"]".into()));
+                errs.push(inv(
+                    format!("envelopes[{e}].metrics"),
+                    "[]".into(),
+                    "a per-leg envelope names its metrics without the leg prefix, e.g. [\"peak_vertical_load\"]".into(),
+                ));
             }
             for n in &es.by {
                 if !params.iter().any(|p| &p.name == n) {
@@ -646,10 +724,18 @@ impl Study {
         }
         for (k, ps) in file.plots.iter().enumerate() {
             if !is_identifier(&ps.name) {
-                errs.push(inv(format!("plots[{k}].name"), format!("\"{}\"", ps.name), "must be letters, digits and _ (it names the file)".into()));
+                errs.push(inv(
+                    format!("plots[{k}].name"),
+                    format!("\"{}\"", ps.name),
+                    "must be letters, digits and _ (it names the file)".into(),
+                ));
             }
             if ps.kind == PlotKind::Boundary && ps.across.is_none() {
-                errs.push(inv(format!("plots[{k}].across"), "none".into(), "a boundary plot needs the parameter it finds the boundary across".into()));
+                errs.push(inv(
+                    format!("plots[{k}].across"),
+                    "none".into(),
+                    "a boundary plot needs the parameter it finds the boundary across".into(),
+                ));
             }
             for n in ps.only.keys() {
                 if !params.iter().any(|p| &p.name == n) {
@@ -668,7 +754,8 @@ impl Study {
             return Err(StudyError::Many(errs));
         }
         let base_config = base.build(&base_overrides).ok();
-        let study = Study { file, path: path.to_path_buf(), text, params, design: Design { blocks }, copulas, base, base_overrides, base_config };
+        let study =
+            Study { file, path: path.to_path_buf(), text, params, design: Design { blocks }, copulas, base, base_overrides, base_config };
         // Build a few cases through the configuration checks: a path that does not exist or
         // a value of the wrong type shows now. A sampled value that breaks a physical rule
         // does not stop the study: that case becomes a row with status `invalid`.
@@ -687,7 +774,10 @@ impl Study {
                     file: path.to_path_buf(),
                     field: format!("case {c}"),
                     value: study.describe_case(c),
-                    rule: format!("does not make a valid configuration: {}", e.problems().iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; ")),
+                    rule: format!(
+                        "does not make a valid configuration: {}",
+                        e.problems().iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; ")
+                    ),
                 });
                 break;
             }
@@ -722,10 +812,14 @@ impl Study {
                 let p = &self.params[b.params[k]];
                 out[b.params[k]] = match (&p.kind, s) {
                     (ParamKind::Number { values, .. }, Sample::Level(l)) => ParamValue::Number(values[l]),
-                    (ParamKind::Number { distribution, .. }, Sample::Unit(u)) => ParamValue::Number(distribution.as_ref().expect("checked").quantile(u)),
+                    (ParamKind::Number { distribution, .. }, Sample::Unit(u)) => {
+                        ParamValue::Number(distribution.as_ref().expect("checked").quantile(u))
+                    }
                     (_, Sample::Value(v)) => ParamValue::Number(v),
                     (ParamKind::File { .. }, Sample::Level(l)) => ParamValue::File(l),
-                    (ParamKind::File { names, .. }, Sample::Unit(u)) => ParamValue::File(((u * names.len() as f64) as usize).min(names.len() - 1)),
+                    (ParamKind::File { names, .. }, Sample::Unit(u)) => {
+                        ParamValue::File(((u * names.len() as f64) as usize).min(names.len() - 1))
+                    }
                 };
             }
         }
@@ -806,7 +900,12 @@ fn read_csv(path: &Path, names: &[String]) -> Result<Vec<Vec<f64>>, CsvError> {
     let header: Vec<&str> = lines.next().ok_or(CsvError::Empty)?.split(',').map(str::trim).collect();
     let cols: Vec<usize> = names
         .iter()
-        .map(|n| header.iter().position(|h| h == n).ok_or_else(|| CsvError::NoColumn { name: n.clone(), header: header.iter().map(|h| h.to_string()).collect() }))
+        .map(|n| {
+            header
+                .iter()
+                .position(|h| h == n)
+                .ok_or_else(|| CsvError::NoColumn { name: n.clone(), header: header.iter().map(|h| h.to_string()).collect() })
+        })
         .collect::<Result<_, _>>()?;
     let mut rows = Vec::new();
     for (i, l) in lines.enumerate() {

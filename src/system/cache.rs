@@ -5,8 +5,8 @@ use std::sync::{Arc, Mutex};
 
 use crate::model::oleo::{OleoModel, OleoParams, OrificeKey, SharedCurves, SpringCurve, SpringKey};
 use crate::model::runway::profile::{BuiltProfile, RandomProfile};
-use crate::table::Table1;
 use crate::model::tyre::{TyreModel, TyreParams};
+use crate::table::Table1;
 
 /// Entries kept per kind (most recent first); a study that samples a component's data
 /// builds it every case anyway, so the cache stays small.
@@ -105,7 +105,15 @@ mod tests {
     }
 
     fn class_b() -> RandomProfile {
-        RandomProfile { psd_at_reference: 64e-6, reference_frequency: 0.1, waviness: 2.0, shortest_wavelength: 0.5, longest_wavelength: 100.0, length: 2000.0, seed: 7 }
+        RandomProfile {
+            psd_at_reference: 64e-6,
+            reference_frequency: 0.1,
+            waviness: 2.0,
+            shortest_wavelength: 0.5,
+            longest_wavelength: 100.0,
+            length: 2000.0,
+            seed: 7,
+        }
     }
 
     /// The memo gives the profile it built before for the same data (one allocation, the

@@ -58,6 +58,10 @@ where
     for d in S::CHANNELS {
         let get = d.get;
         let loc = locate.clone();
-        out.push(Channel { name: format!("{prefix}{}", d.name), unit: d.unit, source: Source::Probe(Arc::new(move |s: &Scratch| get(loc(s)))) });
+        out.push(Channel {
+            name: format!("{prefix}{}", d.name),
+            unit: d.unit,
+            source: Source::Probe(Arc::new(move |s: &Scratch| get(loc(s)))),
+        });
     }
 }

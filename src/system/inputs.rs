@@ -15,13 +15,28 @@ use crate::table::Table1;
 pub enum Signal {
     Constant(f64),
     /// Linear from `v0` at `t0` to `v1` at `t1`, then held.
-    Ramp { t0: f64, v0: f64, t1: f64, v1: f64 },
+    Ramp {
+        t0: f64,
+        v0: f64,
+        t1: f64,
+        v1: f64,
+    },
     /// A table against time since `t0`.
-    Table { t0: f64, table: Table1 },
+    Table {
+        t0: f64,
+        table: Table1,
+    },
     /// A sine about `mean` from `t0`: amplitude a, frequency f₀ (Hz), swept linearly to f₁
     /// over `sweep` seconds (f₀ throughout when f₁ = f₀), then held at f₁. The phase is
     /// φ(τ) = 2π(f₀τ + (f₁ − f₀)τ²/(2T)) for τ ≤ T, continued at f₁ after.
-    Sine { t0: f64, mean: f64, amplitude: f64, f0: f64, f1: f64, sweep: f64 },
+    Sine {
+        t0: f64,
+        mean: f64,
+        amplitude: f64,
+        f0: f64,
+        f1: f64,
+        sweep: f64,
+    },
 }
 
 impl Signal {
@@ -302,7 +317,9 @@ impl Inputs {
                 Action::Ramp { to, duration } => Signal::Ramp { t0: t, v0: now, t1: t + duration.max(1e-12), v1: *to },
                 Action::RampBy { by, duration } => Signal::Ramp { t0: t, v0: now, t1: t + duration.max(1e-12), v1: now + by },
                 Action::Table(table) => Signal::Table { t0: t, table: table.clone() },
-                Action::Sine { amplitude, frequency, to_frequency, sweep_time } => Signal::Sine { t0: t, mean: now, amplitude: *amplitude, f0: *frequency, f1: *to_frequency, sweep: *sweep_time },
+                Action::Sine { amplitude, frequency, to_frequency, sweep_time } => {
+                    Signal::Sine { t0: t, mean: now, amplitude: *amplitude, f0: *frequency, f1: *to_frequency, sweep: *sweep_time }
+                }
             };
             self.events[k].fired_at = Some(t);
             n += 1;

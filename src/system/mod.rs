@@ -34,27 +34,27 @@ use nalgebra::Vector3;
 use crate::integrate::OdeSystem;
 use crate::model::aircraft::{AirframeEval, AirframeInputs, BodyMotion, SingleLegMass};
 use crate::model::airframe::{Airframe, AirframeParams};
-use crate::model::longitudinal::LongitudinalModel;
-use crate::model::flexible::{Mode, ModeEval};
-use crate::model::five_dof::{FiveDofModel, RollConstraint};
-use crate::model::rigid_body::RigidBodyModel;
-use crate::model::axle::{Axle, AxleEval};
-use crate::model::bogie::{BogieEval, BogieParams, MAX_AXLES};
-use crate::model::leg::{leg_coordinates, LegFrame, LegParams, StructureEval};
-use crate::model::oleo::{OleoModel, OleoParams, StrutForces};
-use crate::model::runway::RunwayParams;
-use crate::model::tyre::{TyreContact, TyreModel, TyreParams};
-use crate::model::wheel::WheelParams;
 use crate::model::antiskid::autobrake::{Autobrake, AutobrakeParams};
 use crate::model::antiskid::{AntiSkidController, AntiSkidParams};
+use crate::model::axle::{Axle, AxleEval};
+use crate::model::bogie::{BogieEval, BogieParams, MAX_AXLES};
 use crate::model::brake::{BrakeEval, BrakeModel, BrakeParams};
+use crate::model::five_dof::{FiveDofModel, RollConstraint};
+use crate::model::flexible::{Mode, ModeEval};
 use crate::model::hydraulics::{HydraulicsParams, ValveModel};
-use crate::model::steering::{SteeringEval, SteeringModel, SteeringParams};
+use crate::model::leg::{leg_coordinates, LegFrame, LegParams, StructureEval};
+use crate::model::longitudinal::LongitudinalModel;
+use crate::model::oleo::{OleoModel, OleoParams, StrutForces};
+use crate::model::rigid_body::RigidBodyModel;
+use crate::model::runway::RunwayParams;
 use crate::model::shaker::{Shaker, ShakerEval};
+use crate::model::steering::{SteeringEval, SteeringModel, SteeringParams};
+use crate::model::tyre::{TyreContact, TyreModel, TyreParams};
+use crate::model::wheel::WheelParams;
 use crate::model::{InputDecl, Subsystem};
 pub use cache::{ComponentCache, ProfileMemo};
-pub use channels::{Channel, Source};
 use channels::{at, declare};
+pub use channels::{Channel, Source};
 use energy::{feed, Ledger, Slots};
 pub use inputs::{Action, Event, Inputs, Signal, Trigger, TriggerState};
 pub use layout::StateLayout;
@@ -417,7 +417,11 @@ impl Model {
                 ledger: ledger.register::<SteeringModel>(),
             });
             let oleo_ledger = ledger.register::<OleoModel>();
-            let bogie = l.bogie.as_ref().map(|p| BogieNode { params: p.clone(), offset: layout.push_decls(&format!("{base}.bogie"), BogieParams::STATES), ledger: ledger.register::<BogieParams>() });
+            let bogie = l.bogie.as_ref().map(|p| BogieNode {
+                params: p.clone(),
+                offset: layout.push_decls(&format!("{base}.bogie"), BogieParams::STATES),
+                ledger: ledger.register::<BogieParams>(),
+            });
             // Wheels across each axle (a bogie's, front axle first).
             let per_axle = l.bogie.as_ref().and_then(|b| b.wheels_per_axle(l.wheels.len())).unwrap_or(l.wheels.len());
             let mut wheels = Vec::new();
@@ -428,15 +432,44 @@ impl Model {
                 let slip = layout.push_decls(&path, TyreModel::STATES);
                 let brake = brake_model.as_ref().map(|b| {
                     let thermal = layout.push_decls(&format!("{path}.brake"), BrakeModel::STATES);
-                    let valve = l.hydraulics.as_ref().map(|h| (ValveModel::build(&h.valve), layout.push_decls(&format!("{path}.brake.valve"), ValveModel::STATES)));
+                    let valve = l
+                        .hydraulics
+                        .as_ref()
+                        .map(|h| (ValveModel::build(&h.valve), layout.push_decls(&format!("{path}.brake.valve"), ValveModel::STATES)));
                     // Resolved against the inputs below, once they exist.
                     let pipe = l.hydraulics.as_ref().and_then(|h| Some((h.pipe.clone()?, h.gallery.clone()?, usize::MAX)));
-                    let stator = l.brake.as_ref().and_then(|p| p.stator).map(|s| (s, layout.push_decls(&format!("{path}.brake"), crate::model::brake::Stator::STATES)));
-                    BrakeNode { model: b.clone(), thermal, valve, limit_input: usize::MAX, lock_input: usize::MAX, stator, pipe, ledger: ledger.register::<BrakeModel>() }
+                    let stator = l
+                        .brake
+                        .as_ref()
+                        .and_then(|p| p.stator)
+                        .map(|s| (s, layout.push_decls(&format!("{path}.brake"), crate::model::brake::Stator::STATES)));
+                    BrakeNode {
+                        model: b.clone(),
+                        thermal,
+                        valve,
+                        limit_input: usize::MAX,
+                        lock_input: usize::MAX,
+                        stator,
+                        pipe,
+                        ledger: ledger.register::<BrakeModel>(),
+                    }
                 });
-                let lateral_slip = (t.lateral.is_some() && (airframe.lateral() || l.steering.is_some())).then(|| layout.push_decls(&path, &[crate::model::StateDecl { name: "lateral_slip", unit: "-" }]));
-                let tread_twist = (lateral_slip.is_some() && t.lateral.as_ref().is_some_and(|y| y.torsional_stiffness.is_some())).then(|| layout.push_decls(&path, &[crate::model::StateDecl { name: "tread_twist", unit: "rad" }]));
-                wheels.push(WheelNode { tyre: tyre(t), wheel: w.clone(), omega, slip, lateral_slip, brake, offset: l.structure.wheel_offset(i % per_axle, per_axle), tread_twist, axle: i / per_axle, ledger: ledger.register::<TyreModel>() });
+                let lateral_slip = (t.lateral.is_some() && (airframe.lateral() || l.steering.is_some()))
+                    .then(|| layout.push_decls(&path, &[crate::model::StateDecl { name: "lateral_slip", unit: "-" }]));
+                let tread_twist = (lateral_slip.is_some() && t.lateral.as_ref().is_some_and(|y| y.torsional_stiffness.is_some()))
+                    .then(|| layout.push_decls(&path, &[crate::model::StateDecl { name: "tread_twist", unit: "rad" }]));
+                wheels.push(WheelNode {
+                    tyre: tyre(t),
+                    wheel: w.clone(),
+                    omega,
+                    slip,
+                    lateral_slip,
+                    brake,
+                    offset: l.structure.wheel_offset(i % per_axle, per_axle),
+                    tread_twist,
+                    axle: i / per_axle,
+                    ledger: ledger.register::<TyreModel>(),
+                });
             }
             let structure_ledger = ledger.register::<LegParams>();
             // Body axes have their origin at the CG.
@@ -466,13 +499,25 @@ impl Model {
             modes.push(ModeNode { mode: Mode::build(m), offset, ledger: ledger.register::<Mode>() });
         }
         for leg in &mut legs {
-            leg.mode_shape = spec.aircraft.modes().iter().zip(&modes).enumerate().filter_map(|(k, (p, n))| p.shape.get(&leg.name).map(|&phi| (k, n.offset, phi))).collect();
+            leg.mode_shape = spec
+                .aircraft
+                .modes()
+                .iter()
+                .zip(&modes)
+                .enumerate()
+                .filter_map(|(k, (p, n))| p.shape.get(&leg.name).map(|&phi| (k, n.offset, phi)))
+                .collect();
         }
-        let names: Vec<crate::model::StateDecl> = ledger.entries().iter().map(|e| crate::model::StateDecl { name: e.name, unit: "J" }).collect();
+        let names: Vec<crate::model::StateDecl> =
+            ledger.entries().iter().map(|e| crate::model::StateDecl { name: e.name, unit: "J" }).collect();
         let ledger_offset = layout.push_decls("energy", &names);
         let mut inputs = Inputs::from_decls(&input_decls(&spec.aircraft, &spec.legs));
         for (k, (name, trigger, action)) in events.iter().enumerate() {
-            let input = inputs.index(name).ok_or_else(|| AssemblyError::UnknownInput { index: k, name: name.clone(), known: inputs.names().join(", ") })?;
+            let input = inputs.index(name).ok_or_else(|| AssemblyError::UnknownInput {
+                index: k,
+                name: name.clone(),
+                known: inputs.names().join(", "),
+            })?;
             inputs.events.push(Event { trigger: *trigger, input, action: action.clone(), fired_at: None });
         }
         for leg in &mut legs {
@@ -552,7 +597,11 @@ impl Model {
             if let Some(b) = &leg.bogie {
                 declare::<BogieParams, _>(&mut c, &format!("{p}bogie."), at(move |s: &Scratch| &s.legs[l].bogie));
                 for k in 0..b.params.axles.len() {
-                    c.push(Channel { name: format!("{p}bogie.axle[{k}].vertical_load"), unit: "N", source: Source::Probe(Arc::new(move |s: &Scratch| s.legs[l].bogie.axle_load[k])) });
+                    c.push(Channel {
+                        name: format!("{p}bogie.axle[{k}].vertical_load"),
+                        unit: "N",
+                        source: Source::Probe(Arc::new(move |s: &Scratch| s.legs[l].bogie.axle_load[k])),
+                    });
                 }
             }
             for (w, node) in leg.wheels.iter().enumerate() {
@@ -593,7 +642,12 @@ impl Model {
             }
         }
         if let Some(a) = &self.autobrake {
-            let wheels = self.legs.iter().enumerate().flat_map(|(k, l)| l.wheels.iter().enumerate().filter(|(_, n)| n.brake.is_some()).map(move |(w, n)| (k, w, n.omega))).collect();
+            let wheels = self
+                .legs
+                .iter()
+                .enumerate()
+                .flat_map(|(k, l)| l.wheels.iter().enumerate().filter(|(_, n)| n.brake.is_some()).map(move |(w, n)| (k, w, n.omega)))
+                .collect();
             s.add(Box::new(Autobrake::new(a.clone(), brake, self.airframe_offset + crate::model::aircraft::state::U, wheels)), 0.0);
         }
         s
@@ -759,7 +813,11 @@ impl Model {
             (ra, va + body.direction(&Vector3::new(0.0, 0.0, dv)))
         };
         let (axle, axle_velocity) = leg.axle.motion(&x[leg.axle_offset..]);
-        let (strut, fore, side) = if ROTATES { (body.direction(&leg.frame.strut), body.direction(&leg.frame.fore), body.direction(&leg.frame.side)) } else { (leg.frame.strut, leg.frame.fore, leg.frame.side) };
+        let (strut, fore, side) = if ROTATES {
+            (body.direction(&leg.frame.strut), body.direction(&leg.frame.fore), body.direction(&leg.frame.side))
+        } else {
+            (leg.frame.strut, leg.frame.fore, leg.frame.side)
+        };
         let (mut rel, mut vrel) = (axle - ra, axle_velocity - va);
         if ROTATES {
             // The leg axes turn with the body: the rates of the leg coordinates are the
@@ -778,13 +836,32 @@ impl Model {
             (0.0, 0.0)
         };
         let (stroke, stroke_rate, deflection, deflection_rate) = leg_coordinates(leg.structure.length, &strut, &fore, &rel, &vrel);
-        LegKinematics { axle, axle_velocity, strut, fore, stroke, stroke_rate, deflection, deflection_rate, side, side_deflection, side_rate }
+        LegKinematics {
+            axle,
+            axle_velocity,
+            strut,
+            fore,
+            stroke,
+            stroke_rate,
+            deflection,
+            deflection_rate,
+            side,
+            side_deflection,
+            side_rate,
+        }
     }
 
     /// The centre of wheel `w` of `leg` and its velocity (earth axes) at state x: the axle's,
     /// or on a bogie its axle's on the pitching beam ([`crate::model::bogie`]).
     #[inline]
-    pub fn wheel_centre(&self, leg: &LegNode, w: &WheelNode, body: &BodyMotion, kin: &LegKinematics, x: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn wheel_centre(
+        &self,
+        leg: &LegNode,
+        w: &WheelNode,
+        body: &BodyMotion,
+        kin: &LegKinematics,
+        x: &[f64],
+    ) -> (Vector3<f64>, Vector3<f64>) {
         match &leg.bogie {
             None => (kin.axle, kin.axle_velocity),
             Some(b) => {
@@ -820,7 +897,15 @@ impl Model {
 
     /// What the given triggers read at (t, x): the legs' contacts and the pitch only if one
     /// of them needs them (`deflection` and `stroke` are the per-leg buffers they fill).
-    pub fn trigger_state<'a, 't>(&self, t: f64, x: &[f64], x_start: f64, triggers: impl Iterator<Item = &'t Trigger>, deflection: &'a mut [f64], stroke: &'a mut [f64]) -> TriggerState<'a> {
+    pub fn trigger_state<'a, 't>(
+        &self,
+        t: f64,
+        x: &[f64],
+        x_start: f64,
+        triggers: impl Iterator<Item = &'t Trigger>,
+        deflection: &'a mut [f64],
+        stroke: &'a mut [f64],
+    ) -> TriggerState<'a> {
         let (distance, speed) = self.distance_and_speed(x, x_start);
         let (mut legs, mut pitch) = (false, false);
         for tr in triggers {
@@ -837,7 +922,16 @@ impl Model {
     /// `stroke` (an event evaluation has their kinematics at hand) and the distance and
     /// speed found; `pitch`: whether a trigger reads it.
     #[allow(clippy::too_many_arguments)]
-    pub fn trigger_state_from<'a>(&self, t: f64, x: &[f64], distance: f64, speed: f64, pitch: bool, deflection: &'a [f64], stroke: &'a [f64]) -> TriggerState<'a> {
+    pub fn trigger_state_from<'a>(
+        &self,
+        t: f64,
+        x: &[f64],
+        distance: f64,
+        speed: f64,
+        pitch: bool,
+        deflection: &'a [f64],
+        stroke: &'a [f64],
+    ) -> TriggerState<'a> {
         let pitch = if pitch { self.airframe.pitch(&x[self.airframe_offset..]) } else { 0.0 };
         TriggerState { time: t, distance, speed, pitch, deflection, stroke }
     }
@@ -913,12 +1007,28 @@ pub struct Workspace {
 impl Workspace {
     pub fn new(model: &Model) -> Self {
         let scratch = Scratch {
-            legs: model.legs.iter().map(|l| LegEval { tyres: vec![TyreContact::default(); l.wheels.len()], brakes: vec![BrakeEval::default(); l.wheels.len()], ..Default::default() }).collect(),
+            legs: model
+                .legs
+                .iter()
+                .map(|l| LegEval {
+                    tyres: vec![TyreContact::default(); l.wheels.len()],
+                    brakes: vec![BrakeEval::default(); l.wheels.len()],
+                    ..Default::default()
+                })
+                .collect(),
             modes: vec![ModeEval::default(); model.modes.len()],
             ..Default::default()
         };
         let n = model.legs.len();
-        Self { scratch, inputs: model.inputs.clone(), x_start: 0.0, controllers: model.controllers(), stop: None, trigger_deflection: vec![0.0; n], trigger_stroke: vec![0.0; n] }
+        Self {
+            scratch,
+            inputs: model.inputs.clone(),
+            x_start: 0.0,
+            controllers: model.controllers(),
+            stop: None,
+            trigger_deflection: vec![0.0; n],
+            trigger_stroke: vec![0.0; n],
+        }
     }
 }
 
@@ -998,7 +1108,8 @@ impl Sim {
         if m.airframe.rotates() {
             // A whole aircraft's controls (the drop mass has none).
             let control = |k: usize| m.control_inputs[k].map_or(0.0, |i| ws.inputs.value(i, t));
-            (u_air.elevator, u_air.throttle, u_air.spoiler, u_air.reverse, u_air.aileron, u_air.rudder) = (control(0), control(1), control(2), control(3), control(4), control(5));
+            (u_air.elevator, u_air.throttle, u_air.spoiler, u_air.reverse, u_air.aileron, u_air.rudder) =
+                (control(0), control(1), control(2), control(3), control(4), control(5));
             u_air.failed_engine = control(6);
         }
         let friction_input = ws.inputs.value(m.friction_input, t);
@@ -1020,10 +1131,23 @@ impl Sim {
         let mut modal_force = [0.0; MAX_MODES];
         for (leg, ev) in m.legs.iter().zip(ws.scratch.legs.iter_mut()) {
             // Kinematics down: airframe → attachment → leg frame → axle → tyre contact.
-            let LegKinematics { axle: r_axle, axle_velocity: v_axle, strut: es, fore: ep, stroke, stroke_rate, deflection: defl, deflection_rate: defl_rate, side: el, side_deflection, side_rate } = m.leg_kinematics_of::<ROTATES>(leg, &body, x);
+            let LegKinematics {
+                axle: r_axle,
+                axle_velocity: v_axle,
+                strut: es,
+                fore: ep,
+                stroke,
+                stroke_rate,
+                deflection: defl,
+                deflection_rate: defl_rate,
+                side: el,
+                side_deflection,
+                side_rate,
+            } = m.leg_kinematics_of::<ROTATES>(leg, &body, x);
             // The shaker's raised ground and its rate under the whole leg, and its force.
             let [ie, iv, iff] = leg.shaker;
-            let (raised, raise_rate, axle_force) = (ws.inputs.value(ie, t), ws.inputs.value(iv, t) + ws.inputs.rate(ie, t), ws.inputs.value(iff, t));
+            let (raised, raise_rate, axle_force) =
+                (ws.inputs.value(ie, t), ws.inputs.value(iv, t) + ws.inputs.rate(ie, t), ws.inputs.value(iff, t));
             let (h, dh, dhy) = if flat { (0.0, 0.0, 0.0) } else { m.runway.profile(r_axle.x, r_axle.y) };
             let h = h + raised;
             let dry = m.runway_dry;
@@ -1049,7 +1173,11 @@ impl Sim {
                 yaw_rate += x[st.offset + 1];
                 trail = st.model.trail;
             }
-            let (v_fwd, v_lat) = if leg.axle.planar && leg.steering.is_none() { (v_axle.x, 0.0) } else { (v_axle.x * e_f.x + v_axle.y * e_f.y, v_axle.x * e_l.x + v_axle.y * e_l.y - trail * yaw_rate) };
+            let (v_fwd, v_lat) = if leg.axle.planar && leg.steering.is_none() {
+                (v_axle.x, 0.0)
+            } else {
+                (v_axle.x * e_f.x + v_axle.y * e_f.y, v_axle.x * e_l.x + v_axle.y * e_l.y - trail * yaw_rate)
+            };
             let at_axle = ContactPoint { r: r_axle, v: v_axle, h, dh, dhy, lambda, v_fwd, v_lat, ..Default::default() };
             // A bogie's axles, each where the beam's pitch puts it, on the runway under it.
             let on_beam = leg.bogie.as_ref().map(|b| {
@@ -1089,7 +1217,11 @@ impl Sim {
                 // A wheel off the axle's centre rolls at its own speed while the group yaws.
                 let v_fwd = pt.v_fwd - w.offset * yaw_rate;
                 let v_lat = pt.v_lat;
-                let lambda = if dry { pt.lambda } else { friction_input * m.runway.friction_for(pt.r.x, v_fwd, w.tyre.peak_friction(), &w.tyre.wet) };
+                let lambda = if dry {
+                    pt.lambda
+                } else {
+                    friction_input * m.runway.friction_for(pt.r.x, v_fwd, w.tyre.peak_friction(), &w.tyre.wet)
+                };
                 // Only a contact left as evaluated (no side force added) is a twin's, so a
                 // wheel with a lateral slip state neither has nor is one.
                 let key = w.lateral_slip.is_none().then(|| (Arc::as_ptr(&w.tyre), [delta, delta_rate, v_fwd, omega, x[w.slip], lambda]));
@@ -1142,7 +1274,15 @@ impl Sim {
                                 let tube = s.torque(&x[*o..]);
                                 let rate = x[*o + 1];
                                 let hold = (s.inertia * tyre_torque + iw * tube) / (iw + s.inertia);
-                                let mut e = b.model.evaluate(p, locked, omega + carried - rate, hold, iw * s.inertia / (iw + s.inertia), &x[b.thermal..], &mut d[b.thermal..]);
+                                let mut e = b.model.evaluate(
+                                    p,
+                                    locked,
+                                    omega + carried - rate,
+                                    hold,
+                                    iw * s.inertia / (iw + s.inertia),
+                                    &x[b.thermal..],
+                                    &mut d[b.thermal..],
+                                );
                                 d[*o] = rate;
                                 d[*o + 1] = (e.torque - tube) / s.inertia;
                                 e.reaction = tube;
@@ -1196,9 +1336,17 @@ impl Sim {
             }
             // Forces up: bending and strut between axle and airframe.
             let planar = leg.axle.planar;
-            let st = if planar { leg.structure.bending(defl, defl_rate) } else { leg.structure.bending_3d(defl, defl_rate, side_deflection, side_rate) };
+            let st = if planar {
+                leg.structure.bending(defl, defl_rate)
+            } else {
+                leg.structure.bending_3d(defl, defl_rate, side_deflection, side_rate)
+            };
             let strut = leg.oleo.forces(stroke, stroke_rate, st.bending);
-            let ground = if leg.axle.planar && leg.steering.is_none() { Vector3::new(-drag - slope, 0.0, -fz) } else { -e_f * drag + e_l * side + Vector3::new(-slope, -slope_y, -fz) };
+            let ground = if leg.axle.planar && leg.steering.is_none() {
+                Vector3::new(-drag - slope, 0.0, -fz)
+            } else {
+                -e_f * drag + e_l * side + Vector3::new(-slope, -slope_y, -fz)
+            };
             // The swivel: the tyres' yaw torque against the links, actuator and damper,
             // whose reaction turns the airframe about the strut. Without one the tyres'
             // yaw torque (aligning and tread moments) acts on the airframe directly.
@@ -1237,7 +1385,10 @@ impl Sim {
                 // The leg is a massless link to its unsprung mass: its force acts on the
                 // airframe with the moment it has at the axle, and its brakes' torque
                 // reacts on the airframe (the couple of the ground drag below the axle).
-                m_air += (r_axle - body.position).cross(&f_leg) - axle_axis * brake_reaction + es * steer_reaction + Vector3::z() * tyre_yaw + bogie_reaction;
+                m_air += (r_axle - body.position).cross(&f_leg) - axle_axis * brake_reaction
+                    + es * steer_reaction
+                    + Vector3::z() * tyre_yaw
+                    + bogie_reaction;
                 brake_reaction = 0.0;
             }
             let rates = &mut d[lo..];

@@ -66,7 +66,9 @@ impl Schedule {
     /// Runs every controller due at time t (within `tolerance`); how many ran.
     pub fn run_due(&mut self, t: f64, tolerance: f64, x: &[f64], scratch: &Scratch, inputs: &mut Inputs) -> usize {
         let mut n = 0;
-        for (((c, next), origin), count) in self.controllers.iter_mut().zip(self.next.iter_mut()).zip(&self.origin).zip(self.count.iter_mut()) {
+        for (((c, next), origin), count) in
+            self.controllers.iter_mut().zip(self.next.iter_mut()).zip(&self.origin).zip(self.count.iter_mut())
+        {
             if t >= *next - tolerance {
                 c.update(t, x, scratch, inputs);
                 // The grid of instants, not the instant it ran at: no drift with RK4.

@@ -187,7 +187,15 @@ impl AntiSkidController {
     /// aircraft's ground speed.
     pub fn new(law: Box<dyn AntiSkidLaw>, wheels: Vec<WheelRef>, brake_input: usize, speed_index: usize) -> Self {
         let n = wheels.len();
-        Self { law, wheels, samples: vec![WheelSample::default(); n], limits: vec![f64::INFINITY; n], brake_input, speed_index, last_t: None }
+        Self {
+            law,
+            wheels,
+            samples: vec![WheelSample::default(); n],
+            limits: vec![f64::INFINITY; n],
+            brake_input,
+            speed_index,
+            last_t: None,
+        }
     }
 }
 
@@ -215,7 +223,11 @@ impl AntiSkidController {
         let brake = model.brake_input()?;
         let wheels: Vec<WheelRef> = legs
             .iter()
-            .flat_map(|&leg| model.legs[leg].wheels.iter().enumerate().filter_map(move |(wheel, n)| n.brake.as_ref().map(|b| WheelRef { leg, wheel, omega: n.omega, limit_input: b.limit_input })))
+            .flat_map(|&leg| {
+                model.legs[leg].wheels.iter().enumerate().filter_map(move |(wheel, n)| {
+                    n.brake.as_ref().map(|b| WheelRef { leg, wheel, omega: n.omega, limit_input: b.limit_input })
+                })
+            })
             .collect();
         if wheels.is_empty() {
             return None;
@@ -232,11 +244,22 @@ impl SampledController for AntiSkidController {
         for (s, w) in self.samples.iter_mut().zip(&self.wheels) {
             let leg = &scratch.legs[w.leg];
             let tyre = &leg.tyres[w.wheel];
-            *s = WheelSample { omega: x[w.omega], rolling_radius: tyre.rolling_radius, vertical_load: tyre.vertical, brake_pressure: leg.brakes[w.wheel].pressure };
+            *s = WheelSample {
+                omega: x[w.omega],
+                rolling_radius: tyre.rolling_radius,
+                vertical_load: tyre.vertical,
+                brake_pressure: leg.brakes[w.wheel].pressure,
+            };
         }
         let dt = self.last_t.map_or(0.0, |l| t - l);
         self.last_t = Some(t);
-        let input = AntiSkidInput { t, dt, metered_pressure: inputs.value(self.brake_input, t), wheels: &self.samples, ground_speed: x[self.speed_index] };
+        let input = AntiSkidInput {
+            t,
+            dt,
+            metered_pressure: inputs.value(self.brake_input, t),
+            wheels: &self.samples,
+            ground_speed: x[self.speed_index],
+        };
         self.law.update(&input, &mut self.limits);
         for (w, l) in self.wheels.iter().zip(&self.limits) {
             inputs.hold(w.limit_input, *l);

@@ -56,7 +56,12 @@ pub struct OnOff {
 impl OnOff {
     pub fn new(p: OnOffParams, wheels: usize) -> Self {
         let d = Deceleration { filter: p.filter, ..Default::default() };
-        Self { reference: ReferenceSpeed { value: 0.0, max_deceleration: p.reference_deceleration }, decel: vec![d; wheels], released: vec![false; wheels], p }
+        Self {
+            reference: ReferenceSpeed { value: 0.0, max_deceleration: p.reference_deceleration },
+            decel: vec![d; wheels],
+            released: vec![false; wheels],
+            p,
+        }
     }
 }
 

@@ -89,7 +89,12 @@ pub struct PressureBias {
 
 impl PressureBias {
     pub fn new(p: PressureBiasParams, wheels: usize) -> Self {
-        let w = WheelState { decel: Deceleration { filter: p.filter, ..Default::default() }, ceiling: f64::INFINITY, skidding: false, spun_up: false };
+        let w = WheelState {
+            decel: Deceleration { filter: p.filter, ..Default::default() },
+            ceiling: f64::INFINITY,
+            skidding: false,
+            spun_up: false,
+        };
         Self { reference: ReferenceSpeed { value: 0.0, max_deceleration: p.reference_deceleration }, wheels: vec![w; wheels], p }
     }
 }

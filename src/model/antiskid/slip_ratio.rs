@@ -40,7 +40,12 @@ impl SlipRatioParams {
         c.rule(self.target_slip > 0.0 && self.target_slip < 1.0, "target_slip", self.target_slip, "must lie in (0, 1)");
         c.non_negative("proportional_gain", self.proportional_gain);
         c.non_negative("integral_gain", self.integral_gain);
-        c.rule(self.proportional_gain > 0.0 || self.integral_gain > 0.0, "proportional_gain", self.proportional_gain, "give a proportional or an integral gain");
+        c.rule(
+            self.proportional_gain > 0.0 || self.integral_gain > 0.0,
+            "proportional_gain",
+            self.proportional_gain,
+            "give a proportional or an integral gain",
+        );
     }
     pub fn number_mut(&mut self, path: &str) -> Option<&mut f64> {
         Some(match path {

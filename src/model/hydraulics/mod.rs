@@ -38,7 +38,12 @@ impl HydraulicsParams {
         if let Some(g) = &self.gallery {
             g.check(c);
         }
-        c.rule(self.pipe.is_some() == self.gallery.is_some(), if self.pipe.is_some() { "gallery" } else { "pipe" }, "missing", "a pipe ends in the gallery orifice and brake volume: give [pipe] and [gallery] together");
+        c.rule(
+            self.pipe.is_some() == self.gallery.is_some(),
+            if self.pipe.is_some() { "gallery" } else { "pipe" },
+            "missing",
+            "a pipe ends in the gallery orifice and brake volume: give [pipe] and [gallery] together",
+        );
     }
 }
 

@@ -86,7 +86,8 @@ pub struct GalleryParams {
 impl PipeParams {
     /// Korteweg's wave speed (m/s).
     pub fn wave_speed(&self) -> f64 {
-        (self.bulk_modulus / self.oil_density).sqrt() / (1.0 + self.bulk_modulus * self.bore / (self.wall_modulus * self.wall_thickness)).sqrt()
+        (self.bulk_modulus / self.oil_density).sqrt()
+            / (1.0 + self.bulk_modulus * self.bore / (self.wall_modulus * self.wall_thickness)).sqrt()
     }
 
     /// Steps per sample k and the wave speed fitted to the grid (m/s).
@@ -97,7 +98,15 @@ impl PipeParams {
     }
 
     pub fn check(&self, c: &mut Checks) {
-        for (n, v) in [("pipe.length", self.length), ("pipe.bore", self.bore), ("pipe.wall_thickness", self.wall_thickness), ("pipe.wall_modulus", self.wall_modulus), ("pipe.bulk_modulus", self.bulk_modulus), ("pipe.oil_density", self.oil_density), ("pipe.sample_period", self.sample_period)] {
+        for (n, v) in [
+            ("pipe.length", self.length),
+            ("pipe.bore", self.bore),
+            ("pipe.wall_thickness", self.wall_thickness),
+            ("pipe.wall_modulus", self.wall_modulus),
+            ("pipe.bulk_modulus", self.bulk_modulus),
+            ("pipe.oil_density", self.oil_density),
+            ("pipe.sample_period", self.sample_period),
+        ] {
             c.positive(n, v);
         }
         c.non_negative("pipe.friction_factor", self.friction_factor);
@@ -179,7 +188,8 @@ impl Pipe {
         let area = std::f64::consts::PI * 0.25 * p.bore * p.bore;
         let n = p.reaches + 1;
         let dx = p.length / p.reaches as f64;
-        let end = gallery.map(|g| (g.discharge_coefficient * g.orifice_area * (2.0 / p.oil_density).sqrt(), g.volume / p.bulk_modulus + g.compliance));
+        let end = gallery
+            .map(|g| (g.discharge_coefficient * g.orifice_area * (2.0 / p.oil_density).sqrt(), g.volume / p.bulk_modulus + g.compliance));
         Self {
             b: p.oil_density * a / area,
             r: p.friction_factor * p.oil_density * dx / (2.0 * p.bore * area * area),
@@ -286,7 +296,18 @@ mod tests {
 
     /// A 20 m steel line of 10 mm bore with oil: a = 1328/√(1 + K·D/(E·e)).
     fn line(friction: f64) -> PipeParams {
-        PipeParams { length: 20.0, bore: 0.01, wall_thickness: 0.001, wall_modulus: 2.0e11, bulk_modulus: 1.5e9, oil_density: 850.0, friction_factor: friction, viscosity: 0.0, reaches: 20, sample_period: 0.0008 }
+        PipeParams {
+            length: 20.0,
+            bore: 0.01,
+            wall_thickness: 0.001,
+            wall_modulus: 2.0e11,
+            bulk_modulus: 1.5e9,
+            oil_density: 850.0,
+            friction_factor: friction,
+            viscosity: 0.0,
+            reaches: 20,
+            sample_period: 0.0008,
+        }
     }
 
     /// A line flowing steadily at Q₀ from a reservoir at p₀ into a valve that closes at

@@ -39,14 +39,27 @@ pub struct ValveParams {
 impl ValveParams {
     pub fn check(&self, c: &mut Checks) {
         c.positive("valve.supply_pressure", self.supply_pressure);
-        c.rule(self.return_pressure >= 0.0 && self.return_pressure < self.supply_pressure, "valve.return_pressure", self.return_pressure, "must lie in [0, supply_pressure)");
+        c.rule(
+            self.return_pressure >= 0.0 && self.return_pressure < self.supply_pressure,
+            "valve.return_pressure",
+            self.return_pressure,
+            "must lie in [0, supply_pressure)",
+        );
         match (self.time_constant, self.natural_frequency, self.damping_ratio) {
             (Some(t), None, None) => c.positive("valve.time_constant", t),
             (None, Some(w), Some(z)) => {
                 c.positive("valve.natural_frequency", w);
                 c.positive("valve.damping_ratio", z);
             }
-            _ => c.rule(false, "valve", format!("time_constant = {:?}, natural_frequency = {:?}, damping_ratio = {:?}", self.time_constant, self.natural_frequency, self.damping_ratio), "give time_constant (first order) or natural_frequency and damping_ratio (second order)"),
+            _ => c.rule(
+                false,
+                "valve",
+                format!(
+                    "time_constant = {:?}, natural_frequency = {:?}, damping_ratio = {:?}",
+                    self.time_constant, self.natural_frequency, self.damping_ratio
+                ),
+                "give time_constant (first order) or natural_frequency and damping_ratio (second order)",
+            ),
         }
         if let Some(r) = self.rate_limit {
             c.positive("valve.rate_limit", r);
@@ -119,7 +132,7 @@ impl Subsystem for ValveModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrate::{Dopri5, AdaptiveOptions, NoEvents, OdeSystem, StepOutcome};
+    use crate::integrate::{AdaptiveOptions, Dopri5, NoEvents, OdeSystem, StepOutcome};
 
     struct Step(ValveModel, f64);
     impl OdeSystem for Step {
@@ -141,7 +154,14 @@ mod tests {
     }
 
     fn first(rate: Option<f64>) -> ValveParams {
-        ValveParams { supply_pressure: 20.7e6, return_pressure: 0.0, time_constant: Some(0.04), natural_frequency: None, damping_ratio: None, rate_limit: rate }
+        ValveParams {
+            supply_pressure: 20.7e6,
+            return_pressure: 0.0,
+            time_constant: Some(0.04),
+            natural_frequency: None,
+            damping_ratio: None,
+            rate_limit: rate,
+        }
     }
 
     /// The first-order valve's step response reaches 1 − e⁻¹ = 63.2 % of the step at
@@ -167,7 +187,14 @@ mod tests {
     #[test]
     fn second_order_overshoot() {
         let (w, z) = (200.0, 0.5);
-        let p = ValveParams { supply_pressure: 20.7e6, return_pressure: 0.0, time_constant: None, natural_frequency: Some(w), damping_ratio: Some(z), rate_limit: None };
+        let p = ValveParams {
+            supply_pressure: 20.7e6,
+            return_pressure: 0.0,
+            time_constant: None,
+            natural_frequency: Some(w),
+            damping_ratio: Some(z),
+            rate_limit: None,
+        };
         let wd = w * (1.0f64 - z * z).sqrt();
         let x = response(&p, 10e6, std::f64::consts::PI / wd);
         let over = (-std::f64::consts::PI * z / (1.0f64 - z * z).sqrt()).exp();

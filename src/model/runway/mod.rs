@@ -247,7 +247,11 @@ impl RunwayParams {
     }
 
     /// [`Self::prepare`], the random profile built by `random` (a memo's, to share it).
-    pub fn prepare_with(&mut self, csv: Option<(&std::path::Path, &str)>, random: impl FnOnce(&RandomProfile) -> Arc<BuiltProfile>) -> Result<(), (String, String, String)> {
+    pub fn prepare_with(
+        &mut self,
+        csv: Option<(&std::path::Path, &str)>,
+        random: impl FnOnce(&RandomProfile) -> Arc<BuiltProfile>,
+    ) -> Result<(), (String, String, String)> {
         self.tables.clear();
         if let Some(m) = &self.measured {
             let Some((path, text)) = csv else { return Err(("measured.file".into(), format!("\"{}\"", m.file), "cannot be read".into())) };
@@ -410,7 +414,12 @@ mod tests {
         assert!((dy + 0.015 * 20.0 / (400.0f64 + b * b).sqrt()).abs() < 1e-15);
         assert_eq!(r.profile(0.0, 0.0), (0.0, 0.01, 0.0));
         assert!(r.profile(0.0, -20.0).2 > 0.0);
-        let bump = |f: Option<f64>| RunwayParams { friction_scale: 1.0, bumps: vec![Bump { start: 10.0, length: 0.4, height: 0.02 }], footprint_length: f, ..Default::default() };
+        let bump = |f: Option<f64>| RunwayParams {
+            friction_scale: 1.0,
+            bumps: vec![Bump { start: 10.0, length: 0.4, height: 0.02 }],
+            footprint_length: f,
+            ..Default::default()
+        };
         assert!((bump(None).profile(10.2, 0.0).0 - 0.02).abs() < 1e-15);
         // Gauss's five points integrate 1 − cos(2π u) over a whole wave to 1e-4.
         let env = bump(Some(0.4)).profile(10.2, 0.0).0;
@@ -442,7 +451,13 @@ mod tests {
     #[test]
     fn surfaces_scale_the_tyre_peak() {
         let p = 222.0 * PSI;
-        let r = RunwayParams { surface: Surface::Wet, hydroplaning_friction: 0.05, friction_scale: 1.0, friction_patches: vec![FrictionPatch { start: 300.0, length: 100.0, friction_scale: 1.0, surface: Some(Surface::Flooded) }], ..Default::default() };
+        let r = RunwayParams {
+            surface: Surface::Wet,
+            hydroplaning_friction: 0.05,
+            friction_scale: 1.0,
+            friction_patches: vec![FrictionPatch { start: 300.0, length: 100.0, friction_scale: 1.0, surface: Some(Surface::Flooded) }],
+            ..Default::default()
+        };
         let w = WetCurve::for_pressure(p);
         assert!((r.friction_for(0.0, 50.0, 0.8, &w) * 0.8 - wet_runway_friction(50.0, p)).abs() < 1e-12);
         let vp = hydroplaning_speed(p);

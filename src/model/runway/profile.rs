@@ -283,10 +283,16 @@ impl MeasuredProfile {
     pub fn parse(&self, text: &str, path: &Path) -> Result<BuiltProfile, (String, String, String)> {
         let at = |row: usize| format!("{} row {row}", path.display());
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-        let Some((_, header)) = lines.next() else { return Err(("measured.file".into(), path.display().to_string(), "has no header row".into())) };
+        let Some((_, header)) = lines.next() else {
+            return Err(("measured.file".into(), path.display().to_string(), "has no header row".into()));
+        };
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
         if names.len() < 2 {
-            return Err(("measured.file".into(), path.display().to_string(), format!("header `{header}` must name the distance and at least one elevation column")));
+            return Err((
+                "measured.file".into(),
+                path.display().to_string(),
+                format!("header `{header}` must name the distance and at least one elevation column"),
+            ));
         }
         let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
         for (i, line) in lines {
@@ -324,20 +330,32 @@ impl MeasuredProfile {
         };
         let tracks = if self.tracks.is_empty() {
             if names.len() != 2 {
-                return Err(("measured.tracks".into(), format!("{} elevation columns", names.len() - 1), "must give each column's lateral position when the file has more than one".into()));
+                return Err((
+                    "measured.tracks".into(),
+                    format!("{} elevation columns", names.len() - 1),
+                    "must give each column's lateral position when the file has more than one".into(),
+                ));
             }
             vec![(0.0, samples(&cols[1]))]
         } else {
             let mut t = Vec::new();
             for (i, tr) in self.tracks.iter().enumerate() {
                 let Some(c) = names.iter().skip(1).position(|n| *n == tr.column) else {
-                    return Err((format!("measured.tracks[{i}].column"), format!("\"{}\"", tr.column), format!("is not a column of {} (columns: {})", path.display(), names[1..].join(", "))));
+                    return Err((
+                        format!("measured.tracks[{i}].column"),
+                        format!("\"{}\"", tr.column),
+                        format!("is not a column of {} (columns: {})", path.display(), names[1..].join(", ")),
+                    ));
                 };
                 t.push((tr.y, samples(&cols[c + 1])));
             }
             t.sort_by(|a, b| a.0.total_cmp(&b.0));
             if t.windows(2).any(|w| w[0].0 == w[1].0) {
-                return Err(("measured.tracks".into(), format!("{:?}", t.iter().map(|x| x.0).collect::<Vec<_>>()), "two tracks at one lateral position".into()));
+                return Err((
+                    "measured.tracks".into(),
+                    format!("{:?}", t.iter().map(|x| x.0).collect::<Vec<_>>()),
+                    "two tracks at one lateral position".into(),
+                ));
             }
             t
         };
@@ -380,7 +398,15 @@ mod tests {
     }
 
     fn class_b() -> RandomProfile {
-        RandomProfile { psd_at_reference: 64e-6, reference_frequency: 0.1, waviness: 2.0, shortest_wavelength: 0.5, longest_wavelength: 100.0, length: 2000.0, seed: 7 }
+        RandomProfile {
+            psd_at_reference: 64e-6,
+            reference_frequency: 0.1,
+            waviness: 2.0,
+            shortest_wavelength: 0.5,
+            longest_wavelength: 100.0,
+            length: 2000.0,
+            seed: 7,
+        }
     }
 
     /// The generated profile has the PSD it was generated from: its periodogram over one
@@ -441,7 +467,8 @@ mod tests {
             let (h0, h1, d0, d1) = (s.h[i], s.h[j], dh[i] * dx, dh[j] * dx);
             let (t2, t3) = (t * t, t * t * t);
             let h = (2.0 * t3 - 3.0 * t2 + 1.0) * h0 + (t3 - 2.0 * t2 + t) * d0 + (3.0 * t2 - 2.0 * t3) * h1 + (t3 - t2) * d1;
-            let dh = ((6.0 * t2 - 6.0 * t) * h0 + (3.0 * t2 - 4.0 * t + 1.0) * d0 + (6.0 * t - 6.0 * t2) * h1 + (3.0 * t2 - 2.0 * t) * d1) / dx;
+            let dh =
+                ((6.0 * t2 - 6.0 * t) * h0 + (3.0 * t2 - 4.0 * t + 1.0) * d0 + (6.0 * t - 6.0 * t2) * h1 + (3.0 * t2 - 2.0 * t) * d1) / dx;
             (h, dh)
         };
         let scale = s.h.iter().fold(0.0f64, |a, h| a.max(h.abs()));
@@ -476,7 +503,10 @@ mod tests {
     fn measured_profile_reads_and_interpolates() {
         let two = "distance,left,right\n0,0,0\n1,0.01,0.03\n2,0.02,0.02\n3,0,0\n";
         let p = Path::new("p.csv");
-        let m = MeasuredProfile { file: "p.csv".into(), tracks: vec![Track { column: "right".into(), y: 3.0 }, Track { column: "left".into(), y: -3.0 }] };
+        let m = MeasuredProfile {
+            file: "p.csv".into(),
+            tracks: vec![Track { column: "right".into(), y: 3.0 }, Track { column: "left".into(), y: -3.0 }],
+        };
         let b = m.parse(two, p).unwrap();
         assert_eq!(b.eval(1.0, -3.0).0, 0.01);
         assert_eq!(b.eval(1.0, 3.0).0, 0.03);
@@ -484,7 +514,9 @@ mod tests {
         assert!((h - 0.02).abs() < 1e-15 && (dy - 0.02 / 6.0).abs() < 1e-15);
         assert_eq!(b.eval(-5.0, -9.0), (0.0, 0.0, 0.0));
         assert_eq!(b.eval(10.0, 9.0).0, 0.0);
-        let e = MeasuredProfile { file: "bad.csv".into(), tracks: vec![] }.parse("distance,h\n0,0\n2,0.01\n1,0\n", Path::new("bad.csv")).unwrap_err();
+        let e = MeasuredProfile { file: "bad.csv".into(), tracks: vec![] }
+            .parse("distance,h\n0,0\n2,0.01\n1,0\n", Path::new("bad.csv"))
+            .unwrap_err();
         assert!(e.0 == "bad.csv row 4" && e.2.contains("must increase"), "{e:?}");
         let e = MeasuredProfile { file: "p.csv".into(), tracks: vec![] }.parse(two, p).unwrap_err();
         assert!(e.0 == "measured.tracks", "{e:?}");

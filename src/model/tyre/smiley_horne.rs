@@ -200,7 +200,11 @@ mod tests {
         assert!((e.lateral_stiffness / ky - 1.0).abs() < 1e-9 && (ky / 1.35764e6 - 1.0).abs() < 1e-5, "{ky}");
         assert!((e.cornering_power / n - 1.0).abs() < 1e-9 && (n / 1.03827e6 - 1.0).abs() < 1e-5, "{n}");
         assert!((e.cornering_coefficient - n / 204.6e3).abs() < 1e-9);
-        assert!((e.relaxation_length - (n / ky - a)).abs() < 1e-9 && (e.relaxation_length - 0.4793).abs() < 1e-4, "{}", e.relaxation_length);
+        assert!(
+            (e.relaxation_length - (n / ky - a)).abs() < 1e-9 && (e.relaxation_length - 0.4793).abs() < 1e-4,
+            "{}",
+            e.relaxation_length
+        );
         assert!((e.lateral_stiffness * (e.relaxation_length + e.half_length) / e.cornering_power - 1.0).abs() < 1e-12);
         assert!((e.torsional_stiffness - e.cornering_power * string_trail(e.relaxation_length, e.half_length)).abs() < 1e-6);
     }
@@ -235,7 +239,10 @@ mod tests {
         assert!(c.errors.is_empty(), "{:?}", c.errors);
         let e = lateral_estimate(&p, p.rated_load).unwrap();
         let law = TyreModel::build(&p).lateral.unwrap();
-        assert_eq!((law.cornering, law.sigma, law.trail, law.half_length), (e.cornering_coefficient, e.relaxation_length, e.pneumatic_trail, Some(e.half_length)));
+        assert_eq!(
+            (law.cornering, law.sigma, law.trail, law.half_length),
+            (e.cornering_coefficient, e.relaxation_length, e.pneumatic_trail, Some(e.half_length))
+        );
         assert_eq!(law.torsion, Some(2e5));
         *p.number_mut("inflation_pressure").unwrap() = 1.2e6;
         let lower = TyreModel::build(&p).lateral.unwrap();
