@@ -6,6 +6,7 @@
 //!   Parquet parts, manifest), without the envelope post-processing.
 //! - `case_config_only`: the configuration patch and check alone, the part of a case that
 //!   is not simulation.
+//!
 //! Cases per second = 200 / time; parallel efficiency = t1 / (2·t2).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};

@@ -2,7 +2,7 @@
 //! It is the only place that prints, shows progress or handles signals.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -312,7 +312,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn load(config: &PathBuf, overrides: &[String]) -> Result<gearsim::config::Config, ExitCode> {
+fn load(config: &Path, overrides: &[String]) -> Result<gearsim::config::Config, ExitCode> {
     let cfg = gearsim::config::load(config, overrides).map_err(|e| {
         let problems = e.problems();
         eprintln!("error: {} has {} problem{}:", config.display(), problems.len(), if problems.len() == 1 { "" } else { "s" });
@@ -404,7 +404,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
-fn load_study(path: &PathBuf) -> Result<gearsim::study::Study, ExitCode> {
+fn load_study(path: &Path) -> Result<gearsim::study::Study, ExitCode> {
     let s = gearsim::study::Study::load(path).map_err(|e| {
         let problems = e.problems();
         eprintln!("error: {} has {} problem{}:", path.display(), problems.len(), if problems.len() == 1 { "" } else { "s" });

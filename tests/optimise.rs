@@ -123,9 +123,9 @@ fn hs071_reaches_the_published_optimum_from_an_infeasible_start() {
     }
 }
 
-/// Hock & Schittkowski problem 35 (Beale's): min 9 − 8x₁ − 6x₂ − 4x₃ + 2x₁² + 2x₂² + x₃²
-/// + 2x₁x₂ + 2x₁x₃ s.t. x₁ + x₂ + 2x₃ ≤ 3, x ≥ 0, from (0.5, 0.5, 0.5); published optimum
-/// f* = 1/9 at (4/3, 7/9, 4/9).
+/// Hock & Schittkowski problem 35 (Beale's): min 9 − 8x₁ − 6x₂ − 4x₃ + 2x₁² + 2x₂² + x₃² +
+/// 2x₁x₂ + 2x₁x₃ s.t. x₁ + x₂ + 2x₃ ≤ 3, x ≥ 0, from (0.5, 0.5, 0.5); published
+/// optimum f* = 1/9 at (4/3, 7/9, 4/9).
 #[test]
 fn hs035_reaches_the_published_optimum() {
     let p = Fns {

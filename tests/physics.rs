@@ -532,7 +532,7 @@ fn rows_between_steps_leave_the_integration_untouched() {
     assert_eq!(b.evaluations, a.evaluations + 2 * (t1.len() - 1), "one evaluation a row between");
     for name in ["time", "aircraft.x", "gear.nose.vertical_load"] {
         let (c1, c3) = (column(&one, name), column(&three, name));
-        assert_eq!(bits(&c1), bits(&c3.iter().step_by(3).copied().collect::<Vec<_>>()), "{name} at the steps' ends");
+        assert_eq!(bits(c1), bits(&c3.iter().step_by(3).copied().collect::<Vec<_>>()), "{name} at the steps' ends");
     }
     let x = column(&three, "aircraft.x");
     for k in 0..t1.len() - 1 {

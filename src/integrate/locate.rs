@@ -88,7 +88,7 @@ impl EventTracker {
                     side = -1;
                 }
             }
-            if best.map_or(true, |(tb, _)| b < tb) {
+            if best.is_none_or(|(tb, _)| b < tb) {
                 best = Some((b, i));
             }
         }

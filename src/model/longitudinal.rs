@@ -183,6 +183,7 @@ impl LongitudinalModel {
     /// Derivatives of `[x, z, u, w, θ, q]` given the gear's force and pitching moment about
     /// the CG (earth axes), the inputs and the whole aircraft's weight (for prescribed lift).
     #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
     pub fn derivatives(
         &self,
         x: &[f64],

@@ -692,6 +692,7 @@ impl TyreModel {
     ///   beyond, turning the wheel towards its direction of travel;
     /// - the tread-width moment M_κ = −κ·r/max(V, 1 m/s).
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     pub fn side(&self, c: &mut TyreContact, vx: f64, vy: f64, r: f64, s: f64, friction_scale: f64, step: f64) {
         let Some(law) = &self.lateral else { return };
         c.lateral_slip = s;

@@ -29,6 +29,10 @@
 
 use super::qp::{self, Qp};
 
+/// A subproblem's solution: the step d, the model merit, the multipliers per objective
+/// component and per constraint (in the problem's order).
+type Subproblem = (Vec<f64>, f64, Vec<f64>, Vec<f64>);
+
 /// A constraint's sense.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Sense {
@@ -289,15 +293,7 @@ impl<P: Problem> Driver<'_, P> {
     /// Builds and solves the subproblem. `consts` are the objective and constraint values
     /// used as the constant terms (the point's own, or the trial's for a second-order
     /// correction, minus the linear term of the first step). Returns (d, model merit, duals).
-    fn subproblem(
-        &self,
-        x: &[f64],
-        fc: &Point,
-        jac: &Jacobian,
-        b: &[f64],
-        radius: f64,
-        rho: f64,
-    ) -> Result<(Vec<f64>, f64, Vec<f64>, Vec<f64>), SqpError> {
+    fn subproblem(&self, x: &[f64], fc: &Point, jac: &Jacobian, b: &[f64], radius: f64, rho: f64) -> Result<Subproblem, SqpError> {
         let n = x.len();
         let nf = fc.f.len();
         let le: Vec<usize> = (0..fc.c.len()).filter(|&j| self.senses[j] == Sense::Le).collect();

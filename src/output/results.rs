@@ -70,7 +70,7 @@ pub fn run_to_folder(cfg: &Config, dir: &Path, observer: &mut dyn Observer) -> R
         started_utc: started,
         wall_time_s: result.wall_time_s,
         inputs: cfg.files.iter().map(|(p, t)| super::manifest::InputFile { path: p.display().to_string(), text: t.clone() }).collect(),
-        resolved: &*cfg.resolved,
+        resolved: &cfg.resolved,
         trim: &result.trim,
         solver: &cfg.solver,
         status: &result.outcome.status,

@@ -126,6 +126,14 @@ impl Recorder for History {
     }
 }
 
+/// Records nothing.
+pub struct Discard;
+
+impl Recorder for Discard {
+    fn begin(&mut self, _: &[Channel]) {}
+    fn record(&mut self, _: f64, _: &[f64]) {}
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -145,12 +153,4 @@ mod tests {
         assert!(c[0] == 0.0 && c.windows(2).all(|w| w[1] - w[0] == d), "{:?}", &c[..5]);
         assert!(h.len() >= 50);
     }
-}
-
-/// Records nothing.
-pub struct Discard;
-
-impl Recorder for Discard {
-    fn begin(&mut self, _: &[Channel]) {}
-    fn record(&mut self, _: f64, _: &[f64]) {}
 }

@@ -469,7 +469,7 @@ fn study_report(dir: &Path) -> Result<Sections, ReportError> {
                     Some((idx, names)) => svg::XAxis::Categories { index: idx, names },
                     None => svg::XAxis::Numbers(&p.numbers),
                 };
-                b.push_str(&svg::scatter(&format!("{mname} against {}", p.name), x, &y, &sample, &crit_ref, &xl, mname));
+                b.push_str(&svg::scatter(&format!("{mname} against {}", p.name), x, y, &sample, &crit_ref, &xl, mname));
             }
             b.push_str("</div></details>");
         }
@@ -629,7 +629,8 @@ fn history_figures(dir: &Path) -> Result<String, ReportError> {
     let mut s = String::from("<div class=\"charts\">");
     let mut drawn = 0;
     for f in &figures {
-        let mut panels_data: Vec<(String, Vec<(String, Vec<f64>, Vec<f64>)>)> = Vec::new();
+        type Panel = (String, Vec<(String, Vec<f64>, Vec<f64>)>);
+        let mut panels_data: Vec<Panel> = Vec::new();
         for p in &f.panels {
             let series: Vec<(String, Vec<f64>, Vec<f64>)> = p
                 .series

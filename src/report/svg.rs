@@ -413,8 +413,9 @@ pub fn line_panels(title: &str, x_label: &str, panels: &[LinePanel], width: f64)
 fn thin(x: &[f64], y: &[f64], f: &Frame) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = Vec::new();
     // (column, lowest on screen = highest value, highest on screen)
-    let mut bucket: Option<(i64, (f64, f64), (f64, f64))> = None;
-    let flush = |out: &mut Vec<(f64, f64)>, (_, a, b): (i64, (f64, f64), (f64, f64))| {
+    type Bucket = (i64, (f64, f64), (f64, f64));
+    let mut bucket: Option<Bucket> = None;
+    let flush = |out: &mut Vec<(f64, f64)>, (_, a, b): Bucket| {
         let (first, second) = if a.0 <= b.0 { (a, b) } else { (b, a) };
         out.push(first);
         if second != first {

@@ -73,6 +73,7 @@ const SAMPLE_TOLERANCE: f64 = 1e-9;
 
 /// Integrates the case from (t0, x0) for `duration` seconds, pushing a row of the given
 /// channels at every stop of the stepper to `rec`.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate<R: Recorder>(
     sim: &mut Sim,
     x0: &[f64],

@@ -9,6 +9,7 @@
 //!   the wheel not rotating;
 //! - pre-spun drop: the mass has no forward speed and the wheel is spun up to a peripheral
 //!   speed, onto a still platform (the drop-rig way of producing spin-up loads).
+//!
 //! The lift factor λ (lift = λ·weight of the dropped assembly) is an input: a constant
 //! (CS/FAR 25.473 allows λ = 1) or programmed against time.
 //!

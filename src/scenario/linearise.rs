@@ -263,6 +263,37 @@ fn shape_of(a: &DMatrix<f64>, l: Complex<f64>, scale: f64) -> Vec<f64> {
     }
 }
 
+/// Linearises a configured case about its trimmed initial state, or about the state it
+/// reaches at time `at` (integrated with its solver and events), for the output channels
+/// named (`time` not among them).
+pub fn linearise_case(cfg: &crate::config::Config, at: Option<f64>, outputs: &[String]) -> Result<Linearisation, super::RunError> {
+    crate::with_scenario!(&cfg.scenario, s => case(s, cfg, at, outputs))
+}
+
+fn case<S: super::Scenario>(
+    s: &S,
+    cfg: &crate::config::Config,
+    at: Option<f64>,
+    outputs: &[String],
+) -> Result<Linearisation, super::RunError> {
+    let model = super::run::assemble(cfg)?;
+    let channels: Vec<Channel> =
+        super::run::select_channels(&model, outputs, &cfg.path)?.into_iter().filter(|c| c.name != "time").collect();
+    let mut sim = Sim::new(model);
+    let (mut x0, _) = s.initial_state(&mut sim).map_err(|source| super::RunError::Trim { file: cfg.path.clone(), source })?;
+    if at.is_none() {
+        s.undisturb(&sim.model, &mut x0);
+    }
+    let (t, x) = match at {
+        Some(t) if t > 0.0 => {
+            let out = super::simulate(&mut sim, &x0, 0.0, t, &cfg.solver, &[], &mut crate::record::Discard, &mut super::driver::Quiet);
+            (out.final_time, out.final_state)
+        }
+        _ => (0.0, x0),
+    };
+    Ok(linearise(&mut sim, t, &x, &channels))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,35 +341,4 @@ mod tests {
         assert!((lag.natural_frequency - 10.0 / std::f64::consts::TAU).abs() < 1e-9 && (lag.damping_ratio - 1.0).abs() < 1e-12);
         assert_eq!(lag.participation[0].0, "lag");
     }
-}
-
-/// Linearises a configured case about its trimmed initial state, or about the state it
-/// reaches at time `at` (integrated with its solver and events), for the output channels
-/// named (`time` not among them).
-pub fn linearise_case(cfg: &crate::config::Config, at: Option<f64>, outputs: &[String]) -> Result<Linearisation, super::RunError> {
-    crate::with_scenario!(&cfg.scenario, s => case(s, cfg, at, outputs))
-}
-
-fn case<S: super::Scenario>(
-    s: &S,
-    cfg: &crate::config::Config,
-    at: Option<f64>,
-    outputs: &[String],
-) -> Result<Linearisation, super::RunError> {
-    let model = super::run::assemble(cfg)?;
-    let channels: Vec<Channel> =
-        super::run::select_channels(&model, outputs, &cfg.path)?.into_iter().filter(|c| c.name != "time").collect();
-    let mut sim = Sim::new(model);
-    let (mut x0, _) = s.initial_state(&mut sim).map_err(|source| super::RunError::Trim { file: cfg.path.clone(), source })?;
-    if at.is_none() {
-        s.undisturb(&sim.model, &mut x0);
-    }
-    let (t, x) = match at {
-        Some(t) if t > 0.0 => {
-            let out = super::simulate(&mut sim, &x0, 0.0, t, &cfg.solver, &[], &mut crate::record::Discard, &mut super::driver::Quiet);
-            (out.final_time, out.final_state)
-        }
-        _ => (0.0, x0),
-    };
-    Ok(linearise(&mut sim, t, &x, &channels))
 }
