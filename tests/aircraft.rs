@@ -1222,3 +1222,51 @@ fn stability_limited_touchdown_steps_are_rarely_rejected() {
     assert!(steps > 1500, "stability-limited: {steps} steps");
     assert!(evals * 5 < steps * 6 * 6, "{evals} evaluations in {steps} steps");
 }
+
+/// A ground start at speed rolls freely from its first instant: the ground trim sets every
+/// wheel's spin and longitudinal slip steady. The shipped 6-DOF single-aisle aircraft at
+/// 40 m/s on the dry runway (the taxi-turn configuration, not steered): at t = 0 each
+/// tyre's drag is its rolling resistance c_rr·F_z within 0.1 % — the free wheel's spin
+/// equilibrium, drag·R_l = c_rr·F_z·R_l (Pacejka's wheel equation with the rolling
+/// moment) — and over the first 0.5 s it stays within 1 % of it. Started at V/R₀ with no
+/// slip, as before the trim held the wheels, they spun up through a drag of 7.4 times the
+/// rolling drag on the mains in the first 10 ms, which a rough-runway case then reported
+/// as its peak drag load. The summary calls the unsteered run straight (no turn radius of
+/// 10¹⁸ m) and lists every leg's peak loads.
+#[test]
+fn a_ground_start_rolls_freely_from_its_first_instant() {
+    let cfg = load(
+        "single_aisle_taxi_turn",
+        &[
+            "scenario.steering=0",
+            "scenario.speed=40",
+            "scenario.duration=0.5",
+            "scenario.window=0.4",
+            "output.every=1",
+            "output.channels=[\"all\"]",
+        ],
+    );
+    let r = run(&cfg);
+    let t = column(&r, "time");
+    assert_eq!(t[0], 0.0);
+    for leg in &cfg.system.legs {
+        for (w, (tyre, _)) in leg.wheels.iter().enumerate() {
+            let p = format!("gear.{}.wheel[{w}].tyre.", leg.name);
+            let (fx, fz) = (column(&r, &format!("{p}drag")), column(&r, &format!("{p}vertical_force")));
+            let c_rr = tyre.longitudinal.rolling_resistance;
+            assert!(c_rr > 0.0 && fz[0] > 1e4, "{p}: c_rr {c_rr}, F_z {}", fz[0]);
+            let ratio0 = fx[0] / (c_rr * fz[0]);
+            assert!((ratio0 - 1.0).abs() < 1e-3, "{p}: drag {} at t = 0 against c_rr·F_z {}", fx[0], c_rr * fz[0]);
+            for k in 0..t.len() {
+                let ratio = fx[k] / (c_rr * fz[k]);
+                assert!((ratio - 1.0).abs() < 1e-2, "{p}: drag {} at t = {} against c_rr·F_z {}", fx[k], t[k], c_rr * fz[k]);
+            }
+        }
+    }
+    let lines = &r.summary_lines;
+    assert!(lines.iter().any(|l| l.starts_with("straight run at ")), "{lines:?}");
+    assert!(!lines.iter().any(|l| l.contains("radius")), "{lines:?}");
+    for leg in &cfg.system.legs {
+        assert!(lines.iter().any(|l| l.trim_start().starts_with(&format!("gear.{}: peak vertical load", leg.name))), "{lines:?}");
+    }
+}

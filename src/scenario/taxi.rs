@@ -112,6 +112,9 @@ impl Taxi {
     }
 }
 
+/// A turn radius (m) past which a taxi's summary calls the run straight.
+const STRAIGHT_RADIUS: f64 = 1e5;
+
 /// The taxi's own figures: the turn, and each steered leg's shimmy response to a kick.
 pub struct TaxiFigures {
     pub turn: TurnMetrics,
@@ -154,11 +157,18 @@ impl OwnFigures for TaxiFigures {
     }
     fn summary_lines(&self, legs: &DropMetricSet) -> Vec<String> {
         let s = self.turn.summary();
-        let mut out = vec![format!(
-            "turn: {:.3} g lateral, radius {:.1} m at {:.2} m/s (over the closing window)",
-            s.lateral_acceleration, s.radius, s.speed
-        )];
-        for l in &s.legs {
+        // A straight run (a rough runway's) has no turn to report: a radius past 100 km is
+        // the roundoff of a zero lateral acceleration.
+        let straight = !(s.radius.abs() < STRAIGHT_RADIUS);
+        let mut out = vec![if straight {
+            format!("straight run at {:.2} m/s ({:.4} g lateral over the closing window)", s.speed, s.lateral_acceleration)
+        } else {
+            format!(
+                "turn: {:.3} g lateral, radius {:.1} m at {:.2} m/s (over the closing window)",
+                s.lateral_acceleration, s.radius, s.speed
+            )
+        }];
+        for l in s.legs.iter().filter(|_| !straight) {
             out.push(format!(
                 "  gear.{}: side load {:.1} kN, {:.3} of its vertical load {:.1} kN; yaw moment {:.1} kN·m mean, {:.1} peak",
                 l.name,
@@ -170,6 +180,19 @@ impl OwnFigures for TaxiFigures {
             ));
         }
         out.push(self.ride.summary_line());
+        // Every leg's peak loads over the run (CS/FAR 25.491's ground loads).
+        out.push("peak leg loads over the run:".into());
+        for l in legs.summaries() {
+            out.push(format!(
+                "  gear.{}: peak vertical load {:.1} kN at {:.2} s, peak drag load {:.1} kN at {:.2} s, max stroke {:.4} m",
+                l.leg,
+                l.peak_vertical_load * 1e-3,
+                l.time_of_peak_vertical_load,
+                l.peak_drag_load * 1e-3,
+                l.time_of_peak_drag_load,
+                l.max_stroke
+            ));
+        }
         if self.kicked {
             out.extend(self.shimmy.summary_lines(legs));
         }

@@ -495,6 +495,23 @@ impl Touchdown {
         // On the ground every bogie settles where its axles' loads balance about its pivot.
         let bogies = bogie_unknowns(&model, true, &mut names, &mut targets);
         v.extend(bogies.iter().map(|_| 0.0));
+        // Rolling, every wheel turns freely: its spin and its longitudinal slip trimmed for
+        // no spin acceleration and a steady slip — the slip whose drag balances the rolling
+        // resistance, and the spin of the loaded tyre's rolling radius R₀ − δ/3 less that
+        // slip. (Started at V/R₀ with no slip, the wheels would spin up in the first tens of
+        // milliseconds, through a drag spike several times the rolling drag.) Standing
+        // still, they do not roll, and their slips have no dynamics.
+        let mut wheels = Vec::new();
+        if speed > 0.0 {
+            for leg in &model.legs {
+                for (i, w) in leg.wheels.iter().enumerate() {
+                    wheels.push((w.omega, w.slip));
+                    names.extend([format!("gear.{}.wheel[{i}].omega", leg.name), format!("gear.{}.wheel[{i}].slip", leg.name)]);
+                    targets.extend([format!("gear.{}.wheel[{i}] ω̇", leg.name), format!("gear.{}.wheel[{i}] κ̇", leg.name)]);
+                    v.extend([speed / w.tyre.radius, 0.0]);
+                }
+            }
+        }
         let problem = TrimProblem {
             free: names.iter().cloned().enumerate().collect(),
             targets: targets.into_iter().enumerate().map(|(k, name)| Target { name, terms: vec![(k, 1.0)] }).collect(),
@@ -511,14 +528,10 @@ impl Touchdown {
             airframe_var: Some(Var::Ground),
             inputs: vec![],
             bogies,
+            wheels,
         };
         let report = trim(&mut t, 0.0, &mut v, &problem)?;
-        let mut x = t.state(&v);
-        for leg in &model.legs {
-            for w in &leg.wheels {
-                x[w.omega] = speed / w.tyre.radius;
-            }
-        }
+        let x = t.state(&v);
         sim.ws.x_start = x[a + ac::X];
         Ok((x, report))
     }
@@ -761,7 +774,17 @@ impl Scenario for Touchdown {
             bogies: &[usize],
         ) -> ApproachTrim<'s> {
             let n = base.len();
-            ApproachTrim { sim, base, d: vec![0.0; n], dims, airframe_var, roll_trim, inputs: inputs.to_vec(), bogies: bogies.to_vec() }
+            ApproachTrim {
+                sim,
+                base,
+                d: vec![0.0; n],
+                dims,
+                airframe_var,
+                roll_trim,
+                inputs: inputs.to_vec(),
+                bogies: bogies.to_vec(),
+                wheels: vec![],
+            }
         }
         // Trim high, lower the aircraft to the release height, and trim again there (ground
         // effect) until the lowering has nothing left to move.
@@ -932,9 +955,12 @@ struct ApproachTrim<'a> {
     roll_trim: bool,
     /// Each trimmed input with the acceleration it zeroes.
     inputs: Vec<(usize, Zeroes)>,
-    /// The state offsets of the bogies whose pitch is trimmed (last), for zero pitch
+    /// The state offsets of the bogies whose pitch is trimmed, for zero pitch
     /// acceleration of the beam.
     bogies: Vec<usize>,
+    /// The spin and slip states of the wheels trimmed to roll freely (last, two
+    /// variables each), for zero spin acceleration and slip rate.
+    wheels: Vec<(usize, usize)>,
 }
 
 /// The acceleration a trimmed control zeroes: the throttle the forward one, the elevator
@@ -991,6 +1017,11 @@ impl ApproachTrim<'_> {
         for (k, &o) in self.bogies.iter().enumerate() {
             x[o] = v[k2 + k];
             x[o + 1] = 0.0;
+        }
+        let k3 = k2 + self.bogies.len();
+        for (k, &(omega, slip)) in self.wheels.iter().enumerate() {
+            x[omega] = v[k3 + 2 * k];
+            x[slip] = v[k3 + 2 * k + 1];
         }
         let body = model.airframe.motion(&x[a..]);
         for (l, leg) in model.legs.iter().enumerate() {
@@ -1067,6 +1098,11 @@ impl crate::integrate::OdeSystem for ApproachTrim<'_> {
         for &o in &self.bogies {
             out[k] = d[o + 1];
             k += 1;
+        }
+        for &(omega, slip) in &self.wheels {
+            out[k] = d[omega];
+            out[k + 1] = d[slip];
+            k += 2;
         }
         self.d = d;
     }
