@@ -161,7 +161,9 @@ impl OwnFigures for TaxiFigures {
         // the roundoff of a zero lateral acceleration.
         let straight = !(s.radius.abs() < STRAIGHT_RADIUS);
         let mut out = vec![if straight {
-            format!("straight run at {:.2} m/s ({:.4} g lateral over the closing window)", s.speed, s.lateral_acceleration)
+            // Rounded first, so a roundoff-sized negative reads 0.0000, not −0.0000.
+            let lateral = (s.lateral_acceleration * 1e4).round() * 1e-4 + 0.0;
+            format!("straight run at {:.2} m/s ({lateral:.4} g lateral over the closing window)", s.speed)
         } else {
             format!(
                 "turn: {:.3} g lateral, radius {:.1} m at {:.2} m/s (over the closing window)",
