@@ -352,19 +352,15 @@ fn stator_mode_rings_at_its_natural_frequency() {
         + "\n[stator]\ninertia = 2.0\nstiffness = 2.0e6\ndamping = 0.0\n";
     let bp = dir.path().join("brake.toml");
     std::fs::write(&bp, brake).unwrap();
-    let (_d, cfg) = dyno(
-        "dry_runway",
-        None,
-        "",
-        &[
-            "scenario.brake_pressure=6e6",
-            "scenario.brake_at=0.1",
-            "scenario.duration=0.3",
-            "solver.rtol=1e-8",
-            "output.every=1",
-            "output.channels=[\"gear.wheel.wheel[0].brake.reaction_torque\", \"gear.wheel.wheel[0].brake.torque\"]",
-        ],
-    );
+    let overrides = [
+        "scenario.brake_pressure=6e6",
+        "scenario.brake_at=0.1",
+        "scenario.duration=0.3",
+        "solver.rtol=1e-8",
+        "output.every=1",
+        "output.channels=[\"gear.wheel.wheel[0].brake.reaction_torque\", \"gear.wheel.wheel[0].brake.torque\"]",
+    ];
+    let (_d, cfg) = dyno("dry_runway", None, "", &overrides);
     // The same case with the stator's brake and no brake line (the pressure steps).
     let text = std::fs::read_to_string(&cfg.path)
         .unwrap()
@@ -372,19 +368,7 @@ fn stator_mode_rings_at_its_natural_frequency() {
     let text = text.lines().filter(|l| !l.starts_with("brake_hydraulics")).collect::<Vec<_>>().join("\n");
     let p = dir.path().join("stator.toml");
     std::fs::write(&p, text).unwrap();
-    let cfg = gearsim::config::load(
-        &p,
-        &[
-            "scenario.brake_pressure=6e6",
-            "scenario.brake_at=0.1",
-            "scenario.duration=0.3",
-            "solver.rtol=1e-8",
-            "output.every=1",
-            "output.channels=[\"gear.wheel.wheel[0].brake.reaction_torque\", \"gear.wheel.wheel[0].brake.torque\"]",
-        ]
-        .map(String::from),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let cfg = gearsim::config::load(&p, &overrides.map(String::from)).unwrap_or_else(|e| panic!("{e}"));
     let r = run(&cfg);
     assert!(r.energy_balance_error < 1e-7, "{:e}", r.energy_balance_error);
     let (t, tube, tb) =

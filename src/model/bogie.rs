@@ -279,20 +279,26 @@ impl BogieParams {
             e.restraint_moment = f * dl;
             e.damping_power = -fd * ldot;
         }
-        let [lo, hi] = self.pitch_limits;
-        let over = if beta > hi {
-            beta - hi
-        } else if beta < lo {
-            beta - lo
-        } else {
-            0.0
-        };
+        let over = self.stop_overshoot(beta);
         if over != 0.0 {
             let damping = self.stop_damping * rate;
             e.stop_moment = -self.stop_stiffness * over - damping;
             e.damping_power += damping * rate;
         }
         e
+    }
+
+    /// How far pitch β is past the pitch stops (rad, signed; zero between them).
+    #[inline]
+    fn stop_overshoot(&self, beta: f64) -> f64 {
+        let [lo, hi] = self.pitch_limits;
+        if beta > hi {
+            beta - hi
+        } else if beta < lo {
+            beta - lo
+        } else {
+            0.0
+        }
     }
 
     /// The trimmer's spring force (N, pushing its ends apart) at length l.
@@ -328,14 +334,7 @@ impl BogieParams {
                 p0 * a * x + 0.5 * t.end_stop_stiffness * x * x
             };
         }
-        let [lo, hi] = self.pitch_limits;
-        let over = if beta > hi {
-            beta - hi
-        } else if beta < lo {
-            beta - lo
-        } else {
-            0.0
-        };
+        let over = self.stop_overshoot(beta);
         e + 0.5 * self.stop_stiffness * over * over
     }
 }

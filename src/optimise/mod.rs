@@ -136,13 +136,7 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
                 it.iteration,
                 it.objective * scale,
                 it.radius,
-                if it.iteration == 0 {
-                    "start"
-                } else if it.accepted {
-                    "accepted"
-                } else {
-                    "rejected"
-                },
+                it.status(),
                 it.evaluations * nc
             ));
         }
@@ -184,19 +178,7 @@ fn run_in_pool(problem: &DesignProblem, opts: &OptimiseOptions) -> Result<Optimi
         .history
         .iter()
         .map(|it| {
-            let mut r = vec![
-                Cell::Id(it.iteration as u64),
-                Cell::Text(
-                    if it.iteration == 0 {
-                        "start"
-                    } else if it.accepted {
-                        "accepted"
-                    } else {
-                        "rejected"
-                    }
-                    .into(),
-                ),
-            ];
+            let mut r = vec![Cell::Id(it.iteration as u64), Cell::Text(it.status().into())];
             r.extend(it.x.iter().map(|&v| Cell::Float(v)));
             r.push(Cell::Float(it.objective * scale));
             if p.weights.is_empty() {

@@ -168,6 +168,19 @@ pub struct Iteration {
     pub evaluations: usize,
 }
 
+impl Iteration {
+    /// Its status as the progress lines and the history table name it.
+    pub fn status(&self) -> &'static str {
+        if self.iteration == 0 {
+            "start"
+        } else if self.accepted {
+            "accepted"
+        } else {
+            "rejected"
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Termination {
     /// First-order optimality: the predicted decrease of the merit vanished.

@@ -240,14 +240,12 @@ pub(crate) fn rolling_trim(sim: &mut Sim, speed: f64, vertical_load: Option<f64>
             }
             targets.push(Target { name: format!("gear.{}.axle relative {name}̇", leg.name), terms });
         }
-        // At rest (a shaker rig) the wheels do not roll, and their slips have no dynamics.
-        for (i, w) in leg.wheels.iter().enumerate().filter(|_| speed > 0.0) {
-            x[w.omega] = speed / w.tyre.radius;
-            free.push((w.omega, format!("gear.{}.wheel[{i}].omega", leg.name)));
-            targets.push(Target { name: format!("gear.{}.wheel[{i}] ω̇", leg.name), terms: vec![(w.omega, 1.0)] });
-            free.push((w.slip, format!("gear.{}.wheel[{i}].slip", leg.name)));
-            targets.push(Target { name: format!("gear.{}.wheel[{i}] κ̇", leg.name), terms: vec![(w.slip, 1.0)] });
-        }
+    }
+    // At rest (a shaker rig) the wheels do not roll, and their slips have no dynamics.
+    for (o, name, target, start) in super::trim::wheel_unknowns(&model, speed).into_iter().flatten() {
+        x[o] = start;
+        free.push((o, name));
+        targets.push(Target { name: target, terms: vec![(o, 1.0)] });
     }
     for (o, name, target) in super::trim::bogie_unknowns(&model, true) {
         // From level: both axles on the ground.

@@ -160,26 +160,27 @@ impl OwnFigures for TaxiFigures {
         // A straight run (a rough runway's) has no turn to report: a radius past 100 km is
         // the roundoff of a zero lateral acceleration.
         let straight = !(s.radius.abs() < STRAIGHT_RADIUS);
-        let mut out = vec![if straight {
+        let mut out = Vec::new();
+        if straight {
             // Rounded first, so a roundoff-sized negative reads 0.0000, not −0.0000.
             let lateral = (s.lateral_acceleration * 1e4).round() * 1e-4 + 0.0;
-            format!("straight run at {:.2} m/s ({lateral:.4} g lateral over the closing window)", s.speed)
+            out.push(format!("straight run at {:.2} m/s ({lateral:.4} g lateral over the closing window)", s.speed));
         } else {
-            format!(
+            out.push(format!(
                 "turn: {:.3} g lateral, radius {:.1} m at {:.2} m/s (over the closing window)",
                 s.lateral_acceleration, s.radius, s.speed
-            )
-        }];
-        for l in s.legs.iter().filter(|_| !straight) {
-            out.push(format!(
-                "  gear.{}: side load {:.1} kN, {:.3} of its vertical load {:.1} kN; yaw moment {:.1} kN·m mean, {:.1} peak",
-                l.name,
-                l.mean_side_load * 1e-3,
-                l.side_load_ratio,
-                l.mean_vertical_load * 1e-3,
-                l.mean_yaw_moment * 1e-3,
-                l.peak_yaw_moment * 1e-3
             ));
+            for l in &s.legs {
+                out.push(format!(
+                    "  gear.{}: side load {:.1} kN, {:.3} of its vertical load {:.1} kN; yaw moment {:.1} kN·m mean, {:.1} peak",
+                    l.name,
+                    l.mean_side_load * 1e-3,
+                    l.side_load_ratio,
+                    l.mean_vertical_load * 1e-3,
+                    l.mean_yaw_moment * 1e-3,
+                    l.peak_yaw_moment * 1e-3
+                ));
+            }
         }
         out.push(self.ride.summary_line());
         // Every leg's peak loads over the run (CS/FAR 25.491's ground loads).

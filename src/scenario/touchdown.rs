@@ -495,21 +495,16 @@ impl Touchdown {
         // On the ground every bogie settles where its axles' loads balance about its pivot.
         let bogies = bogie_unknowns(&model, true, &mut names, &mut targets);
         v.extend(bogies.iter().map(|_| 0.0));
-        // Rolling, every wheel turns freely: its spin and its longitudinal slip trimmed for
-        // no spin acceleration and a steady slip — the slip whose drag balances the rolling
-        // resistance, and the spin of the loaded tyre's rolling radius R₀ − δ/3 less that
-        // slip. (Started at V/R₀ with no slip, the wheels would spin up in the first tens of
-        // milliseconds, through a drag spike several times the rolling drag.) Standing
-        // still, they do not roll, and their slips have no dynamics.
+        // Rolling, every wheel turns freely. (Started at V/R₀ with no slip, the wheels would
+        // spin up in the first tens of milliseconds, through a drag spike several times the
+        // rolling drag.)
         let mut wheels = Vec::new();
-        if speed > 0.0 {
-            for leg in &model.legs {
-                for (i, w) in leg.wheels.iter().enumerate() {
-                    wheels.push((w.omega, w.slip));
-                    names.extend([format!("gear.{}.wheel[{i}].omega", leg.name), format!("gear.{}.wheel[{i}].slip", leg.name)]);
-                    targets.extend([format!("gear.{}.wheel[{i}] ω̇", leg.name), format!("gear.{}.wheel[{i}] κ̇", leg.name)]);
-                    v.extend([speed / w.tyre.radius, 0.0]);
-                }
+        for [spin, slip] in super::trim::wheel_unknowns(&model, speed) {
+            wheels.push((spin.0, slip.0));
+            for (_, name, target, start) in [spin, slip] {
+                names.push(name);
+                targets.push(target);
+                v.push(start);
             }
         }
         let problem = TrimProblem {

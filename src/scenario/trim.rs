@@ -71,7 +71,6 @@ fn residuals<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &[f64], p: &TrimProb
     }
 }
 
-/// Solves the trim problem in place on `x` at time t.
 /// The bogie pitches a trim frees, as (state offset of β, its name, its target's name —
 /// zero pitch acceleration of the beam, the state after β): on the ground every bogie's,
 /// where its axles' loads balance about its pivot; in the air only those a pitch trimmer
@@ -87,6 +86,29 @@ pub fn bogie_unknowns(model: &crate::system::Model, on_ground: bool) -> Vec<(usi
         .collect()
 }
 
+/// The spin and the longitudinal slip of every wheel a trim frees to roll at `speed`, as
+/// [spin, slip], each (state offset, its name, its target's name, the value to start from):
+/// no spin acceleration and a steady slip — the slip whose drag balances the rolling
+/// resistance, the spin of the loaded tyre's rolling radius less that slip — from V/R₀ and
+/// no slip. None at rest: a standing wheel does not roll, and its slip has no dynamics.
+pub fn wheel_unknowns(model: &crate::system::Model, speed: f64) -> Vec<[(usize, String, String, f64); 2]> {
+    if speed <= 0.0 {
+        return Vec::new();
+    }
+    let mut v = Vec::new();
+    for leg in &model.legs {
+        for (i, w) in leg.wheels.iter().enumerate() {
+            let name = format!("gear.{}.wheel[{i}]", leg.name);
+            v.push([
+                (w.omega, format!("{name}.omega"), format!("{name} ω̇"), speed / w.tyre.radius),
+                (w.slip, format!("{name}.slip"), format!("{name} κ̇"), 0.0),
+            ]);
+        }
+    }
+    v
+}
+
+/// Solves the trim problem in place on `x` at time t.
 pub fn trim<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &mut [f64], p: &TrimProblem) -> Result<TrimReport, TrimError> {
     let n = p.free.len();
     if n != p.targets.len() {

@@ -83,6 +83,7 @@ impl ProfileMemo {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::runway::profile::tests::class_b;
 
     /// The same data gives the same built component; other data another.
     #[test]
@@ -102,18 +103,6 @@ mod tests {
         let fresh = OleoModel::build(&OleoParams::Physical(q.clone()));
         assert_eq!(b.forces(0.1, 3.0, 0.0).damping, fresh.forces(0.1, 3.0, 0.0).damping);
         assert_eq!(*b.spring_curve(), *OleoModel::build(&OleoParams::Physical(q)).spring_curve());
-    }
-
-    fn class_b() -> RandomProfile {
-        RandomProfile {
-            psd_at_reference: 64e-6,
-            reference_frequency: 0.1,
-            waviness: 2.0,
-            shortest_wavelength: 0.5,
-            longest_wavelength: 100.0,
-            length: 2000.0,
-            seed: 7,
-        }
     }
 
     /// The memo gives the profile it built before for the same data (one allocation, the

@@ -376,7 +376,7 @@ impl RandomProfile {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// The FFT against the direct sum Σ X_k e^{2πi jk/N} on 64 points.
@@ -397,7 +397,8 @@ mod tests {
         }
     }
 
-    fn class_b() -> RandomProfile {
+    /// An ISO 8608 class B profile over 2 km, seed 7 (also the component cache's tests').
+    pub(crate) fn class_b() -> RandomProfile {
         RandomProfile {
             psd_at_reference: 64e-6,
             reference_frequency: 0.1,
