@@ -991,6 +991,40 @@ fn rough_runway_shakes_the_aircraft_by_its_roughness() {
     assert!(a.metric("left_main_peak_vertical_load") > 1.05 * smooth.metric("left_main_peak_vertical_load"));
 }
 
+/// Each leg's dynamic load factors on the rough runway (its largest and least vertical
+/// load over its static load at the start), 8 s at 40 m/s. The static loads carry the
+/// aircraft: their sum is the weight less the lift and the thrust's vertical share at the
+/// start, within 1e-6 (the trimmed ground start is at rest vertically: the ground's
+/// vertical reactions and the air's forces are all there is). On the smooth runway the
+/// aircraft rolls level, so both factors of every leg are 1 within 2e-3; on class A the
+/// nose, the lighter leg on the longer lever, swings further than the mains, and the
+/// largest factor is each leg's `peak_vertical_load` over its static load, bit for bit.
+#[test]
+fn rough_runway_leg_load_factors_are_the_loads_over_their_static_share() {
+    let o = ["scenario.duration=8", "scenario.window=6", "output.channels=[\"all\"]"];
+    let cfg = load("single_aisle_rough_runway", &o);
+    let rough = run(&cfg);
+    let smooth = run(&load("single_aisle_rough_runway", &[o[0], o[1], "runway={ friction_scale = 1.0 }"]));
+    let model = assemble(&cfg).unwrap();
+    let unsprung: f64 = model.legs.iter().map(|l| l.axle.mass).sum();
+    let weight = (model.airframe.mass() + unsprung) * G;
+    let at_start = |n: &str| crate::common::column(&rough, n)[0];
+    let carried = weight - at_start("aircraft.lift") - at_start("aircraft.thrust") * at_start("aircraft.pitch").to_radians().sin();
+    let statics: f64 = ["nose", "left_main", "right_main"].iter().map(|l| rough.metric(&format!("{l}_static_vertical_load"))).sum();
+    assert!((statics / carried - 1.0).abs() < 1e-6, "Σ static loads {statics} N against W − L − T·sin θ = {carried} N");
+    for leg in ["nose", "left_main", "right_main"] {
+        let f = |r: &crate::common::Ran, q: &str| r.metric(&format!("{leg}_{q}"));
+        let (up, down) = (f(&smooth, "dynamic_load_factor"), f(&smooth, "min_load_factor"));
+        assert!((up - 1.0).abs() < 2e-3 && (down - 1.0).abs() < 2e-3, "{leg} on the smooth runway: {down} to {up}");
+        let (up, down) = (f(&rough, "dynamic_load_factor"), f(&rough, "min_load_factor"));
+        assert!(up > 1.02 && down < 0.98, "{leg} on class A: {down} to {up}");
+        let peak = f(&rough, "peak_vertical_load") / f(&rough, "static_vertical_load");
+        assert_eq!(up.to_bits(), peak.to_bits(), "{leg}: {up} against {peak}");
+    }
+    let swing = |l: &str| rough.metric(&format!("{l}_dynamic_load_factor")) - rough.metric(&format!("{l}_min_load_factor"));
+    assert!(swing("nose") > swing("left_main"), "nose {} against main {}", swing("nose"), swing("left_main"));
+}
+
 /// A run ends at its duration whatever the duration: the taxi's autothrottle samples
 /// every 50 ms, and its instants were a running sum of the period that fell a hair short
 /// of the end (3.999999999999994 s for a 4 s run), leaving the integrator an interval of

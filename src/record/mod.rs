@@ -6,6 +6,7 @@
 mod braking;
 mod drop_metrics;
 mod harmonic;
+mod leg_load;
 mod peak;
 mod reducers;
 mod ride;
@@ -16,6 +17,7 @@ mod turn;
 pub use braking::{BrakeMetrics, BrakeSummary, StopMetrics, StopSummary};
 pub use drop_metrics::{DropMetrics, DropSummary};
 pub use harmonic::{Excitation, HarmonicFit, Response};
+pub use leg_load::{LegLoadFactor, LegLoadFactors};
 pub use peak::Peak;
 pub use reducers::{ChannelReducers, Reduce};
 pub use ride::RideMetrics;

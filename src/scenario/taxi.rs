@@ -28,7 +28,7 @@ use super::{Figure, PanelSpec, Scenario, SeriesSpec};
 use crate::model::aircraft::state as ac;
 use crate::model::autothrottle::{Autothrottle, SpeedHold};
 use crate::model::Checks;
-use crate::record::{Recorder, RideMetrics, TurnMetrics};
+use crate::record::{LegLoadFactors, Recorder, RideMetrics, TurnMetrics};
 use crate::system::{Action, Channel, Event, Model, Sim, Trigger};
 
 /// Taxi settings in a configuration's `[scenario]`.
@@ -120,6 +120,8 @@ pub struct TaxiFigures {
     pub turn: TurnMetrics,
     /// The CG's and cockpit's vertical load factor over the same window (CS/FAR 25.491).
     pub ride: RideMetrics,
+    /// Every leg's largest and least vertical load over its static load at the start.
+    pub loads: LegLoadFactors,
     pub shimmy: ShimmySet,
     /// Whether the case is kicked (the shimmy lines of the summary are then shown).
     pub kicked: bool,
@@ -129,12 +131,14 @@ impl Recorder for TaxiFigures {
     fn begin(&mut self, c: &[Channel]) {
         self.turn.begin(c);
         self.ride.begin(c);
+        self.loads.begin(c);
         self.shimmy.begin(c);
     }
     #[inline]
     fn record(&mut self, t: f64, row: &[f64]) {
         self.turn.record(t, row);
         self.ride.record(t, row);
+        self.loads.record(t, row);
         self.shimmy.record(t, row);
     }
 }
@@ -146,12 +150,14 @@ impl OwnFigures for TaxiFigures {
     fn required_channels(&self) -> Vec<String> {
         let mut v = self.turn.required_channels();
         v.extend(self.ride.required_channels());
+        v.extend(self.loads.required_channels());
         v.extend(OwnFigures::required_channels(&self.shimmy));
         v
     }
     fn fields(&self) -> Vec<(String, &'static str, f64)> {
         let mut v = self.turn.fields();
         v.extend(self.ride.fields());
+        v.extend(self.loads.fields());
         v.extend(OwnFigures::fields(&self.shimmy));
         v
     }
@@ -183,7 +189,8 @@ impl OwnFigures for TaxiFigures {
             }
         }
         out.push(self.ride.summary_line());
-        // Every leg's peak loads over the run (CS/FAR 25.491's ground loads).
+        // Every leg's peak loads over the run (CS/FAR 25.491's ground loads), and the
+        // extremes of its vertical load as multiples of its static load at the start.
         out.push("peak leg loads over the run:".into());
         for l in legs.summaries() {
             out.push(format!(
@@ -195,6 +202,14 @@ impl OwnFigures for TaxiFigures {
                 l.time_of_peak_drag_load,
                 l.max_stroke
             ));
+            if let Some(f) = self.loads.of(&l.leg) {
+                out.push(format!(
+                    "    vertical load {:.3} to {:.3} times its static {:.1} kN",
+                    f.min_load_factor,
+                    f.dynamic_load_factor,
+                    f.static_vertical_load * 1e-3
+                ));
+            }
         }
         if self.kicked {
             out.extend(self.shimmy.summary_lines(legs));
@@ -298,6 +313,7 @@ impl Scenario for Taxi {
             TaxiFigures {
                 turn: TurnMetrics::new(&legs, self.duration - self.window),
                 ride: RideMetrics::new(self.duration - self.window, self.cockpit_arm),
+                loads: LegLoadFactors::new(legs.iter().map(|(n, _)| n.as_str())),
                 shimmy,
                 kicked: self.kick_torque != 0.0,
             },
