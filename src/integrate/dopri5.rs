@@ -12,6 +12,9 @@
 use super::locate::{initial_step, power_start, restart_step, step_limit, EventTracker};
 use super::{AdaptiveOptions, EventFunctions, IntegrateError, OdeSystem, StepOutcome};
 
+/// ln 10⁻⁴: the floor of the error norm the step controller's memory keeps.
+const LN_ERR_FLOOR: f64 = -9.210_340_371_976_182;
+
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
 const C4: f64 = 4.0 / 5.0;
@@ -74,7 +77,9 @@ pub struct Dopri5 {
     dense_ready: bool,
     t_old: f64,
     h_old: f64,
-    fac_old: f64,
+    /// ln of the last accepted step's error norm (floored at 10⁻⁴), for the controller's
+    /// β term.
+    ln_fac_old: f64,
     k1_valid: bool,
     /// Whether the system's last evaluation was at (t, x): after an accepted step its
     /// last stage is there (first same as last).
@@ -116,7 +121,7 @@ impl Dopri5 {
             dense_ready: false,
             t_old: 0.0,
             h_old: 0.0,
-            fac_old: 1e-4,
+            ln_fac_old: LN_ERR_FLOOR,
             k1_valid: false,
             current: false,
             tracker: EventTracker::default(),
@@ -258,7 +263,7 @@ impl Dopri5 {
         self.stats.evaluations += estimated as usize;
         self.current = !estimated;
         self.tracker.start(events, t0, &self.x);
-        self.fac_old = 1e-4;
+        self.ln_fac_old = LN_ERR_FLOOR;
     }
 
     /// Makes the system's last evaluation be at the present point.
@@ -445,7 +450,10 @@ impl Dopri5 {
                 return Err(IntegrateError::NonFinite { time: t + h });
             }
             let err = (err / n as f64).sqrt();
-            let fac11 = err.powf(expo1);
+            // Hairer's controller, err^(1/5 − 3β/4) over the last accepted step's err^β,
+            // through one logarithm and one exponential a step in place of two powers (a
+            // power took 3 % of a drop study's time).
+            let ln_err = err.ln();
             if err <= 1.0 {
                 if self.detect {
                     // tmp holds the sixth stage's argument x̃₆, k6 = f(x̃₆), k7 = f(x₁).
@@ -465,8 +473,8 @@ impl Dopri5 {
                     }
                 }
                 // Accept; the dense output is built only if an event needs it.
-                let fac = (fac11 / self.fac_old.powf(beta) / 0.9).clamp(0.1, 5.0);
-                self.fac_old = err.max(1e-4);
+                let fac = ((expo1 * ln_err - beta * self.ln_fac_old).exp() / 0.9).clamp(0.1, 5.0);
+                self.ln_fac_old = ln_err.max(LN_ERR_FLOOR);
                 self.dense_ready = false;
                 self.t_old = t;
                 self.h_old = h;
@@ -498,7 +506,7 @@ impl Dopri5 {
                 }
                 return Ok(if last { StepOutcome::Finished } else { StepOutcome::Step });
             }
-            self.h = h / (fac11 / 0.9).min(5.0);
+            self.h = h / ((expo1 * ln_err).exp() / 0.9).min(5.0);
             self.stats.rejected += 1;
             rejected = true;
         }

@@ -32,6 +32,8 @@ use super::lu;
 use super::{AdaptiveOptions, EventFunctions, IntegrateError, OdeSystem, StepOutcome};
 
 const STAGES: usize = 4;
+/// ln 10⁻²: the floor of the error the predictive controller remembers.
+const LN_ERR_ACC_FLOOR: f64 = -4.605_170_185_988_091;
 const GAMMA: f64 = 4.358_665_215_084_590e-1;
 
 /// The published table: α (strictly lower), Γ (lower, diagonal γ), b and the embedded b̂.
@@ -153,9 +155,10 @@ pub struct Rosenbrock {
     lu: Vec<f64>,
     pivots: Vec<usize>,
     h_lu: f64,
-    /// The last accepted step and its error, for Gustafsson's predictive controller.
+    /// The last accepted step and the logarithm of its error (floored at 10⁻²), for
+    /// Gustafsson's predictive controller.
     h_acc: f64,
-    err_acc: f64,
+    ln_err_acc: f64,
     /// Whether the system's last evaluation was at (t, x).
     current: bool,
     tracker: EventTracker,
@@ -203,7 +206,7 @@ impl Rosenbrock {
             pivots: vec![0; dim],
             h_lu: 0.0,
             h_acc: 0.0,
-            err_acc: 0.0,
+            ln_err_acc: 0.0,
             current: false,
             tracker: EventTracker::default(),
             stats: RosenbrockStats::default(),
@@ -528,17 +531,19 @@ impl Rosenbrock {
                 err = f64::INFINITY;
             }
             let err = (err / n as f64).sqrt();
-            // The error estimate is of order 3 in h.
-            let mut fac = (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 6.0);
+            // The error estimate is of order 3 in h. The powers through one logarithm and
+            // exponentials (cheaper than powers).
+            let ln_err = err.ln();
+            let mut fac = (0.9 * (-ln_err / 3.0).exp()).clamp(0.2, 6.0);
             if err <= 1.0 {
                 // Gustafsson's predictive control (as in Hairer's RODAS): the error's
                 // trend over the last two accepted steps tempers the growth.
                 if self.h_acc > 0.0 {
-                    let gus = (0.9 * (h / self.h_acc) * (self.err_acc / (err * err).max(1e-300)).powf(1.0 / 3.0)).clamp(0.2, 6.0);
+                    let gus = (0.9 * (h / self.h_acc) * ((self.ln_err_acc - 2.0 * ln_err) / 3.0).exp()).clamp(0.2, 6.0);
                     fac = fac.min(gus);
                 }
                 self.h_acc = h;
-                self.err_acc = err.max(1e-2);
+                self.ln_err_acc = ln_err.max(LN_ERR_ACC_FLOOR);
                 sys.rhs(t + h, &self.x_new, &mut self.f_new);
                 self.stats.evaluations += 1;
                 self.stats.accepted += 1;
