@@ -488,8 +488,14 @@ fn twin_wheels_sharing_a_tyre_evaluation_give_the_same_bits() {
         let w = &shared.legs[0].wheels;
         assert!(w.len() == 2 && Arc::ptr_eq(&w[0].tyre, &w[1].tyre), "{name}: equal tyres share one built model");
         let separate = Arc::new(
-            Model::build_with(&cfg.system, &cfg.events, &mut |t| Arc::new(TyreModel::build(t)), &mut |o| Arc::new(OleoModel::build(o)))
-                .unwrap(),
+            Model::build_with(
+                &cfg.system,
+                &cfg.events,
+                &mut |t| Arc::new(TyreModel::build(t)),
+                &mut |o| Arc::new(OleoModel::build(o)),
+                &mut Model::catalogue,
+            )
+            .unwrap(),
         );
         assert!(!Arc::ptr_eq(&separate.legs[0].wheels[0].tyre, &separate.legs[0].wheels[1].tyre));
         let outcome = |model: &Arc<Model>| {

@@ -83,7 +83,7 @@ pub fn assemble(cfg: &Config) -> Result<Arc<Model>, RunError> {
 /// As [`assemble`], taking built components from a study's cache when it has them.
 pub fn assemble_cached(cfg: &Config, cache: Option<&crate::system::ComponentCache>) -> Result<Arc<Model>, RunError> {
     let built = match cache {
-        Some(c) => Model::build_with(&cfg.system, &cfg.events, &mut |t| c.tyre(t), &mut |o| c.oleo(o)),
+        Some(c) => Model::build_with(&cfg.system, &cfg.events, &mut |t| c.tyre(t), &mut |o| c.oleo(o), &mut |m| c.catalogue(m)),
         None => Model::build(&cfg.system, &cfg.events),
     };
     let mut m = built.map_err(|source| RunError::Assembly { file: cfg.path.clone(), source })?;

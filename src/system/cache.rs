@@ -8,6 +8,8 @@ use crate::model::runway::profile::{BuiltProfile, RandomProfile};
 use crate::model::tyre::{TyreModel, TyreParams};
 use crate::table::Table1;
 
+use super::{CatalogueKey, Channel, Model};
+
 /// Entries kept per kind (most recent first); a study that samples a component's data
 /// builds it every case anyway, so the cache stays small.
 const KEEP: usize = 16;
@@ -19,6 +21,7 @@ pub struct ComponentCache {
     springs: Mutex<Vec<(SpringKey, Arc<SpringCurve>)>>,
     orifices: Mutex<Vec<(OrificeKey, Arc<Table1>)>>,
     tyres: Mutex<Vec<(TyreParams, Arc<TyreModel>)>>,
+    catalogues: Mutex<Vec<(CatalogueKey, Arc<[Channel]>)>>,
 }
 
 fn get_or_build<P: PartialEq + Clone, M>(list: &Mutex<Vec<(P, Arc<M>)>>, p: &P, build: impl FnOnce(&P) -> M) -> Arc<M> {
@@ -64,6 +67,18 @@ impl ComponentCache {
     pub fn tyre(&self, p: &TyreParams) -> Arc<TyreModel> {
         get_or_build(&self.tyres, p, TyreModel::build)
     }
+
+    /// The channel catalogue of `m`, shared with the earlier models of its shape: a case
+    /// that changes only numbers does not name its hundred-odd channels again (their
+    /// formatting and allocations were 3 % of a vertical-drop study case).
+    pub fn catalogue(&self, m: &Model) -> Arc<[Channel]> {
+        if let Some(c) = self.catalogues.lock().expect("cache lock").iter().find(|(k, _)| m.has_catalogue_key(k)).map(|(_, c)| c.clone()) {
+            return c;
+        }
+        let c = m.catalogue();
+        remember(&self.catalogues, m.catalogue_key(), c.clone());
+        c
+    }
 }
 
 /// Random runway profiles built once and shared by the configurations read from one
@@ -103,6 +118,50 @@ mod tests {
         let fresh = OleoModel::build(&OleoParams::Physical(q.clone()));
         assert_eq!(b.forces(0.1, 3.0, 0.0).damping, fresh.forces(0.1, 3.0, 0.0).damping);
         assert_eq!(*b.spring_curve(), *OleoModel::build(&OleoParams::Physical(q)).spring_curve());
+    }
+
+    /// A catalogue is shared only between models of one shape, and is then the one each
+    /// would build: every shipped configuration assembled through one cache (twice over,
+    /// so each finds the others' entries) has a catalogue equal to its own fresh one —
+    /// the same names and units in order, and the same value from every probe after one
+    /// evaluation of its rest state; two vertical drops that differ in C_d share one; a
+    /// whole aircraft and a drop do not.
+    #[test]
+    fn shares_a_catalogue_only_between_models_of_one_shape() {
+        use crate::integrate::OdeSystem;
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/configs");
+        let mut paths: Vec<_> =
+            std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
+        paths.sort();
+        assert!(paths.len() > 20);
+        let cache = ComponentCache::default();
+        let assemble = |p: &std::path::Path, o: &[String]| {
+            let cfg = crate::config::load(p, o).unwrap_or_else(|e| panic!("{e}"));
+            crate::scenario::run::assemble_cached(&cfg, Some(&cache)).unwrap()
+        };
+        for _ in 0..2 {
+            for p in &paths {
+                let m = assemble(p, &[]);
+                let fresh = m.catalogue();
+                let shared = m.channels();
+                assert_eq!(shared.len(), fresh.len(), "{}", p.display());
+                let mut sim = super::super::Sim::new(m.clone());
+                let x = m.rest_state();
+                let mut d = vec![0.0; x.len()];
+                sim.rhs(0.0, &x, &mut d);
+                for (a, b) in shared.iter().zip(fresh.iter()) {
+                    assert!(a.name == b.name && a.unit == b.unit, "{}: {} against {}", p.display(), a.name, b.name);
+                    let (va, vb) = (sim.channel_value(&a.source, &x), sim.channel_value(&b.source, &x));
+                    assert_eq!(va.to_bits(), vb.to_bits(), "{}: {} {va} against {vb}", p.display(), a.name);
+                }
+            }
+        }
+        let drop = dir.join("main_gear_drop_3p05_vertical.toml");
+        let a = assemble(&drop, &[]);
+        let b = assemble(&drop, &["oleo.discharge_coefficient=0.6".to_string()]);
+        assert!(Arc::ptr_eq(&a.channels, &b.channels));
+        let aircraft = assemble(&dir.join("single_aisle_rough_runway.toml"), &[]);
+        assert!(!Arc::ptr_eq(&a.channels, &aircraft.channels) && !aircraft.has_catalogue_key(&a.catalogue_key()));
     }
 
     /// The memo gives the profile it built before for the same data (one allocation, the

@@ -3,17 +3,17 @@
 //! `gear.main.wheel[1].omega`.
 
 /// One named slice.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Slice {
     pub name: String,
     pub offset: usize,
     pub len: usize,
-    /// Name and unit of each state in the slice.
-    pub states: Vec<(String, &'static str)>,
+    /// Name and unit of each state in the slice, as its sub-system declares them.
+    pub states: Vec<(&'static str, &'static str)>,
 }
 
 /// All slices, in state-vector order.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct StateLayout {
     pub slices: Vec<Slice>,
     len: usize,
@@ -21,22 +21,20 @@ pub struct StateLayout {
 
 impl StateLayout {
     /// Reserves a slice and returns its offset.
-    pub fn push(&mut self, name: &str, states: &[(&str, &'static str)]) -> usize {
-        let offset = self.len;
-        self.slices.push(Slice {
-            name: name.to_string(),
-            offset,
-            len: states.len(),
-            states: states.iter().map(|(n, u)| (n.to_string(), *u)).collect(),
-        });
-        self.len += states.len();
-        offset
+    pub fn push(&mut self, name: &str, states: &[(&'static str, &'static str)]) -> usize {
+        self.push_owned(name, states.to_vec())
     }
 
     /// Reserves a slice for a sub-system's declared states and returns its offset.
     pub fn push_decls(&mut self, name: &str, states: &[crate::model::StateDecl]) -> usize {
-        let s: Vec<(&str, &'static str)> = states.iter().map(|d| (d.name, d.unit)).collect();
-        self.push(name, &s)
+        self.push_owned(name, states.iter().map(|d| (d.name, d.unit)).collect())
+    }
+
+    fn push_owned(&mut self, name: &str, states: Vec<(&'static str, &'static str)>) -> usize {
+        let offset = self.len;
+        self.len += states.len();
+        self.slices.push(Slice { name: name.to_string(), offset, len: states.len(), states });
+        offset
     }
 
     pub fn len(&self) -> usize {

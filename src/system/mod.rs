@@ -266,7 +266,9 @@ pub struct LegNode {
 #[derive(Debug, Clone)]
 pub struct Model {
     pub layout: StateLayout,
-    channels: Vec<Channel>,
+    /// The channel catalogue: shared by the cases of a study whose models have the same
+    /// shape ([`CatalogueKey`]).
+    channels: Arc<[Channel]>,
     pub airframe: Airframe,
     /// State offset of the airframe slice.
     pub airframe_offset: usize,
@@ -358,6 +360,16 @@ pub struct LegEval {
     pub shaker: ShakerEval,
 }
 
+/// The shape of a model that its channel catalogue depends on ([`Model::catalogue_key`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CatalogueKey {
+    airframe: std::mem::Discriminant<Airframe>,
+    layout: StateLayout,
+    inputs: Vec<String>,
+    units: Vec<&'static str>,
+    bogie_axles: Vec<usize>,
+}
+
 /// Why a system cannot be assembled.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -372,16 +384,19 @@ impl Model {
         // Equal tyres (a leg's twin wheels) share one built model, as they do in a study:
         // the twin-wheel copy in the derivative evaluation needs it.
         let tyres = ComponentCache::default();
-        Self::build_with(spec, events, &mut |t| tyres.tyre(t), &mut |o| Arc::new(OleoModel::build(o)))
+        Self::build_with(spec, events, &mut |t| tyres.tyre(t), &mut |o| Arc::new(OleoModel::build(o)), &mut Model::catalogue)
     }
 
     /// As [`Model::build`], taking built tyres and oleos from the given makers (a study's
-    /// cache of built components, keyed by content).
+    /// cache of built components, keyed by content), and the channel catalogue from
+    /// `catalogue` given the model without it ([`Model::catalogue`] builds it; a study's
+    /// cache shares it between models of one [`CatalogueKey`]).
     pub fn build_with(
         spec: &SystemSpec,
         events: &[(String, Trigger, Action)],
         tyre: &mut dyn FnMut(&TyreParams) -> Arc<TyreModel>,
         oleo: &mut dyn FnMut(&OleoParams) -> Arc<OleoModel>,
+        catalogue: &mut dyn FnMut(&Model) -> Arc<[Channel]>,
     ) -> Result<Self, AssemblyError> {
         let mut layout = StateLayout::default();
         let mut ledger = Ledger::default();
@@ -543,7 +558,7 @@ impl Model {
         let control_inputs = ["elevator", "throttle", "spoiler", "reverse", "aileron", "rudder", "failed_engine"].map(|n| inputs.index(n));
         let mut m = Self {
             layout,
-            channels: Vec::new(),
+            channels: Arc::new([]),
             drop_weight: (spec.aircraft.mass() + unsprung) * crate::model::G,
             airframe,
             airframe_offset,
@@ -564,11 +579,41 @@ impl Model {
             cg,
             fixed_step: 0.0,
         };
-        m.channels = m.catalogue();
+        m.channels = catalogue(&m);
         Ok(m)
     }
 
-    fn catalogue(&self) -> Vec<Channel> {
+    /// What the channel catalogue of [`Model::catalogue`] is a function of: the state
+    /// layout (the sub-systems and their names, which every leg's steering, bogie, wheels,
+    /// brakes and the airframe's modes have slices in), the inputs, the kind of airframe
+    /// and every bogie's axle count. Models of one key have the same catalogue, name for
+    /// name and probe for probe.
+    pub fn catalogue_key(&self) -> CatalogueKey {
+        CatalogueKey {
+            airframe: std::mem::discriminant(&self.airframe),
+            layout: self.layout.clone(),
+            inputs: self.inputs.names().to_vec(),
+            units: (0..self.inputs.names().len()).map(|i| self.inputs.unit(i)).collect(),
+            bogie_axles: self.bogie_axles().collect(),
+        }
+    }
+
+    /// Whether this model's catalogue is that of the models of `key` (compared in place).
+    pub fn has_catalogue_key(&self, key: &CatalogueKey) -> bool {
+        key.airframe == std::mem::discriminant(&self.airframe)
+            && key.layout == self.layout
+            && key.inputs == self.inputs.names()
+            && key.units.iter().enumerate().all(|(i, u)| *u == self.inputs.unit(i))
+            && key.bogie_axles.iter().copied().eq(self.bogie_axles())
+    }
+
+    fn bogie_axles(&self) -> impl Iterator<Item = usize> + '_ {
+        self.legs.iter().map(|l| l.bogie.as_ref().map_or(0, |b| b.params.axles.len()))
+    }
+
+    /// The channel catalogue, built: time, every state, every input, every sub-system's
+    /// declared channels and the energy ledger.
+    pub fn catalogue(&self) -> Arc<[Channel]> {
         let mut c = vec![Channel { name: "time".into(), unit: "s", source: Source::Time }];
         for i in 0..self.ledger_offset {
             let (name, unit) = self.layout.state_name(i);
@@ -618,7 +663,7 @@ impl Model {
             let (name, unit) = self.layout.state_name(i);
             c.push(Channel { name, unit, source: Source::State(i) });
         }
-        c
+        c.into()
     }
 
     pub fn dim(&self) -> usize {
