@@ -13,7 +13,9 @@
 
 /// Factorises `a` (column-major n × n) in place into L (unit lower, below the diagonal)
 /// and U, with the row pivot of each column in `pivots`; false if a pivot is zero (the
-/// matrix is singular), leaving `a` part-factorised.
+/// matrix is singular), leaving `a` part-factorised. The diagonal holds U's reciprocals,
+/// so the back substitution multiplies where it would divide: its divisions, each waiting
+/// on the one before, were most of a solve's time.
 pub fn factorise(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
     debug_assert!(a.len() >= n * n && pivots.len() >= n);
     #[cfg(target_arch = "x86_64")]
@@ -124,6 +126,7 @@ fn factorise_body<K: Kernel>(a: &mut [f64], n: usize, pivots: &mut [usize]) -> b
         let (left, right) = a[..n * n].split_at_mut((k + 1) * n);
         let colk = &mut left[k * n..];
         let inv = 1.0 / colk[k];
+        colk[k] = inv;
         for v in &mut colk[k + 1..] {
             *v *= inv;
         }
@@ -151,7 +154,7 @@ fn solve_body<K: Kernel>(lu: &[f64], pivots: &[usize], x: &mut [f64]) {
         }
     }
     for k in (0..n).rev() {
-        x[k] /= lu[k * n + k];
+        x[k] *= lu[k * n + k];
         let v = x[k];
         if v != 0.0 {
             let (head, _) = x.split_at_mut(k);
