@@ -998,7 +998,8 @@ fn rough_runway_shakes_the_aircraft_by_its_roughness() {
 /// vertical reactions and the air's forces are all there is). On the smooth runway the
 /// aircraft rolls level, so both factors of every leg are 1 within 2e-3; on class A the
 /// nose, the lighter leg on the longer lever, swings further than the mains, and the
-/// largest factor is each leg's `peak_vertical_load` over its static load, bit for bit.
+/// largest factor is each leg's `peak_vertical_load` over its static load, bit for bit. A
+/// straight run's turn radius is infinite.
 #[test]
 fn rough_runway_leg_load_factors_are_the_loads_over_their_static_share() {
     let o = ["scenario.duration=8", "scenario.window=6", "output.channels=[\"all\"]"];
@@ -1021,6 +1022,8 @@ fn rough_runway_leg_load_factors_are_the_loads_over_their_static_share() {
         let peak = f(&rough, "peak_vertical_load") / f(&rough, "static_vertical_load");
         assert_eq!(up.to_bits(), peak.to_bits(), "{leg}: {up} against {peak}");
     }
+    // Straight: the turn's radius is infinite, not the 10¹⁷ m of a roundoff turn rate.
+    assert!(rough.metric("turn_radius").is_infinite() && smooth.metric("turn_radius").is_infinite());
     let swing = |l: &str| rough.metric(&format!("{l}_dynamic_load_factor")) - rough.metric(&format!("{l}_min_load_factor"));
     assert!(swing("nose") > swing("left_main"), "nose {} against main {}", swing("nose"), swing("left_main"));
 }

@@ -23,7 +23,7 @@ pub use reducers::{ChannelReducers, Reduce};
 pub use ride::RideMetrics;
 pub use shimmy::{fit_decay, ShimmyMetrics, ShimmySummary};
 pub use takeoff::{tail_clearance, TakeOffMetrics, VmcgMetrics, VMCG_DEVIATION_LIMIT};
-pub use turn::{TurnMetrics, TurnSummary};
+pub use turn::{TurnMetrics, TurnSummary, STRAIGHT_RADIUS};
 
 use crate::system::Channel;
 

@@ -13,6 +13,10 @@
 use serde::Serialize;
 
 use super::Recorder;
+
+/// A turn radius (m) past which the run is straight, its radius infinite: the track of a
+/// straight run turns by roundoff only, a radius of 10¹⁷ m.
+pub const STRAIGHT_RADIUS: f64 = 1e5;
 use crate::system::Channel;
 
 /// One leg's channels and running integrals.
@@ -123,9 +127,10 @@ impl TurnMetrics {
         let span = t1 - t0;
         let rate = (chi1 - chi0) / span;
         let speed = self.speed_integral / span;
+        let radius = speed / rate.abs();
         TurnSummary {
             lateral_acceleration: speed * rate / crate::model::G,
-            radius: speed / rate.abs(),
+            radius: if radius > STRAIGHT_RADIUS { f64::INFINITY } else { radius },
             speed,
             legs: self
                 .legs

@@ -112,9 +112,6 @@ impl Taxi {
     }
 }
 
-/// A turn radius (m) past which a taxi's summary calls the run straight.
-const STRAIGHT_RADIUS: f64 = 1e5;
-
 /// The taxi's own figures: the turn, and each steered leg's shimmy response to a kick.
 pub struct TaxiFigures {
     pub turn: TurnMetrics,
@@ -163,9 +160,8 @@ impl OwnFigures for TaxiFigures {
     }
     fn summary_lines(&self, legs: &DropMetricSet) -> Vec<String> {
         let s = self.turn.summary();
-        // A straight run (a rough runway's) has no turn to report: a radius past 100 km is
-        // the roundoff of a zero lateral acceleration.
-        let straight = !(s.radius.abs() < STRAIGHT_RADIUS);
+        // A straight run (a rough runway's) has no turn to report: its radius is infinite.
+        let straight = !(s.radius.abs() < crate::record::STRAIGHT_RADIUS);
         let mut out = Vec::new();
         if straight {
             // Rounded first, so a roundoff-sized negative reads 0.0000, not −0.0000.

@@ -995,7 +995,9 @@ impl Model {
     /// A reason the case has run away, judged from the last evaluation: non-finite states,
     /// or a stroke far outside its strut.
     pub fn divergence(&self, scratch: &Scratch, x: &[f64]) -> Option<String> {
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        // Branch-free over the states (it runs every step); the culprit looked up only then.
+        if !x.iter().fold(true, |ok, v| ok & v.is_finite()) {
+            let i = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
             return Some(format!("state {} became non-finite", self.layout.state_name(i).0));
         }
         for (leg, e) in self.legs.iter().zip(&scratch.legs) {
