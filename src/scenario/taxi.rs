@@ -164,8 +164,7 @@ impl OwnFigures for TaxiFigures {
         let straight = !(s.radius.abs() < crate::record::STRAIGHT_RADIUS);
         let mut out = Vec::new();
         if straight {
-            // Rounded first, so a roundoff-sized negative reads 0.0000, not −0.0000.
-            let lateral = (s.lateral_acceleration * 1e4).round() * 1e-4 + 0.0;
+            let lateral = unsigned_zero(s.lateral_acceleration, 4);
             out.push(format!("straight run at {:.2} m/s ({lateral:.4} g lateral over the closing window)", s.speed));
         } else {
             out.push(format!(
@@ -179,7 +178,7 @@ impl OwnFigures for TaxiFigures {
                     l.mean_side_load * 1e-3,
                     l.side_load_ratio,
                     l.mean_vertical_load * 1e-3,
-                    l.mean_yaw_moment * 1e-3,
+                    unsigned_zero(l.mean_yaw_moment * 1e-3, 1),
                     l.peak_yaw_moment * 1e-3
                 ));
             }
@@ -217,6 +216,12 @@ impl OwnFigures for TaxiFigures {
         m.insert("turn".into(), serde_json::to_value(self.turn.summary()).unwrap_or_default());
         m
     }
+}
+
+/// `v` rounded to `decimals` places, a roundoff-sized negative as 0 (printed 0.0, not −0.0).
+fn unsigned_zero(v: f64, decimals: i32) -> f64 {
+    let scale = 10f64.powi(decimals);
+    (v * scale).round() / scale + 0.0
 }
 
 impl Scenario for Taxi {
