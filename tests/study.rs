@@ -765,3 +765,47 @@ fn a_parameter_sets_every_path_it_names() {
     let e = gearsim::study::Study::load(&bad).unwrap_err().to_string();
     assert!(e.contains("parameters[3].also[0]") && e.contains("already sets"), "{e}");
 }
+
+/// A catalogue is shared only between models of one shape, and is then the one each
+/// would build: every shipped configuration assembled through one cache (twice over,
+/// so each finds the others' entries) has a catalogue equal to its own fresh one —
+/// the same names and units in order, and the same value from every probe after one
+/// evaluation of its rest state; two vertical drops that differ in C_d share one; a
+/// whole aircraft and a drop do not.
+#[test]
+fn shares_a_catalogue_only_between_models_of_one_shape() {
+    use gearsim::integrate::OdeSystem;
+    let dir = root().join("studies/configs");
+    let mut paths: Vec<_> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
+    paths.sort();
+    assert!(paths.len() > 20);
+    let cache = gearsim::system::ComponentCache::default();
+    let assemble = |p: &std::path::Path, o: &[String]| {
+        let cfg = gearsim::config::load(p, o).unwrap_or_else(|e| panic!("{e}"));
+        gearsim::scenario::run::assemble_cached(&cfg, Some(&cache)).unwrap()
+    };
+    for _ in 0..2 {
+        for p in &paths {
+            let m = assemble(p, &[]);
+            let fresh = m.catalogue();
+            let shared = m.channels();
+            assert_eq!(shared.len(), fresh.len(), "{}", p.display());
+            let mut sim = gearsim::system::Sim::new(m.clone());
+            let x = m.rest_state();
+            let mut d = vec![0.0; x.len()];
+            sim.rhs(0.0, &x, &mut d);
+            for (a, b) in shared.iter().zip(fresh.iter()) {
+                assert!(a.name == b.name && a.unit == b.unit, "{}: {} against {}", p.display(), a.name, b.name);
+                let (va, vb) = (sim.channel_value(&a.source, &x), sim.channel_value(&b.source, &x));
+                assert_eq!(va.to_bits(), vb.to_bits(), "{}: {} {va} against {vb}", p.display(), a.name);
+            }
+        }
+    }
+    let drop = dir.join("main_gear_drop_3p05_vertical.toml");
+    let a = assemble(&drop, &[]);
+    let b = assemble(&drop, &["oleo.discharge_coefficient=0.6".to_string()]);
+    assert!(std::ptr::eq(a.channels().as_ptr(), b.channels().as_ptr()));
+    let aircraft = assemble(&dir.join("single_aisle_rough_runway.toml"), &[]);
+    assert!(!std::ptr::eq(a.channels().as_ptr(), aircraft.channels().as_ptr()) && !aircraft.has_catalogue_key(&a.catalogue_key()));
+}

@@ -8,12 +8,11 @@
 //! the runway's roughness makes the gear's loads fluctuate about, so the factor is the
 //! dynamic magnification of the loads analyses report beside the peak loads; the peak of
 //! the CG's vertical acceleration is the ride figure ([`super::RideMetrics`]) and not a
-//! leg's. Both extremes are refined between rows as the legs' peak loads are
-//! ([`Peak`]), so the largest factor is the leg's `peak_vertical_load` over its static
-//! load.
+//! leg's. The largest factor is the leg's `peak_vertical_load` ([`DropSummary`]) over its
+//! static load; the least is refined between rows as that peak is ([`Peak`]).
 
 use super::peak::Peak;
-use super::Recorder;
+use super::{DropSummary, Recorder};
 use crate::system::Channel;
 
 #[derive(Debug, Clone)]
@@ -23,7 +22,6 @@ struct Leg {
     idx: usize,
     /// The first row's vertical load (N), once read.
     static_load: Option<f64>,
-    most: Peak,
     /// The least load's negative.
     least: Peak,
 }
@@ -51,7 +49,7 @@ impl LegLoadFactors {
         Self {
             legs: legs
                 .into_iter()
-                .map(|n| Leg { name: n.to_string(), idx: usize::MAX, static_load: None, most: Peak::default(), least: Peak::default() })
+                .map(|n| Leg { name: n.to_string(), idx: usize::MAX, static_load: None, least: Peak::default() })
                 .collect(),
         }
     }
@@ -60,30 +58,30 @@ impl LegLoadFactors {
         self.legs.iter().map(|l| format!("gear.{}.vertical_load", l.name)).collect()
     }
 
-    /// Leg `name`'s figures; NaN where it bore no load at the start.
-    pub fn of(&self, name: &str) -> Option<LegLoadFactor> {
-        self.legs.iter().find(|l| l.name == name).map(Leg::figures)
-    }
-
-    /// (metric name, unit, value): three per leg.
-    pub fn fields(&self) -> Vec<(String, &'static str, f64)> {
-        let mut v = Vec::with_capacity(3 * self.legs.len());
-        for l in &self.legs {
-            let f = l.figures();
-            v.push((format!("{}_static_vertical_load", l.name), "N", f.static_vertical_load));
-            v.push((format!("{}_dynamic_load_factor", l.name), "-", f.dynamic_load_factor));
-            v.push((format!("{}_min_load_factor", l.name), "-", f.min_load_factor));
-        }
-        v
-    }
-}
-
-impl Leg {
-    fn figures(&self) -> LegLoadFactor {
-        let s = self.static_load.unwrap_or(f64::NAN);
+    /// The figures of the leg whose drop metrics are `leg`; NaN where it bore no load at
+    /// the start.
+    pub fn of(&self, leg: &DropSummary) -> Option<LegLoadFactor> {
+        let l = self.legs.iter().find(|l| l.name == leg.leg)?;
+        let s = l.static_load.unwrap_or(f64::NAN);
         // A leg off the ground at the start has no static load to scale by.
         let over = |f: f64| if s > 0.0 { f / s } else { f64::NAN };
-        LegLoadFactor { static_vertical_load: s, dynamic_load_factor: over(self.most.value), min_load_factor: over(-self.least.value) }
+        Some(LegLoadFactor {
+            static_vertical_load: s,
+            dynamic_load_factor: over(leg.peak_vertical_load),
+            min_load_factor: over(-l.least.value),
+        })
+    }
+
+    /// (metric name, unit, value): three for each of `legs` (the legs' drop metrics).
+    pub fn fields(&self, legs: &[DropSummary]) -> Vec<(String, &'static str, f64)> {
+        let mut v = Vec::with_capacity(3 * legs.len());
+        for l in legs {
+            let Some(f) = self.of(l) else { continue };
+            v.push((format!("{}_static_vertical_load", l.leg), "N", f.static_vertical_load));
+            v.push((format!("{}_dynamic_load_factor", l.leg), "-", f.dynamic_load_factor));
+            v.push((format!("{}_min_load_factor", l.leg), "-", f.min_load_factor));
+        }
+        v
     }
 }
 
@@ -100,7 +98,6 @@ impl Recorder for LegLoadFactors {
         for l in &mut self.legs {
             let f = row[l.idx];
             l.static_load.get_or_insert(f);
-            l.most.push(t, f);
             l.least.push(t, -f);
         }
     }
@@ -119,8 +116,13 @@ mod tests {
             .collect()
     }
 
+    fn leg(name: &str, peak: f64) -> DropSummary {
+        DropSummary { leg: name.to_string(), peak_vertical_load: peak, ..Default::default() }
+    }
+
     /// A load oscillating about its starting value, F = F₀(1 + a·sin ωt) sampled at 200
-    /// rows a period: the factors are 1 ± a, the extremes refined between rows to 1e-6.
+    /// rows a period: the static load is the first row's, the least factor 1 − a (refined
+    /// between rows to 1e-6), the largest the leg's peak over the static load.
     #[test]
     fn factors_are_the_extremes_over_the_starting_load() {
         let mut r = LegLoadFactors::new(["nose", "main"]);
@@ -131,16 +133,17 @@ mod tests {
             let s = (w * t).sin();
             r.record(t, &[t, f_nose * (1.0 + a * s), f_main * (1.0 - 0.5 * a * s)]);
         }
-        let nose = r.of("nose").unwrap();
-        let main = r.of("main").unwrap();
+        let legs = [leg("nose", 1.2 * f_nose), leg("main", 1.1 * f_main)];
+        let nose = r.of(&legs[0]).unwrap();
+        let main = r.of(&legs[1]).unwrap();
         assert_eq!(nose.static_vertical_load, f_nose);
-        assert!((nose.dynamic_load_factor - 1.2).abs() < 1e-6, "{nose:?}");
+        assert!((nose.dynamic_load_factor - 1.2).abs() < 1e-12, "{nose:?}");
         assert!((nose.min_load_factor - 0.8).abs() < 1e-6, "{nose:?}");
-        assert!((main.dynamic_load_factor - 1.1).abs() < 1e-6, "{main:?}");
         assert!((main.min_load_factor - 0.9).abs() < 1e-6, "{main:?}");
-        let f = r.fields();
+        let f = r.fields(&legs);
         assert_eq!(f.len(), 6);
         assert_eq!(f[1].0, "nose_dynamic_load_factor");
+        assert!(r.of(&leg("tail", 1.0)).is_none());
     }
 
     /// A leg bearing nothing at the start has no factor (NaN), not an infinite one.
@@ -150,7 +153,7 @@ mod tests {
         r.begin(&channels()[..2]);
         r.record(0.0, &[0.0, 0.0]);
         r.record(0.1, &[0.1, 10e3]);
-        let f = r.of("nose").unwrap();
+        let f = r.of(&leg("nose", 10e3)).unwrap();
         assert!(f.dynamic_load_factor.is_nan() && f.min_load_factor.is_nan());
     }
 }

@@ -154,9 +154,11 @@ impl OwnFigures for TaxiFigures {
     fn fields(&self) -> Vec<(String, &'static str, f64)> {
         let mut v = self.turn.fields();
         v.extend(self.ride.fields());
-        v.extend(self.loads.fields());
         v.extend(OwnFigures::fields(&self.shimmy));
         v
+    }
+    fn leg_fields(&self, legs: &DropMetricSet) -> Vec<(String, &'static str, f64)> {
+        self.loads.fields(&legs.summaries())
     }
     fn summary_lines(&self, legs: &DropMetricSet) -> Vec<String> {
         let s = self.turn.summary();
@@ -197,7 +199,7 @@ impl OwnFigures for TaxiFigures {
                 l.time_of_peak_drag_load,
                 l.max_stroke
             ));
-            if let Some(f) = self.loads.of(&l.leg) {
+            if let Some(f) = self.loads.of(&l) {
                 out.push(format!(
                     "    vertical load {:.3} to {:.3} times its static {:.1} kN",
                     f.min_load_factor,

@@ -13,6 +13,11 @@ pub trait OwnFigures: Recorder {
     fn required_channels(&self) -> Vec<String>;
     /// (metric name, unit, value), in column order.
     fn fields(&self) -> Vec<(String, &'static str, f64)>;
+    /// Figures of its own that are read off the legs' drop metrics as well (a leg's peak
+    /// load over its static load, say), after [`OwnFigures::fields`]; none by default.
+    fn leg_fields(&self, _legs: &DropMetricSet) -> Vec<(String, &'static str, f64)> {
+        Vec::new()
+    }
     /// Its summary lines; `legs` lets it add a line per leg.
     fn summary_lines(&self, legs: &DropMetricSet) -> Vec<String>;
     /// Its part of `summary.json` (the legs' summaries are added as `legs`).
@@ -58,12 +63,13 @@ impl<F: OwnFigures> MetricSet for WithLegs<F> {
         v
     }
     fn catalogue(&self) -> Vec<(String, &'static str)> {
-        let mut v: Vec<(String, &'static str)> = self.own.fields().into_iter().map(|(n, u, _)| (n, u)).collect();
+        let mut v: Vec<(String, &'static str)> =
+            self.own.fields().into_iter().chain(self.own.leg_fields(&self.legs)).map(|(n, u, _)| (n, u)).collect();
         v.extend(self.legs.catalogue());
         v
     }
     fn values(&self) -> Vec<f64> {
-        let mut v: Vec<f64> = self.own.fields().into_iter().map(|f| f.2).collect();
+        let mut v: Vec<f64> = self.own.fields().into_iter().chain(self.own.leg_fields(&self.legs)).map(|f| f.2).collect();
         v.extend(self.legs.values());
         v
     }
