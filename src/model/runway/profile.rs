@@ -225,21 +225,27 @@ impl RandomProfile {
         let (n, period) = self.grid();
         let mut re = vec![0.0; n];
         let mut im = vec![0.0; n];
-        let (mut dre, mut dim) = (vec![0.0; n], vec![0.0; n]);
-        // h_j = Σ A_k cos(2π k j/N + φ_k) = Re Σ (A_k e^{iφ_k}) e^{2πi k j/N}; the slope's
-        // spectrum is the same times 2πi·k/L.
+        // h_j = Σ A_k cos(2π k j/N + φ_k) = Re Σ (A_k e^{iφ_k}) e^{2πi k j/N}, and the
+        // slope's spectrum is the same times 2πi·k/L. Both are real: as the inverse DFTs of
+        // the Hermitian spectra H_k = A_k e^{iφ_k}/2, H_{N−k} = conj(H_k) (and D_k likewise),
+        // one inverse DFT of H + i·D gives the elevation as its real part and the slope as
+        // its imaginary part — half the work of one transform each.
         for (k, a, phi) in self.components() {
             let (s, c) = phi.sin_cos();
-            re[k] = a * c;
-            im[k] = a * s;
+            let (hr, hi) = (0.5 * a * c, 0.5 * a * s);
             let w = TAU * k as f64 / period;
-            dre[k] = -w * a * s;
-            dim[k] = w * a * c;
+            let (dr, di) = (-w * hi, w * hr);
+            // Z_k = H_k + i·D_k and Z_{N−k} = conj(H_k) + i·conj(D_k); k < N/2, so the two
+            // never meet.
+            re[k] = hr - di;
+            im[k] = hi + dr;
+            re[n - k] = hr + di;
+            im[n - k] = dr - hi;
         }
         inverse_fft(&mut re, &mut im);
-        inverse_fft(&mut dre, &mut dim);
+        let (elevation, slope) = (re, im);
         let dx = period / n as f64;
-        Samples::new((0..n).map(|j| j as f64 * dx).collect(), re, dre, Some(1.0 / dx))
+        Samples::new((0..n).map(|j| j as f64 * dx).collect(), elevation, slope, Some(1.0 / dx))
     }
 }
 
@@ -447,6 +453,19 @@ pub(crate) mod tests {
         let x = 12.345;
         let direct: f64 = r.components().iter().map(|&(k, a, phi)| a * (TAU * k as f64 / period * x + phi).cos()).sum();
         assert!((s.eval(x).0 - direct).abs() < 2e-3 * var.sqrt(), "{} against {direct}", s.eval(x).0);
+        // At the grid points the elevation and the slope (the one transform's real and
+        // imaginary parts) are their components' direct sums, to roundoff.
+        let dx = period / n as f64;
+        let slope_rms: f64 = r.components().iter().map(|&(k, a, _)| (a * TAU * k as f64 / period).powi(2) / 2.0).sum::<f64>().sqrt();
+        for j in [0, 1, 777, n / 3, n - 1] {
+            let x = j as f64 * dx;
+            let (h, dh): (f64, f64) = r.components().iter().fold((0.0, 0.0), |(h, dh), &(k, a, phi)| {
+                let w = TAU * k as f64 / period;
+                (h + a * (w * x + phi).cos(), dh - a * w * (w * x + phi).sin())
+            });
+            let (eh, edh) = s.eval(x);
+            assert!((eh - h).abs() < 1e-9 * var.sqrt() && (edh - dh).abs() < 1e-9 * slope_rms, "grid point {j}: ({eh}, {edh}) against ({h}, {dh})");
+        }
     }
 
     /// The random profile's look-up by floor and mask is its Hermite interpolant through
