@@ -464,7 +464,10 @@ pub(crate) mod tests {
                 (h + a * (w * x + phi).cos(), dh - a * w * (w * x + phi).sin())
             });
             let (eh, edh) = s.eval(x);
-            assert!((eh - h).abs() < 1e-9 * var.sqrt() && (edh - dh).abs() < 1e-9 * slope_rms, "grid point {j}: ({eh}, {edh}) against ({h}, {dh})");
+            assert!(
+                (eh - h).abs() < 1e-9 * var.sqrt() && (edh - dh).abs() < 1e-9 * slope_rms,
+                "grid point {j}: ({eh}, {edh}) against ({h}, {dh})"
+            );
         }
     }
 
