@@ -1028,6 +1028,43 @@ fn rough_runway_leg_load_factors_are_the_loads_over_their_static_share() {
     assert!(swing("nose") > swing("left_main"), "nose {} against main {}", swing("nose"), swing("left_main"));
 }
 
+/// The ground start trims with its legs at different heights. A left main attached
+/// 0.15 m higher than its twin (its tyres 0.15 m clear of the runway when the others
+/// touch) used to start in the air — every axle was pushed up its strut by the same 0.2 m,
+/// so any leg more than 5 cm clear started hanging and the trim's Jacobian was singular;
+/// now each axle starts with its tyres 5 cm deflected, and the start trims with every leg
+/// loaded and the static loads carrying W − L − T·sin θ within 1e-6, the raised leg the
+/// more extended strut. A leg 0.92 m clear, which no strut can reach, is named in the
+/// error with its clearance, not left as a singular Jacobian.
+#[test]
+fn a_ground_start_trims_with_a_leg_set_higher_and_names_one_that_cannot_reach() {
+    let o = ["scenario.duration=0.2", "scenario.window=0.1", "runway={ friction_scale = 1.0 }", "output.channels=[\"all\"]"];
+    let raised = |z: f64| format!("gear.left_main.attachment=[-17.493, -3.668, {z}]");
+    let z = 1.122 - 0.15;
+    let cfg = load("single_aisle_rough_runway", &[&o[..], &[raised(z).as_str()]].concat());
+    let r = run(&cfg);
+    let model = assemble(&cfg).unwrap();
+    let unsprung: f64 = model.legs.iter().map(|l| l.axle.mass).sum();
+    let weight = (model.airframe.mass() + unsprung) * G;
+    let at_start = |n: &str| crate::common::column(&r, n)[0];
+    let carried = weight - at_start("aircraft.lift") - at_start("aircraft.thrust") * at_start("aircraft.pitch").to_radians().sin();
+    let statics: Vec<f64> = ["nose", "left_main", "right_main"].iter().map(|l| r.metric(&format!("{l}_static_vertical_load"))).collect();
+    assert!(statics.iter().all(|&f| f > 1e4), "every leg carries the aircraft: {statics:?}");
+    let sum: f64 = statics.iter().sum();
+    assert!((sum / carried - 1.0).abs() < 1e-6, "Σ static loads {sum} N against {carried} N");
+    let (left, right) = (at_start("gear.left_main.oleo.stroke"), at_start("gear.right_main.oleo.stroke"));
+    assert!(left < right - 0.05, "the raised leg's strut extends: stroke {left} m against {right} m");
+
+    let bad = load("single_aisle_rough_runway", &[&o[..], &[raised(0.2).as_str()]].concat());
+    let model = assemble(&bad).unwrap();
+    let mut sim = Sim::new(model.clone());
+    let err = match &bad.scenario {
+        ScenarioSpec::Taxi(s) => s.initial_state(&mut sim).map(|_| ()).unwrap_err().to_string(),
+        other => panic!("a taxi configuration, not {other:?}"),
+    };
+    assert!(err.contains("gear.left_main's tyres hang 0.92") && err.contains("gear.left_main.attachment"), "{err}");
+}
+
 /// A run ends at its duration whatever the duration: the taxi's autothrottle samples
 /// every 50 ms, and its instants were a running sum of the period that fell a hair short
 /// of the end (3.999999999999994 s for a 4 s run), leaving the integrator an interval of

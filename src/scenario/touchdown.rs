@@ -460,34 +460,49 @@ impl Touchdown {
             let r = leg.wheels.iter().map(|w| w.tyre.radius).fold(0.0, f64::max);
             leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke()) + nalgebra::Vector3::new(0.0, 0.0, r)
         };
-        let fore = model
-            .legs
-            .iter()
-            .map(bottom)
-            .fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x > m.x { p } else { m })));
-        let aft = model
-            .legs
-            .iter()
-            .map(bottom)
-            .fold(None, |m: Option<nalgebra::Vector3<f64>>, p| Some(m.map_or(p, |m| if p.x < m.x { p } else { m })));
+        // The foremost and the aftmost leg, the lower of two abreast (a pair of mains one
+        // of which sits higher levels the aircraft on the other, and the higher one is the
+        // odd one out).
+        let pick = |ahead: f64| {
+            move |m: Option<nalgebra::Vector3<f64>>, p: nalgebra::Vector3<f64>| {
+                Some(m.map_or(p, |m| {
+                    let d = ahead * (p.x - m.x);
+                    if d > 1e-3 || (d.abs() <= 1e-3 && p.z > m.z) {
+                        p
+                    } else {
+                        m
+                    }
+                }))
+            }
+        };
+        let fore = model.legs.iter().map(bottom).fold(None, pick(1.0));
+        let aft = model.legs.iter().map(bottom).fold(None, pick(-1.0));
         let pitch = match (self.pitch, fore, aft) {
             (None, Some(f), Some(b)) if f.x - b.x > 1e-3 => ((f.z - b.z + elevation(&f) - elevation(&b)) / (f.x - b.x)).atan(),
             _ => pitch,
         };
         self.set_attitude(air, &mut x[a..], pitch);
         let body = air.motion(&x[a..]);
-        let mut lowest = f64::NEG_INFINITY;
-        for leg in &model.legs {
-            let hang = leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke());
-            let (r, _) = body.point(&hang);
-            for wh in &leg.wheels {
-                lowest = lowest.max(r.z + wh.tyre.radius + elevation(&r));
-            }
-        }
+        // Each leg's lowest tyre bottom below the runway under it (m, down positive), the
+        // leg hanging on its extension stop.
+        let reach: Vec<f64> = model
+            .legs
+            .iter()
+            .map(|leg| {
+                let hang = leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke());
+                let (r, _) = body.point(&hang);
+                leg.wheels.iter().map(|wh| r.z + wh.tyre.radius + elevation(&r)).fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+        let lowest = reach.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let closure = 0.25;
         let mut v = Vec::new();
-        for leg in &model.legs {
-            let up = -leg.frame.strut * (closure - 0.05);
+        // Each axle pushed up its strut so that its tyres start 5 cm deflected whatever the
+        // leg's clearance (a leg a few centimetres higher than the rest — a bump under it,
+        // a crowned runway, a shorter leg — would otherwise start in the air, where the trim
+        // has no derivative to go by); one that cannot reach starts hanging.
+        for (leg, &r) in model.legs.iter().zip(&reach) {
+            let up = -leg.frame.strut * (closure - 0.05 - (lowest - r)).max(0.0);
             v.extend(if dims.len() == 3 { vec![up.x, up.y, up.z] } else { vec![up.x, up.z] });
         }
         v.extend([-lowest + closure, pitch]);
@@ -525,7 +540,16 @@ impl Touchdown {
             bogies,
             wheels,
         };
-        let report = trim(&mut t, 0.0, &mut v, &problem)?;
+        let report = trim(&mut t, 0.0, &mut v, &problem).map_err(|cause| {
+            // A leg whose tyres hang clear of the runway while the others carry the
+            // aircraft gives the trim nothing to hold it by: name it, not the Jacobian.
+            match model.legs.iter().zip(&reach).map(|(leg, &r)| (leg, lowest - r)).max_by(|p, q| p.1.total_cmp(&q.1)) {
+                Some((leg, clearance)) if clearance > closure => {
+                    TrimError::LegOffGround { leg: leg.name.clone(), clearance, pitch_deg: pitch.to_degrees(), cause: Box::new(cause) }
+                }
+                _ => cause,
+            }
+        })?;
         let x = t.state(&v);
         sim.ws.x_start = x[a + ac::X];
         Ok((x, report))

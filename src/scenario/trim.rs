@@ -62,6 +62,9 @@ pub enum TrimError {
     /// An approach trim that failed near or below the stall speed.
     #[error("{cause}. At {speed:.1} m/s the approach is near or below the aero data's 1-g stall speed out of ground effect, about {stall_speed:.1} m/s (C_L,max {cl_max} at α = {peak_deg:.1}°, the elevator's trim and the thrust aside): raise scenario.forward_speed")]
     NearStall { speed: f64, stall_speed: f64, cl_max: f64, peak_deg: f64, cause: Box<TrimError> },
+    /// A ground start with a leg whose tyres do not reach the runway.
+    #[error("{cause}. The ground start needs every leg on the runway, but gear.{leg}'s tyres hang {clearance:.3} m clear of it, on its extension stop, when the lowest tyre touches at a pitch of {pitch_deg:.2}° (the roll held as given): check gear.{leg}.attachment, its structure's length and its oleo against the other legs")]
+    LegOffGround { leg: String, clearance: f64, pitch_deg: f64, cause: Box<TrimError> },
 }
 
 fn residuals<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &[f64], p: &TrimProblem, dxdt: &mut [f64], out: &mut DVector<f64>) {
