@@ -1156,6 +1156,10 @@ fn takeoff_lifts_off_where_lift_carries_the_weight() {
     let hard = run(&load("single_aisle_takeoff", &["scenario.rotation_elevator=-0.35"]));
     let (xh, vh, th) = (hard.metric("liftoff_distance"), hard.metric("liftoff_speed"), hard.metric("min_tail_clearance"));
     assert!(xh < xlof && vh < vlof && th < r.metric("min_tail_clearance"), "harder rotation: {xh} m at {vh} m/s, tail {th} m");
+    // Airborne, every leg's least load factor is zero.
+    for leg in ["nose", "left_main", "right_main"] {
+        assert_eq!(r.metric(&format!("{leg}_min_load_factor")), 0.0, "{leg}");
+    }
 }
 
 /// The shipped rejected take-off: accelerated at full thrust to V₁ = 65 m/s, then an
@@ -1164,10 +1168,15 @@ fn takeoff_lifts_off_where_lift_carries_the_weight() {
 /// lifting off; the four brakes together absorb most, not all, of the kinetic energy at
 /// V₁ — between 60 % and 100 % of ½·m·V₁² (aerodynamic and spoiler drag, rolling
 /// resistance and the thrust's spool-down take the rest); both sides' brakes alike; the
-/// ledger closes.
+/// ledger closes. The mean deceleration is the run's highest speed (V₁ and the spool-down)
+/// less the final one over the time between, read off the time history to 1e-9 (not the
+/// speed at the brake release, which gave 0.01 m/s²); the braked roll pitches the load
+/// onto the nose gear, whose peak is more than twice its share at the release (4.0 times:
+/// the take-off thrust's pitching moment lightens it there), and its dynamic load factor
+/// is that peak over that share, bit for bit.
 #[test]
 fn rejected_takeoff_stops_on_its_brakes() {
-    let cfg = load("single_aisle_rto", &[]);
+    let cfg = load("single_aisle_rto", &["output.every=1"]);
     let r = run(&cfg);
     assert!(r.energy_balance_error < 1e-5, "{:e}", r.energy_balance_error);
     assert!(
@@ -1184,6 +1193,15 @@ fn rejected_takeoff_stops_on_its_brakes() {
     assert!((0.6..1.0).contains(&(absorbed / kinetic)), "brakes {absorbed} J of {kinetic} J");
     assert!((left / right - 1.0).abs() < 1e-6, "left {left}, right {right}");
     assert!(r.metric("stopping_distance") > 1000.0, "{}", r.metric("stopping_distance"));
+    let (t, u) = (crate::common::column(&r, "time"), crate::common::column(&r, "aircraft.u"));
+    let k = (0..u.len()).fold(0, |k, i| if u[i] > u[k] { i } else { k });
+    let (n, decel) = (u.len() - 1, r.metric("mean_deceleration"));
+    let expect = (u[k] - u[n]) / (t[n] - t[k]);
+    assert!(u[k] > 64.0 && (decel / expect - 1.0).abs() < 1e-9, "{decel} m/s² against {expect} from {} m/s at {} s", u[k], t[k]);
+    assert!((2.0..0.5 * G).contains(&decel), "{decel} m/s²");
+    let nose = r.metric("nose_dynamic_load_factor");
+    assert!(nose > 2.0, "nose load factor {nose}");
+    assert_eq!(nose.to_bits(), (r.metric("nose_peak_vertical_load") / r.metric("nose_static_vertical_load")).to_bits());
 }
 
 /// A runway whose measured profile names a CSV that is not there is refused when the

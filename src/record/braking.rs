@@ -195,6 +195,8 @@ pub struct StopMetrics {
     idx: [usize; 3],
     start: Option<(f64, f64, f64)>,
     end: (f64, f64, f64),
+    /// The highest speed of the run and its time: where the deceleration starts.
+    fastest: (f64, f64),
 }
 
 /// The stop's figures.
@@ -203,7 +205,10 @@ pub struct StopSummary {
     /// Distance and time from the start of the run to its end (the stop condition), m and s.
     pub stopping_distance: f64,
     pub stopping_time: f64,
-    /// (Speed at the start − at the end) / stopping time (m/s²).
+    /// (Speed at the start − at the end) / the time between (m/s²), for a run that slows
+    /// from its start; for one that speeds up first by more than 0.5 m/s (a rejected
+    /// take-off, whose stopping distance and time count from the brake release), from its
+    /// highest speed (V₁ and the engines' spool-down) instead.
     pub mean_deceleration: f64,
     /// Speed at the end (m/s).
     pub final_speed: f64,
@@ -229,7 +234,7 @@ impl StopMetrics {
             .filter(|l| l.wheels.iter().any(|w| w.brake.is_some()))
             .map(|l| BrakeMetrics::new(&l.name, l.wheels.len()))
             .collect();
-        Self { brakes, idx: [0; 3], start: None, end: (0.0, 0.0, 0.0) }
+        Self { brakes, idx: [0; 3], start: None, end: (0.0, 0.0, 0.0), fastest: (0.0, f64::NEG_INFINITY) }
     }
 
     pub fn required_channels(&self) -> Vec<String> {
@@ -244,10 +249,13 @@ impl StopMetrics {
         let (t0, x0, u0) = self.start.unwrap_or_default();
         let (t1, x1, u1) = self.end;
         let time = t1 - t0;
+        // The start, unless the run sped up first (by more than roundoff and a steady
+        // approach's drift: half a metre a second) — a rejected take-off's acceleration.
+        let (tf, uf) = if self.fastest.1 > u0 + 0.5f64.max(0.01 * u0.abs()) { self.fastest } else { (t0, u0) };
         StopSummary {
             stopping_distance: x1 - x0,
             stopping_time: time,
-            mean_deceleration: if time > 0.0 { (u0 - u1) / time } else { 0.0 },
+            mean_deceleration: if t1 > tf { (uf - u1) / (t1 - tf) } else { 0.0 },
             final_speed: u1,
         }
     }
@@ -307,6 +315,9 @@ impl Recorder for StopMetrics {
         let (x, u) = (row[self.idx[1]], row[self.idx[2]]);
         if self.start.is_none() {
             self.start = Some((t, x, u));
+        }
+        if u > self.fastest.1 {
+            self.fastest = (t, u);
         }
         self.end = (t, x, u);
         for b in &mut self.brakes {

@@ -38,7 +38,7 @@ use super::with_legs::{OwnFigures, WithLegs};
 use super::{Figure, PanelSpec, Scenario, SeriesSpec};
 use crate::model::pilot::{DirectionalLaw, DirectionalPilot};
 use crate::model::Checks;
-use crate::record::{Recorder, StopMetrics, TakeOffMetrics, VmcgMetrics};
+use crate::record::{LegLoadFactors, Recorder, StopMetrics, TakeOffMetrics, VmcgMetrics};
 use crate::system::{Action, Channel, Event, Model, Sim, Trigger};
 
 /// Take-off settings in a configuration's `[scenario]`.
@@ -170,6 +170,10 @@ pub struct TakeOffFigures {
     pub stop: Option<StopMetrics>,
     /// The lateral deviation after an engine failure (VMCG).
     pub vmcg: Option<VmcgMetrics>,
+    /// Every leg's largest and least vertical load over its static load at the release:
+    /// braking a rejected take-off pitches the load onto the nose gear (CS/FAR 25.493's
+    /// braked roll), and a leg that lifts off reaches zero.
+    pub loads: LegLoadFactors,
     /// V_R (m/s), for the energy balance's scale.
     pub rotate_speed: f64,
 }
@@ -177,6 +181,7 @@ pub struct TakeOffFigures {
 impl Recorder for TakeOffFigures {
     fn begin(&mut self, c: &[Channel]) {
         self.takeoff.begin(c);
+        self.loads.begin(c);
         if let Some(s) = &mut self.stop {
             s.begin(c);
         }
@@ -187,6 +192,7 @@ impl Recorder for TakeOffFigures {
     #[inline]
     fn record(&mut self, t: f64, row: &[f64]) {
         self.takeoff.record(t, row);
+        self.loads.record(t, row);
         if let Some(s) = &mut self.stop {
             s.record(t, row);
         }
@@ -202,6 +208,7 @@ pub type TakeOffMetricSet = WithLegs<TakeOffFigures>;
 impl OwnFigures for TakeOffFigures {
     fn required_channels(&self) -> Vec<String> {
         let mut v = self.takeoff.required_channels();
+        v.extend(self.loads.required_channels().into_iter().filter(|c| !v.contains(c)).collect::<Vec<_>>());
         if let Some(s) = &self.stop {
             v.extend(s.required_channels().into_iter().filter(|c| c != "time"));
         }
@@ -220,10 +227,26 @@ impl OwnFigures for TakeOffFigures {
         }
         v
     }
-    fn summary_lines(&self, _legs: &DropMetricSet) -> Vec<String> {
+    fn leg_fields(&self, legs: &DropMetricSet) -> Vec<(String, &'static str, f64)> {
+        self.loads.fields(&legs.summaries())
+    }
+    fn summary_lines(&self, legs: &DropMetricSet) -> Vec<String> {
         if let Some(s) = &self.stop {
             let mut out = vec!["rejected take-off (accelerate–stop, from the release):".to_string()];
             out.extend(s.summary_lines());
+            // The braked roll's loads: each leg's peak over its share at the release.
+            for l in legs.summaries() {
+                if let Some(f) = self.loads.of(&l).filter(|f| f.dynamic_load_factor.is_finite()) {
+                    out.push(format!(
+                        "  gear.{}: peak vertical load {:.1} kN at {:.2} s, {:.3} times its static {:.1} kN at the release",
+                        l.leg,
+                        l.peak_vertical_load * 1e-3,
+                        l.time_of_peak_vertical_load,
+                        f.dynamic_load_factor,
+                        f.static_vertical_load * 1e-3
+                    ));
+                }
+            }
             return out;
         }
         let f = self.takeoff.fields();
@@ -417,6 +440,7 @@ impl Scenario for TakeOff {
                 takeoff: TakeOffMetrics::new(&legs, self.screen_height, self.tail_arm),
                 stop,
                 vmcg,
+                loads: LegLoadFactors::new(legs.iter().map(String::as_str)),
                 rotate_speed: self.rotate_speed,
             },
             model,
