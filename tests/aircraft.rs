@@ -1202,6 +1202,8 @@ fn rejected_takeoff_stops_on_its_brakes() {
     let nose = r.metric("nose_dynamic_load_factor");
     assert!(nose > 2.0, "nose load factor {nose}");
     assert_eq!(nose.to_bits(), (r.metric("nose_peak_vertical_load") / r.metric("nose_static_vertical_load")).to_bits());
+    let line = r.summary_lines.iter().find(|l| l.trim_start().starts_with("gear.nose: ")).expect("the nose gear's load line");
+    assert!(line.contains(&format!("{nose:.3} times its static")), "{line}");
 }
 
 /// A runway whose measured profile names a CSV that is not there is refused when the

@@ -235,10 +235,11 @@ impl OwnFigures for TakeOffFigures {
             let mut out = vec!["rejected take-off (accelerate–stop, from the release):".to_string()];
             out.extend(s.summary_lines());
             // The braked roll's loads: each leg's peak over its share at the release.
+            out.push("peak vertical leg loads over the run:".into());
             for l in legs.summaries() {
                 if let Some(f) = self.loads.of(&l).filter(|f| f.dynamic_load_factor.is_finite()) {
                     out.push(format!(
-                        "  gear.{}: peak vertical load {:.1} kN at {:.2} s, {:.3} times its static {:.1} kN at the release",
+                        "  gear.{}: {:.1} kN at {:.2} s, {:.3} times its static {:.1} kN at the release",
                         l.leg,
                         l.peak_vertical_load * 1e-3,
                         l.time_of_peak_vertical_load,
