@@ -111,6 +111,23 @@ fn every_shipped_configuration_checks() {
     }
 }
 
+/// Every shipped scenario's metrics read each channel once: a channel that two recorders
+/// read (a leg's vertical load: its drop metrics and its load factors) is one column of
+/// the row each step, not two.
+#[test]
+fn every_metric_set_reads_each_channel_once() {
+    use gearsim::scenario::{MetricSet, Scenario};
+    for p in crate::common::shipped_configs() {
+        let cfg = gearsim::config::load(&p, &[]).unwrap();
+        let model = gearsim::scenario::run::assemble(&cfg).unwrap();
+        let names = gearsim::with_scenario!(&cfg.scenario, s => s.metrics(&model).required_channels());
+        let mut seen = std::collections::HashSet::new();
+        for n in &names {
+            assert!(seen.insert(n), "{}: channel {n} read twice", p.display());
+        }
+    }
+}
+
 #[test]
 fn unknown_output_channel_is_an_error() {
     let dir = tempfile::tempdir().unwrap();

@@ -53,9 +53,11 @@ impl<F: OwnFigures> Recorder for WithLegs<F> {
 }
 
 impl<F: OwnFigures> MetricSet for WithLegs<F> {
+    /// The own figures' channels and the legs', each once: a channel read by several
+    /// recorders (a leg's vertical load, say) is one column of the row, not one a reader.
     fn required_channels(&self) -> Vec<String> {
-        let mut v = self.own.required_channels();
-        for c in self.legs.required_channels() {
+        let mut v: Vec<String> = Vec::new();
+        for c in self.own.required_channels().into_iter().chain(self.legs.required_channels()) {
             if !v.contains(&c) {
                 v.push(c);
             }
