@@ -195,8 +195,8 @@ pub struct StopMetrics {
     idx: [usize; 3],
     start: Option<(f64, f64, f64)>,
     end: (f64, f64, f64),
-    /// The highest speed of the run and its time: where the deceleration starts.
-    fastest: (f64, f64),
+    /// The highest speed so far and its time, for a stop that decelerates from it.
+    fastest: Option<(f64, f64)>,
 }
 
 /// The stop's figures.
@@ -205,9 +205,8 @@ pub struct StopSummary {
     /// Distance and time from the start of the run to its end (the stop condition), m and s.
     pub stopping_distance: f64,
     pub stopping_time: f64,
-    /// (Speed at the start − at the end) / the time between (m/s²), for a run that slows
-    /// from its start; for one that speeds up first by more than 0.5 m/s (a rejected
-    /// take-off, whose stopping distance and time count from the brake release), from its
+    /// (Speed at the start − at the end) / the time between (m/s²); for a rejected
+    /// take-off, whose stopping distance and time count from the brake release, from its
     /// highest speed (V₁ and the engines' spool-down) instead.
     pub mean_deceleration: f64,
     /// Speed at the end (m/s).
@@ -234,7 +233,14 @@ impl StopMetrics {
             .filter(|l| l.wheels.iter().any(|w| w.brake.is_some()))
             .map(|l| BrakeMetrics::new(&l.name, l.wheels.len()))
             .collect();
-        Self { brakes, idx: [0; 3], start: None, end: (0.0, 0.0, 0.0), fastest: (0.0, f64::NEG_INFINITY) }
+        Self { brakes, idx: [0; 3], start: None, end: (0.0, 0.0, 0.0), fastest: None }
+    }
+
+    /// The mean deceleration from the run's highest speed and its time, not the start's:
+    /// a stop that first accelerates (a rejected take-off, from V₁).
+    pub fn decelerating_from_highest_speed(mut self) -> Self {
+        self.fastest = Some((0.0, f64::NEG_INFINITY));
+        self
     }
 
     pub fn required_channels(&self) -> Vec<String> {
@@ -249,9 +255,7 @@ impl StopMetrics {
         let (t0, x0, u0) = self.start.unwrap_or_default();
         let (t1, x1, u1) = self.end;
         let time = t1 - t0;
-        // The start, unless the run sped up first (by more than roundoff and a steady
-        // approach's drift: half a metre a second) — a rejected take-off's acceleration.
-        let (tf, uf) = if self.fastest.1 > u0 + 0.5f64.max(0.01 * u0.abs()) { self.fastest } else { (t0, u0) };
+        let (tf, uf) = self.fastest.unwrap_or((t0, u0));
         StopSummary {
             stopping_distance: x1 - x0,
             stopping_time: time,
@@ -316,8 +320,8 @@ impl Recorder for StopMetrics {
         if self.start.is_none() {
             self.start = Some((t, x, u));
         }
-        if u > self.fastest.1 {
-            self.fastest = (t, u);
+        if let Some(f) = self.fastest.as_mut().filter(|f| u > f.1) {
+            *f = (t, u);
         }
         self.end = (t, x, u);
         for b in &mut self.brakes {

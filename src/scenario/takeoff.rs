@@ -208,9 +208,9 @@ pub type TakeOffMetricSet = WithLegs<TakeOffFigures>;
 impl OwnFigures for TakeOffFigures {
     fn required_channels(&self) -> Vec<String> {
         let mut v = self.takeoff.required_channels();
-        v.extend(self.loads.required_channels().into_iter().filter(|c| !v.contains(c)).collect::<Vec<_>>());
+        v.extend(self.loads.required_channels());
         if let Some(s) = &self.stop {
-            v.extend(s.required_channels().into_iter().filter(|c| c != "time"));
+            v.extend(s.required_channels());
         }
         if let Some(m) = &self.vmcg {
             v.extend(m.required_channels());
@@ -434,7 +434,9 @@ impl Scenario for TakeOff {
 
     fn metrics(&self, model: &Model) -> TakeOffMetricSet {
         let legs: Vec<String> = model.legs.iter().map(|l| l.name.clone()).collect();
-        let stop = self.reject_speed.map(|_| StopMetrics::new(model));
+        // The stop's deceleration counts from V₁ (the run's highest speed), its distance
+        // and time from the release.
+        let stop = self.reject_speed.map(|_| StopMetrics::new(model).decelerating_from_highest_speed());
         let vmcg = (self.engine_failure_speed.is_some() && model.airframe.lateral()).then(VmcgMetrics::default);
         WithLegs::new(
             TakeOffFigures {
