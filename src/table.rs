@@ -31,7 +31,7 @@ pub struct Table1 {
     /// first-level cache in each.
     seg: Vec<Seg>,
     /// `cell[k]` is the segment that contains `x0 + k / inv_cell`, for O(1) bracketing;
-    /// empty on a uniform grid, whose segment is the cell itself.
+    /// empty on a uniform grid, whose segment is the cell itself, and on a counted one.
     cell: Vec<u32>,
     inv_cell: f64,
     /// A short table's interior breakpoints, padded with +∞: its segment is the count of
@@ -141,25 +141,27 @@ impl Table1 {
         Self::new(vec![0.0, 1.0], vec![value, value]).expect("valid constant table")
     }
 
-    /// The segment holding x, for x strictly inside the breakpoints (so the cell index is
-    /// at most the grid's 2¹⁶ cells, and its conversion through i32 is exact — and cheaper
+    /// The grid cell holding x, for x strictly inside the breakpoints (so the index is at
+    /// most the grid's 2¹⁶ cells, and its conversion through i32 is exact — and cheaper
     /// than the saturating one to usize).
     #[inline(always)]
+    fn cell_of(&self, x: f64) -> usize {
+        ((x - self.seg[0].x) * self.inv_cell) as i32 as usize
+    }
+
+    /// The segment holding x, for x strictly inside the breakpoints.
+    #[inline(always)]
     fn segment(&self, x: f64) -> usize {
-        if self.lookup == Lookup::Count {
-            return self.interior.iter().map(|&b| (b <= x) as usize).sum();
-        }
-        let k = ((x - self.seg[0].x) * self.inv_cell) as i32 as usize;
         let last = self.seg.len() - 2;
         match self.lookup {
-            Lookup::Count => unreachable!("counted above"),
-            Lookup::Uniform => k.min(last),
+            Lookup::Count => self.interior.iter().map(|&b| (b <= x) as usize).sum(),
+            Lookup::Uniform => self.cell_of(x).min(last),
             Lookup::Cells => {
-                let s = self.cell[k.min(self.cell.len() - 1)] as usize;
+                let s = self.cell[self.cell_of(x).min(self.cell.len() - 1)] as usize;
                 s + (s < last && self.seg[s + 1].x <= x) as usize
             }
             Lookup::CellsWalk => {
-                let mut s = self.cell[k.min(self.cell.len() - 1)] as usize;
+                let mut s = self.cell[self.cell_of(x).min(self.cell.len() - 1)] as usize;
                 while s < last && self.seg[s + 1].x <= x {
                     s += 1;
                 }

@@ -454,11 +454,14 @@ impl Touchdown {
         // Start with every tyre at one height above the runway under it — the pitch that
         // sets the foremost and the aftmost tyre bottoms on the profile, unless the pitch is
         // given — the lowest just touching, then lowered by a typical static closure, each
-        // axle pushed up its strut by as much.
+        // axle pushed up its strut to meet the runway (below).
         let elevation = |p: &nalgebra::Vector3<f64>| model.runway.profile(p.x, p.y).0;
+        // The axle of a leg hanging on its extension stop, in the aircraft's axes.
+        let hanging_axle =
+            |leg: &crate::system::LegNode| leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke());
         let bottom = |leg: &crate::system::LegNode| {
             let r = leg.wheels.iter().map(|w| w.tyre.radius).fold(0.0, f64::max);
-            leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke()) + nalgebra::Vector3::new(0.0, 0.0, r)
+            hanging_axle(leg) + nalgebra::Vector3::new(0.0, 0.0, r)
         };
         // The foremost and the aftmost leg, the lower of two abreast (a pair of mains one
         // of which sits higher levels the aircraft on the other, and the higher one is the
@@ -489,8 +492,7 @@ impl Touchdown {
             .legs
             .iter()
             .map(|leg| {
-                let hang = leg.attachment + leg.frame.strut * (leg.structure.length - leg.oleo.hanging_stroke());
-                let (r, _) = body.point(&hang);
+                let (r, _) = body.point(&hanging_axle(leg));
                 leg.wheels.iter().map(|wh| r.z + wh.tyre.radius + elevation(&r)).fold(f64::NEG_INFINITY, f64::max)
             })
             .collect();
