@@ -21,7 +21,8 @@ use clap::{Parser, Subcommand};
 /// on a carriage, or a dynamometer wheel on its flywheel, braked to rest), steering_rig (a
 /// steered leg on a road at speed, kicked in yaw: shimmy damping), taxi (a whole aircraft
 /// at a held speed steered into a steady turn, CS/FAR 25.495; pivoting on locked brakes,
-/// 25.503; rolling over a rough runway, 25.491), touchdown and rollout (a whole aircraft,
+/// 25.503; rolling over a rough runway, 25.491 — a 3-DOF aircraft rolls straight only),
+/// touchdown and rollout (a whole aircraft,
 /// trimmed in the approach or on the ground; braked legs stop it), takeoff (ground roll,
 /// rotation at V_R, lift-off and the screen; with reject_speed a rejected take-off to a
 /// stop). Airframes (the

@@ -1364,3 +1364,101 @@ fn a_ground_start_rolls_freely_from_its_first_instant() {
         assert!(lines.iter().any(|l| l.trim_start().starts_with(&format!("gear.{}: peak vertical load", leg.name))), "{lines:?}");
     }
 }
+
+/// A symmetric aircraft over a profile that is one track, the same under every gear line,
+/// keeps its lateral freedoms at rest, so the 3-DOF airframe's straight roll (the taxi on
+/// a `longitudinal` aircraft) gives the 6-DOF one's rough-runway figures. The shipped
+/// single-aisle case, 4 s at 70 m/s on its class A profile, both at rtol 1e-8 and atol
+/// 1e-10 (the integration error out of the comparison) and its aircraft file swapped for
+/// the 3-DOF one of the same JSBSim data (mass, CG, pitch inertia and aerodynamics
+/// alike): every leg's peak vertical and drag loads, load factors, stroke and tyre
+/// deflection and the CG's and cockpit's RMS and peak accelerations agree within 0.05 %
+/// (the full 2 km: 0.02 %, the largest the mains' tyre deflection, which the 6-DOF twin
+/// wheels' spacing along the axle changes by microns). The 3-DOF side loads are zero, and
+/// the turn is straight.
+#[test]
+fn a_three_dof_straight_roll_gives_the_six_dof_rough_runway_figures() {
+    let o = ["scenario.speed=70", "scenario.duration=4", "scenario.window=3", "solver.rtol=1e-8", "solver.atol=1e-10"];
+    let six = run(&load("single_aisle_rough_runway", &o));
+    let dir = tempfile::tempdir().unwrap();
+    let src = std::fs::read_to_string(root().join("studies/configs/single_aisle_rough_runway.toml")).unwrap();
+    assert!(src.contains("single_aisle_6dof.toml"));
+    let text: String = src
+        .replace("single_aisle_6dof.toml", "single_aisle.toml")
+        .replace("../components", &root().join("studies/components").display().to_string())
+        .lines()
+        .filter(|l| !l.starts_with("steering = "))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let p = dir.path().join("three_dof.toml");
+    std::fs::write(&p, text).unwrap();
+    let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
+    let cfg = gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(assemble(&cfg).unwrap().airframe.lateral_velocity_index(), None);
+    let three = run(&cfg);
+    let mut compared = 0;
+    for leg in ["nose", "left_main", "right_main"] {
+        for q in ["peak_vertical_load", "peak_drag_load", "dynamic_load_factor", "min_load_factor", "max_stroke", "max_tyre_deflection"] {
+            let name = format!("{leg}_{q}");
+            let (a, b) = (six.metric(&name), three.metric(&name));
+            assert!((b / a - 1.0).abs() < 5e-4, "{name}: 3-DOF {b} against 6-DOF {a}");
+            compared += 1;
+        }
+        assert_eq!(three.metric(&format!("{leg}_mean_side_load")), 0.0);
+    }
+    for q in [
+        "cg_vertical_acceleration_rms",
+        "cg_vertical_acceleration_peak",
+        "cockpit_vertical_acceleration_rms",
+        "cockpit_vertical_acceleration_peak",
+    ] {
+        let (a, b) = (six.metric(q), three.metric(q));
+        assert!((b / a - 1.0).abs() < 5e-4, "{q}: 3-DOF {b} against 6-DOF {a}");
+        compared += 1;
+    }
+    assert_eq!(compared, 22);
+    assert!(three.metric("turn_radius").is_infinite() && three.metric("turn_lateral_acceleration") == 0.0);
+}
+
+/// The wide-body (3-DOF, four-wheel bogie mains with pitch trimmers) over the shipped
+/// rough runway, 6 s at 40 m/s: the ground start's static leg loads carry the aircraft
+/// (their sum is W − L − T·sin θ within 1e-6); on the smooth runway every leg's load
+/// factors stay within 5e-3 of 1 (the nose's least is 0.997 as the roll settles from its
+/// start) and the bogies hold their pitch within 0.01°, where class A swings every leg's
+/// load by more than 2 % each way and the bogies' pitch by more than 0.3° (0.94°); and
+/// both axles of a bogie carry load throughout.
+#[test]
+fn the_wide_body_rolls_its_bogies_over_the_rough_runway() {
+    let o = ["scenario.duration=6", "scenario.window=5", "output.channels=[\"all\"]"];
+    let cfg = load("wide_body_rough_runway", &o);
+    let rough = run(&cfg);
+    let smooth = run(&load("wide_body_rough_runway", &[o[0], o[1], o[2], "runway={ friction_scale = 1.0 }"]));
+    let model = assemble(&cfg).unwrap();
+    let unsprung: f64 = model.legs.iter().map(|l| l.axle.mass).sum();
+    let weight = (model.airframe.mass() + unsprung) * G;
+    let at_start = |n: &str| column(&rough, n)[0];
+    let carried = weight - at_start("aircraft.lift") - at_start("aircraft.thrust") * at_start("aircraft.pitch").to_radians().sin();
+    let statics: f64 = ["nose", "left_main", "right_main"].iter().map(|l| rough.metric(&format!("{l}_static_vertical_load"))).sum();
+    assert!((statics / carried - 1.0).abs() < 1e-6, "Σ static loads {statics} N against W − L − T·sin θ = {carried} N");
+    for leg in ["nose", "left_main", "right_main"] {
+        let f = |r: &crate::common::Ran, q: &str| r.metric(&format!("{leg}_{q}"));
+        let (up, down) = (f(&smooth, "dynamic_load_factor"), f(&smooth, "min_load_factor"));
+        assert!((up - 1.0).abs() < 5e-3 && (down - 1.0).abs() < 5e-3, "{leg} on the smooth runway: {down} to {up}");
+        let (up, down) = (f(&rough, "dynamic_load_factor"), f(&rough, "min_load_factor"));
+        assert!(up > 1.02 && down < 0.98, "{leg} on class A: {down} to {up}");
+    }
+    let swing = |r: &crate::common::Ran| {
+        let p = column(r, "gear.left_main.bogie.pitch");
+        let k0 = p.len() / 6;
+        p[k0..].iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)) - p[k0..].iter().fold(f64::INFINITY, |a, &b| a.min(b))
+    };
+    let (s_rough, s_smooth) = (swing(&rough), swing(&smooth));
+    assert!(
+        s_smooth < 1e-2f64.to_radians() && s_rough > 0.3f64.to_radians(),
+        "bogie pitch swing {s_smooth} rad smooth, {s_rough} rad rough"
+    );
+    for k in 0..2 {
+        let a = column(&rough, &format!("gear.left_main.bogie.axle[{k}].vertical_load"));
+        assert!(a.iter().all(|&f| f > 1e5), "axle {k} least load {} N", a.iter().fold(f64::INFINITY, |x, &y| x.min(y)));
+    }
+}

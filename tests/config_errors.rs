@@ -355,3 +355,22 @@ fn a_taxi_checks_only_the_instants_it_uses() {
     let e = gearsim::config::load(&example("single_aisle_rough_runway"), &o(&["scenario.kick_torque=500"])).unwrap_err().to_string();
     assert!(e.contains("scenario.kick_at") && e.contains("must lie in [0, 1]") && !e.contains("steer_at"), "{e}");
 }
+
+/// The wide-body's 3-DOF airframe runs a taxi as a straight roll (its rough runway); a
+/// steering command or a yaw kick on it is refused by name, since only a 5- or 6-DOF
+/// airframe can turn.
+#[test]
+fn a_three_dof_taxi_refuses_a_turn_and_a_kick() {
+    let load = |o: &[&str]| {
+        let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
+        gearsim::config::load(&example("wide_body_rough_runway"), &o)
+    };
+    load(&[]).unwrap_or_else(|e| panic!("{e}"));
+    for field in ["steering", "kick_torque"] {
+        let e = load(&[&format!("scenario.{field}=5")]).unwrap_err().to_string();
+        assert!(
+            e.contains(&format!("scenario.{field}")) && e.contains("= 5") && e.contains("kind = \"five_dof\" or \"rigid_body\""),
+            "{e}"
+        );
+    }
+}

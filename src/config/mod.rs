@@ -1369,6 +1369,22 @@ fn cross_checks(
             ),
         });
     }
+    // A 3-DOF airframe has no lateral freedom: its taxi is a straight roll (a rough
+    // runway's), never a turn or a shimmy kick.
+    if let crate::scenario::ScenarioSpec::Taxi(t) = scenario {
+        if aircraft.kind() == "longitudinal" {
+            for (field, value) in [("steering", t.steering), ("kick_torque", t.kick_torque)] {
+                if value != 0.0 {
+                    errors.push(ConfigError::Invalid {
+                        file: path.to_path_buf(),
+                        field: format!("scenario.{field}"),
+                        value: value.to_string(),
+                        rule: "must be 0 on a 3-DOF aircraft (kind = \"longitudinal\"), which rolls straight: a turn or a yaw kick needs lateral freedom (kind = \"five_dof\" or \"rigid_body\")".into(),
+                    });
+                }
+            }
+        }
+    }
     if let crate::scenario::ScenarioSpec::Braking(b) = scenario {
         if b.brake_pressure > 0.0 && !legs.iter().any(|l| l.brake.is_some()) {
             errors.push(ConfigError::Invalid {

@@ -24,8 +24,9 @@ use crate::system::Channel;
 struct LegTurn {
     name: String,
     wheels: usize,
-    /// Row indices of each wheel's side and vertical force, and of the leg's yaw moment.
-    idx: Vec<(usize, usize)>,
+    /// Row indices of each wheel's side (with lateral freedom) and vertical force, and of
+    /// the leg's yaw moment.
+    idx: Vec<(Option<usize>, usize)>,
     yaw: usize,
     peak_yaw: f64,
     ratio_integral: f64,
@@ -40,8 +41,12 @@ struct LegTurn {
 #[derive(Debug, Clone)]
 pub struct TurnMetrics {
     window_start: f64,
-    /// time, u, v
-    idx: [usize; 2],
+    /// Row indices of u and, with lateral freedom, v.
+    u: usize,
+    v: Option<usize>,
+    /// Whether the airframe has lateral freedom; without it (3-DOF) the run is straight and
+    /// every side force zero by symmetry, and no channel holds them.
+    lateral: bool,
     legs: Vec<LegTurn>,
     chi: f64,
     start: Option<(f64, f64)>,
@@ -78,11 +83,14 @@ pub struct LegTurnSummary {
 }
 
 impl TurnMetrics {
-    /// For legs (name, wheel count), averaging from `window_start` (s) on.
-    pub fn new(legs: &[(String, usize)], window_start: f64) -> Self {
+    /// For legs (name, wheel count), averaging from `window_start` (s) on, on an airframe
+    /// with lateral freedom (`lateral`) or without (a 3-DOF one's straight roll).
+    pub fn new(legs: &[(String, usize)], window_start: f64, lateral: bool) -> Self {
         Self {
             window_start,
-            idx: [0; 2],
+            u: 0,
+            v: None,
+            lateral,
             legs: legs
                 .iter()
                 .map(|(n, w)| LegTurn {
@@ -108,10 +116,15 @@ impl TurnMetrics {
     }
 
     pub fn required_channels(&self) -> Vec<String> {
-        let mut v = vec!["aircraft.u".to_string(), "aircraft.v".to_string()];
+        let mut v = vec!["aircraft.u".to_string()];
+        if self.lateral {
+            v.push("aircraft.v".to_string());
+        }
         for l in &self.legs {
             for w in 0..l.wheels {
-                v.push(format!("gear.{}.wheel[{w}].tyre.side_force", l.name));
+                if self.lateral {
+                    v.push(format!("gear.{}.wheel[{w}].tyre.side_force", l.name));
+                }
                 v.push(format!("gear.{}.wheel[{w}].tyre.vertical_force", l.name));
             }
             v.push(format!("gear.{}.yaw_moment", l.name));
@@ -176,12 +189,13 @@ impl TurnMetrics {
 impl Recorder for TurnMetrics {
     fn begin(&mut self, c: &[Channel]) {
         let find = |n: &str| c.iter().position(|ch| ch.name == n).unwrap_or_else(|| panic!("TurnMetrics needs channel {n} in the row"));
-        self.idx = [find("aircraft.u"), find("aircraft.v")];
+        let lateral = self.lateral;
+        (self.u, self.v) = (find("aircraft.u"), lateral.then(|| find("aircraft.v")));
         for l in &mut self.legs {
             l.idx = (0..l.wheels)
                 .map(|w| {
                     (
-                        find(&format!("gear.{}.wheel[{w}].tyre.side_force", l.name)),
+                        lateral.then(|| find(&format!("gear.{}.wheel[{w}].tyre.side_force", l.name))),
                         find(&format!("gear.{}.wheel[{w}].tyre.vertical_force", l.name)),
                     )
                 })
@@ -192,7 +206,7 @@ impl Recorder for TurnMetrics {
 
     #[inline]
     fn record(&mut self, t: f64, row: &[f64]) {
-        let (u, v) = (row[self.idx[0]], row[self.idx[1]]);
+        let (u, v) = (row[self.u], self.v.map_or(0.0, |i| row[i]));
         let chi = v.atan2(u);
         // Unwrapped: the turn may go past ±180°.
         let mut d = chi - self.last_chi;
@@ -221,7 +235,7 @@ impl Recorder for TurnMetrics {
         for l in &mut self.legs {
             let (mut fy, mut fz) = (0.0, 0.0);
             for &(i, j) in &l.idx {
-                fy += row[i];
+                fy += i.map_or(0.0, |i| row[i]);
                 fz += row[j];
             }
             let ratio = if fz > 0.0 { fy / fz } else { 0.0 };
@@ -246,9 +260,9 @@ mod tests {
     /// averages 0.5.
     #[test]
     fn circle_gives_its_acceleration_and_radius() {
-        let mut m = TurnMetrics::new(&[("nose".to_string(), 1)], 1.0);
-        m.idx = [0, 1];
-        m.legs[0].idx = vec![(2, 3)];
+        let mut m = TurnMetrics::new(&[("nose".to_string(), 1)], 1.0, true);
+        (m.u, m.v) = (0, Some(1));
+        m.legs[0].idx = vec![(Some(2), 3)];
         m.legs[0].yaw = 3;
         let (v, r) = (10.0, 20.0);
         for k in 0..=2000 {

@@ -310,7 +310,7 @@ impl ScenarioSpec {
         match self {
             ScenarioSpec::DropTest(_) | ScenarioSpec::Braking(_) | ScenarioSpec::SteeringRig(_) | ScenarioSpec::Shaker(_) => &["drop_mass"],
             ScenarioSpec::Touchdown(_) | ScenarioSpec::Rollout(_) | ScenarioSpec::Takeoff(_) => &["longitudinal", "five_dof", "rigid_body"],
-            ScenarioSpec::Taxi(_) => &["five_dof", "rigid_body"],
+            ScenarioSpec::Taxi(_) => &["longitudinal", "five_dof", "rigid_body"],
         }
     }
     /// The release roll angle (deg) and side velocity (m/s) of a whole-aircraft case.

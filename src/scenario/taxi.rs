@@ -2,6 +2,11 @@
 //! by its nose wheel into a turn, run to a steady state (CS/FAR 25.495 turning: a steady
 //! turn at 0.5 g lateral, the side load on each wheel 0.5 of its vertical load).
 //!
+//! On a 3-DOF aircraft (`longitudinal`) the case is a straight roll — a rough runway's,
+//! whose profile is one track under every gear line, so a symmetric aircraft's lateral
+//! freedoms carry nothing: steering and kicks are refused, and the turn's side loads and
+//! lateral acceleration are zero.
+//!
 //! The aircraft (5- or 6-DOF, with a steered leg: `steering = "…"`) starts rolling at
 //! `speed`, trimmed statically on its gear like a touchdown's ground start
 //! ([`super::touchdown`], `start = "ground"`). From `steer_at` on, every steered leg's
@@ -314,7 +319,7 @@ impl Scenario for Taxi {
         let shimmy = ShimmySet::for_model(model, self.kick_at + self.kick_duration);
         WithLegs::new(
             TaxiFigures {
-                turn: TurnMetrics::new(&legs, self.duration - self.window),
+                turn: TurnMetrics::new(&legs, self.duration - self.window, model.airframe.lateral_velocity_index().is_some()),
                 ride: RideMetrics::new(self.duration - self.window, self.cockpit_arm),
                 loads: LegLoadFactors::new(legs.iter().map(|(n, _)| n.as_str())),
                 shimmy,
@@ -326,17 +331,43 @@ impl Scenario for Taxi {
 
     fn figures(&self, model: &Model, _metrics: &TaxiMetricSet) -> Vec<Figure> {
         let s = |label: String, x: &str, y: String, scale: f64| SeriesSpec { label, x: x.into(), y, scale };
+        let mut vertical = PanelSpec { y_label: "vertical load (kN)".into(), series: vec![] };
+        for leg in &model.legs {
+            vertical.series.push(s(leg.name.clone(), "time", format!("gear.{}.vertical_load", leg.name), 1e-3));
+        }
+        // A 3-DOF airframe rolls straight on its centre line: no track, side loads or
+        // steering to draw.
+        if model.airframe.lateral_velocity_index().is_none() {
+            let mut stroke = PanelSpec { y_label: "stroke (m)".into(), series: vec![] };
+            for leg in &model.legs {
+                stroke.series.push(s(leg.name.clone(), "time", format!("gear.{}.oleo.stroke", leg.name), 1.0));
+            }
+            let mut panels = vec![vertical, stroke];
+            let mut pitch = PanelSpec { y_label: "bogie pitch (deg, nose up)".into(), series: vec![] };
+            for leg in model.legs.iter().filter(|l| l.bogie.is_some()) {
+                pitch.series.push(s(leg.name.clone(), "time", format!("gear.{}.bogie.pitch", leg.name), 1f64.to_degrees()));
+            }
+            if !pitch.series.is_empty() {
+                panels.push(pitch);
+            }
+            return vec![Figure {
+                stem: "loads".into(),
+                title: format!("Straight roll at {} m/s (3-DOF) — leg loads and strokes", self.speed),
+                x_label: "time (s)".into(),
+                size: (1000, 400 * panels.len() as u32),
+                panels,
+                shade: None,
+            }];
+        }
         let track =
             PanelSpec { y_label: "y (m, right)".into(), series: vec![s("ground track".into(), "aircraft.x", "aircraft.y".into(), 1.0)] };
         let mut side = PanelSpec { y_label: "side load (kN)".into(), series: vec![] };
-        let mut vertical = PanelSpec { y_label: "vertical load (kN)".into(), series: vec![] };
         let mut steer = PanelSpec { y_label: "steering (deg)".into(), series: vec![] };
         for leg in &model.legs {
             let n = &leg.name;
             for w in 0..leg.wheels.len() {
                 side.series.push(s(format!("{n} {w}"), "time", format!("gear.{n}.wheel[{w}].tyre.side_force"), 1e-3));
             }
-            vertical.series.push(s(n.clone(), "time", format!("gear.{n}.vertical_load"), 1e-3));
             if leg.steering.is_some() {
                 steer.series.push(s(format!("{n} angle"), "time", format!("gear.{n}.steering.angle"), 1f64.to_degrees()));
                 steer.series.push(s(format!("{n} command"), "time", format!("gear.{n}.steering.command"), 1f64.to_degrees()));
