@@ -1462,3 +1462,72 @@ fn the_wide_body_rolls_its_bogies_over_the_rough_runway() {
         assert!(a.iter().all(|&f| f > 1e5), "axle {k} least load {} N", a.iter().fold(f64::INFINITY, |x, &y| x.min(y)));
     }
 }
+
+/// Listens to nothing but asks for every row between a step's ends (the default).
+struct EveryRow;
+impl gearsim::record::Recorder for EveryRow {
+    fn begin(&mut self, _: &[gearsim::system::Channel]) {}
+    fn record(&mut self, _: f64, _: &[f64]) {}
+}
+
+/// The rough runway's rows between a step's ends (`rows_per_step = 3`) are computed only
+/// where a peak could rise there (`Recorder::needs_between`), and the peaks are those of
+/// the rows at every step to the bit: the shipped single-aisle case, 6 s at 70 m/s on
+/// class A, against the same run with a recorder that asks for every step's rows. Every
+/// peak load, load factor, stroke, tyre deflection and ride peak is the same bits; the
+/// ride RMS, which integrates the rows it gets, within 0.1 % (0.05 % over the full 2 km);
+/// the integration itself is untouched (the same steps and final state), and the rows
+/// between cost at most 60 % of their evaluations at every step (38 % over the 2 km,
+/// 11 500 fewer evaluations of 89 000).
+#[test]
+fn rows_between_are_taken_where_a_peak_could_rise_with_the_same_peaks() {
+    let cfg = load("single_aisle_rough_runway", &["scenario.speed=70", "scenario.duration=6", "scenario.window=5"]);
+    let ScenarioSpec::Taxi(s) = &cfg.scenario else { unreachable!() };
+    let model = assemble(&cfg).unwrap();
+    use gearsim::scenario::MetricSet;
+    let go = |every: bool| {
+        let mut sim = Sim::new(model.clone());
+        let mut metrics = s.metrics(&model);
+        let channels = gearsim::scenario::run::select_channels(&model, &metrics.required_channels(), &cfg.path).unwrap();
+        let (x0, _) = s.initial_state(&mut sim).unwrap();
+        let out = if every {
+            simulate(&mut sim, &x0, 0.0, s.duration(), &cfg.solver, &channels, &mut (&mut metrics, EveryRow), &mut Quiet)
+        } else {
+            simulate(&mut sim, &x0, 0.0, s.duration(), &cfg.solver, &channels, &mut metrics, &mut Quiet)
+        };
+        assert_eq!(out.status, RunStatus::Completed);
+        let names: Vec<String> = metrics.catalogue().into_iter().map(|(n, _)| n).collect();
+        (out, names.into_iter().zip(metrics.values()).collect::<std::collections::HashMap<_, _>>())
+    };
+    let (all, m_all) = go(true);
+    let (few, m_few) = go(false);
+    assert_eq!(all.steps, few.steps);
+    assert!(all.final_state.iter().zip(&few.final_state).all(|(a, b)| a.to_bits() == b.to_bits()));
+    // Two rows between a step's ends, one evaluation each: at least 40 % of them saved.
+    let saved = all.evaluations - few.evaluations;
+    assert!(saved as f64 > 0.4 * (2 * all.steps) as f64, "{saved} fewer of {} evaluations, {} steps", all.evaluations, all.steps);
+    let mut peaks = 0;
+    for (name, a) in &m_all {
+        let b = m_few[name];
+        let peak = [
+            "peak_vertical_load",
+            "peak_drag_load",
+            "load_factor",
+            "max_stroke",
+            "max_tyre_deflection",
+            "peak_strut_force",
+            "acceleration_peak",
+            "spin_up_load",
+            "spring_back_load",
+        ]
+        .iter()
+        .any(|q| name.contains(q));
+        if peak {
+            assert_eq!(a.to_bits(), b.to_bits(), "{name}: {a} at every step's rows, {b} where a peak could rise");
+            peaks += 1;
+        } else if name.contains("acceleration_rms") {
+            assert!((b / a - 1.0).abs() < 1e-3, "{name}: {a} against {b}");
+        }
+    }
+    assert!(peaks >= 30, "{peaks} peaks compared");
+}

@@ -516,13 +516,15 @@ fn twin_wheels_sharing_a_tyre_evaluation_give_the_same_bits() {
     }
 }
 
-/// `rows_per_step = 3` adds two rows evenly between each Dormand–Prince step's ends, from
-/// the continuous extension, and leaves the integration untouched: over 2 s of the rough
-/// runway the same steps and final state to the bit, every third row the one-row run's
-/// row to the bit, two more evaluations a step, the rows between evenly spaced and on the
-/// solution — the aircraft's distance within 0.1 mm of the line between the ends (it
-/// rolls at a held 40 m/s, so a row from a stale or a wrong step would be off by tenths of
-/// a metre).
+/// `rows_per_step = 3` adds two rows evenly between a Dormand–Prince step's ends, from
+/// the continuous extension, where the metrics ask for them (where a peak could rise:
+/// `Recorder::needs_between`), and leaves the integration untouched: over 2 s of the rough
+/// runway the same steps and final state to the bit, the one-row run's rows among the
+/// three-row run's to the bit, either none or two rows between two step ends and one
+/// evaluation each, the rows between evenly spaced and on the solution — the aircraft's
+/// distance within 0.1 mm of the line between the ends (it rolls at a held 40 m/s, so a
+/// row from a stale or a wrong step would be off by tenths of a metre) — and rows between
+/// in some steps but not in all.
 #[test]
 fn rows_between_steps_leave_the_integration_untouched() {
     let o = ["scenario.duration=2", "scenario.window=1", "output.every=1", "output.channels=[\"aircraft.x\", \"gear.nose.vertical_load\"]"];
@@ -534,21 +536,34 @@ fn rows_between_steps_leave_the_integration_untouched() {
     let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&a.final_state), bits(&b.final_state));
     let (t1, t3) = (column(&one, "time"), column(&three, "time"));
-    assert_eq!(t3.len(), 3 * (t1.len() - 1) + 1, "three rows a step");
-    assert_eq!(b.evaluations, a.evaluations + 2 * (t1.len() - 1), "one evaluation a row between");
-    for name in ["time", "aircraft.x", "gear.nose.vertical_load"] {
-        let (c1, c3) = (column(&one, name), column(&three, name));
-        assert_eq!(bits(c1), bits(&c3.iter().step_by(3).copied().collect::<Vec<_>>()), "{name} at the steps' ends");
+    // Where each of the one-row run's rows sits among the three-row run's.
+    let mut at = Vec::with_capacity(t1.len());
+    let mut i = 0;
+    for &t in t1 {
+        while t3[i].to_bits() != t.to_bits() {
+            i += 1;
+        }
+        at.push(i);
     }
-    let x = column(&three, "aircraft.x");
-    for k in 0..t1.len() - 1 {
-        let (i, h) = (3 * k, t3[3 * k + 3] - t3[3 * k]);
-        for j in 1..3 {
-            assert!((t3[i + j] - (t3[i] + h * j as f64 / 3.0)).abs() < 1e-12, "row {} at {}", i + j, t3[i + j]);
-            let line = x[i] + (x[i + 3] - x[i]) * j as f64 / 3.0;
-            assert!((x[i + j] - line).abs() < 1e-4, "row {}: x {} against {line}", i + j, x[i + j]);
+    let (x1, x3) = (column(&one, "aircraft.x"), column(&three, "aircraft.x"));
+    let (f1, f3) = (column(&one, "gear.nose.vertical_load"), column(&three, "gear.nose.vertical_load"));
+    let mut with_rows = 0;
+    for (k, w) in at.windows(2).enumerate() {
+        let (i, n) = (w[0], w[1] - w[0]);
+        assert!(n == 1 || n == 3, "{} rows from step end {k} to the next", n);
+        assert_eq!((x3[i].to_bits(), f3[i].to_bits()), (x1[k].to_bits(), f1[k].to_bits()), "row {k} at the step's end");
+        if n == 3 {
+            with_rows += 1;
+            let h = t3[i + 3] - t3[i];
+            for j in 1..3 {
+                assert!((t3[i + j] - (t3[i] + h * j as f64 / 3.0)).abs() < 1e-12, "row {} at {}", i + j, t3[i + j]);
+                let line = x3[i] + (x3[i + 3] - x3[i]) * j as f64 / 3.0;
+                assert!((x3[i + j] - line).abs() < 1e-4, "row {}: x {} against {line}", i + j, x3[i + j]);
+            }
         }
     }
+    assert_eq!(b.evaluations, a.evaluations + 2 * with_rows, "one evaluation a row between");
+    assert!(with_rows > 0 && with_rows < t1.len() - 1, "rows between in {with_rows} of {} steps", t1.len() - 1);
 }
 
 /// A sampled controller runs at its own period and holds its output in between (zero-order

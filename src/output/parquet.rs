@@ -124,6 +124,11 @@ impl Recorder for TimeHistoryWriter {
             self.last_kept = true;
         }
     }
+
+    /// A time history keeps what rows come.
+    fn needs_between(&self, _: f64, _: &[f64], _: f64, _: &[f64]) -> bool {
+        false
+    }
 }
 
 impl TimeHistoryWriter {

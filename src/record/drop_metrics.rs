@@ -16,6 +16,7 @@
 
 use serde::Serialize;
 
+use super::peak::BETWEEN_MARGIN;
 use super::{Peak, Recorder};
 use crate::system::Channel;
 
@@ -166,6 +167,23 @@ impl DropMetrics {
     }
 }
 
+/// Below these a peak's signal has no crest worth the rows between a step's ends (N for
+/// the loads, m for the stroke, g for the load factor): roundoff, such as a straight run's
+/// side load of 10⁻⁸ N.
+const PEAK_FLOORS: [f64; 7] = [1.0, 1.0, 1.0, 1.0, 1e-6, 1e-6, 1.0];
+
+impl DropMetrics {
+    /// The vertical load (N) and the seven signals whose peaks are tracked, from a row:
+    /// the vertical load, the ground drag, the fore–aft leg load aft and forward (minus
+    /// the bending force on the axle, and it), the stroke, the load factor and |side load|.
+    #[inline]
+    fn peaked(&self, row: &[f64]) -> (f64, [f64; 7]) {
+        let [iv, id, ib, is, _, inz, _, iside] = self.idx;
+        let aft = -row[ib];
+        (row[iv], [row[iv], row[id], aft, -aft, row[is], row[inz], row[iside].abs()])
+    }
+}
+
 impl Recorder for DropMetrics {
     fn begin(&mut self, channels: &[Channel]) {
         let find = |n: &String| channels.iter().position(|c| &c.name == n).unwrap_or(usize::MAX);
@@ -178,11 +196,10 @@ impl Recorder for DropMetrics {
     }
 
     fn record(&mut self, t: f64, row: &[f64]) {
-        let [iv, id, ib, is, iforce, inz, _, iside] = self.idx;
-        let (fv, fd, fb, s, fs, nz) = (row[iv], row[id], row[ib], row[is], row[iforce], row[inz]);
-        // The fore–aft leg load, positive aft, is minus the bending force on the axle.
-        let aft = -fb;
-        for (p, y) in self.peaks.iter_mut().zip([fv, fd, aft, -aft, s, nz, row[iside].abs()]) {
+        let [_, _, _, is, iforce, ..] = self.idx;
+        let (s, fs) = (row[is], row[iforce]);
+        let (fv, peaked) = self.peaked(row);
+        for (p, y) in self.peaks.iter_mut().zip(peaked) {
             p.push(t, y);
         }
         let max_stroke = self.peaks[4].value;
@@ -210,5 +227,24 @@ impl Recorder for DropMetrics {
             }
         }
         self.prev = Some((s, fs, closure, fv));
+    }
+
+    /// Over the first compression every row counts (the absorbed work is integrated over
+    /// the rows); after it, the rows between count where a peak could rise, or the strut
+    /// force's or a tyre's deflection's largest value (unrefined) could, within
+    /// [`BETWEEN_MARGIN`] times the step's change.
+    fn needs_between(&self, _t0: f64, start: &[f64], t1: f64, end: &[f64]) -> bool {
+        if self.compressing {
+            return true;
+        }
+        let (_, peaked) = self.peaked(end);
+        if self.peaks.iter().zip(peaked).zip(PEAK_FLOORS).any(|((p, y), floor)| p.may_rise(t1, y, floor)) {
+            return true;
+        }
+        let reaches = |i: usize, best: f64| {
+            let (y0, y1) = (start[i], end[i]);
+            y0.max(y1) + BETWEEN_MARGIN * (y1 - y0).abs() >= best
+        };
+        reaches(self.idx[4], self.s.peak_strut_force) || self.tyre_idx.iter().zip(&self.tyre_max).any(|(&i, &m)| reaches(i, m))
     }
 }

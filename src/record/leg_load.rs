@@ -101,6 +101,10 @@ impl Recorder for LegLoadFactors {
             l.least.push(t, -f);
         }
     }
+    /// Where a leg's least load could fall (its largest is its drop metrics' peak).
+    fn needs_between(&self, _t0: f64, _start: &[f64], t1: f64, end: &[f64]) -> bool {
+        self.legs.iter().any(|l| l.least.may_rise(t1, -end[l.idx], f64::NEG_INFINITY))
+    }
 }
 
 #[cfg(test)]

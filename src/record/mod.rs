@@ -35,6 +35,13 @@ pub trait Recorder {
     fn record(&mut self, t: f64, row: &[f64]);
     /// Called once after the last row.
     fn finish(&mut self) {}
+    /// Whether rows between a step's ends — the row at `t0`, recorded, and the one at `t1`,
+    /// next — could change what it reports. A case with `rows_per_step` above 1 computes
+    /// them (one evaluation each) only where some recorder says so: where a peak it
+    /// tracks could rise there ([`Peak::may_rise`]). By default they could.
+    fn needs_between(&self, _t0: f64, _start: &[f64], _t1: f64, _end: &[f64]) -> bool {
+        true
+    }
 }
 
 impl<A: Recorder, B: Recorder> Recorder for (A, B) {
@@ -50,6 +57,9 @@ impl<A: Recorder, B: Recorder> Recorder for (A, B) {
         self.0.finish();
         self.1.finish();
     }
+    fn needs_between(&self, t0: f64, start: &[f64], t1: f64, end: &[f64]) -> bool {
+        self.0.needs_between(t0, start, t1, end) || self.1.needs_between(t0, start, t1, end)
+    }
 }
 
 impl<R: Recorder + ?Sized> Recorder for &mut R {
@@ -61,6 +71,9 @@ impl<R: Recorder + ?Sized> Recorder for &mut R {
     }
     fn finish(&mut self) {
         (**self).finish();
+    }
+    fn needs_between(&self, t0: f64, start: &[f64], t1: f64, end: &[f64]) -> bool {
+        (**self).needs_between(t0, start, t1, end)
     }
 }
 
@@ -126,6 +139,11 @@ impl Recorder for History {
         }
         self.seen += 1;
     }
+    /// A history keeps what rows come: the rows between serve the metrics, and a run's
+    /// metrics are the same with or without its history.
+    fn needs_between(&self, _: f64, _: &[f64], _: f64, _: &[f64]) -> bool {
+        false
+    }
 }
 
 /// Records nothing.
@@ -134,6 +152,9 @@ pub struct Discard;
 impl Recorder for Discard {
     fn begin(&mut self, _: &[Channel]) {}
     fn record(&mut self, _: f64, _: &[f64]) {}
+    fn needs_between(&self, _: f64, _: &[f64], _: f64, _: &[f64]) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]

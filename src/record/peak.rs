@@ -24,6 +24,12 @@
 /// samples a period); a kink's is ten or more, or of the other sign.
 pub const CURVATURE_RATIO: f64 = 2.0;
 
+/// How far past its ends a step's samples may reach, in units of the signal's variation
+/// over the step: [`Peak::may_rise`]. A sine sampled at its Nyquist rate reaches half its
+/// step-to-step change past the larger end; twice the variation leaves room for the
+/// broadband signals of a rough runway.
+pub const BETWEEN_MARGIN: f64 = 2.0;
+
 /// Running maximum of y(t) with the time it occurs.
 #[derive(Debug, Clone, Copy)]
 pub struct Peak {
@@ -71,6 +77,26 @@ impl Peak {
         }
         self.last = [self.last[1], self.last[2], (t, y)];
         self.n = (self.n + 1).min(3);
+    }
+
+    /// Whether samples between the last one and the next, `(t1, y1)`, could hold a new
+    /// maximum (or change its refinement): whether the larger end, raised by
+    /// [`BETWEEN_MARGIN`] times the signal's variation over the interval — its change
+    /// across it, or the last interval's slope times its length, the larger — reaches the
+    /// running maximum, and `floor` (a signal that stays below it, a roundoff-sized side
+    /// load on a straight run, has no crest worth sampling). Before any sample, yes.
+    #[inline]
+    pub fn may_rise(&self, t1: f64, y1: f64, floor: f64) -> bool {
+        if self.n == 0 {
+            return true;
+        }
+        let [_, (tp, yp), (t0, y0)] = self.last;
+        let mut d = (y1 - y0).abs();
+        if self.n >= 2 && t0 > tp {
+            d = d.max(((y0 - yp) / (t0 - tp)).abs() * (t1 - t0));
+        }
+        let top = y0.max(y1) + BETWEEN_MARGIN * d;
+        top >= self.value && top >= floor
     }
 }
 

@@ -206,7 +206,21 @@ impl Recorder for RideMetrics {
             self.cockpit.add(t, nz + row[self.idx[1]].to_radians() * arm / crate::model::G);
         }
     }
+    /// In the window, where a peak excursion could grow (the RMS integrates the rows it
+    /// gets: at one row a step it is within 0.16 % of a tight run's on the shipped rough
+    /// runway at 70 m/s).
+    fn needs_between(&self, _t0: f64, _start: &[f64], t1: f64, end: &[f64]) -> bool {
+        if t1 < self.window_start {
+            return false;
+        }
+        let nz = end[self.idx[0]];
+        let rises = |p: &Point, n: f64| p.up.may_rise(t1, n - 1.0, RIDE_FLOOR) || p.down.may_rise(t1, 1.0 - n, RIDE_FLOOR);
+        rises(&self.cg, nz) || self.arm.is_some_and(|arm| rises(&self.cockpit, nz + end[self.idx[1]].to_radians() * arm / crate::model::G))
+    }
 }
+
+/// Below this excursion from 1 g (g) a ride peak is roundoff, not a crest to sample.
+const RIDE_FLOOR: f64 = 1e-6;
 
 #[cfg(test)]
 mod tests {

@@ -186,6 +186,9 @@ impl TurnMetrics {
     }
 }
 
+/// Below this a yaw moment (N·m) is roundoff, not a peak to sample between rows.
+const YAW_FLOOR: f64 = 1.0;
+
 impl Recorder for TurnMetrics {
     fn begin(&mut self, c: &[Channel]) {
         let find = |n: &str| c.iter().position(|ch| ch.name == n).unwrap_or_else(|| panic!("TurnMetrics needs channel {n} in the row"));
@@ -248,6 +251,15 @@ impl Recorder for TurnMetrics {
             }
             l.last = Some((t, ratio, fy, yaw, fz));
         }
+    }
+    /// Where a leg's largest yaw moment (unrefined) could grow; the window's means take
+    /// the rows they get.
+    fn needs_between(&self, _t0: f64, start: &[f64], _t1: f64, end: &[f64]) -> bool {
+        self.legs.iter().any(|l| {
+            let (y0, y1) = (start[l.yaw].abs(), end[l.yaw].abs());
+            let top = y0.max(y1) + crate::record::peak::BETWEEN_MARGIN * (y1 - y0).abs();
+            top >= l.peak_yaw && top >= YAW_FLOOR
+        })
     }
 }
 

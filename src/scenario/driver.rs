@@ -132,7 +132,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
 ) -> RunOutcome {
     let sources: Vec<Source> = channels.iter().map(|c| c.source.clone()).collect();
     let mut row = vec![0.0; sources.len()];
-    let mut between = (rows_per_step > 1).then(|| Between::new(sim, x0.len(), rows_per_step));
+    let mut between = (rows_per_step > 1).then(|| Between::new(sim, x0.len(), sources.len(), rows_per_step));
     let mut restart = vec![0.0; x0.len()];
     let t_end = t0 + duration;
     sim.ws.inputs.reset();
@@ -204,20 +204,24 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
 /// The rows between a step's ends (`rows_per_step` > 1): the state from the stepper's
 /// continuous extension, the outputs from one derivative evaluation each, and the
 /// system's scratch record put back as the step left it, so the integration goes on with
-/// the same bits as without them.
+/// the same bits as without them. They are computed only where the recorder says they
+/// could change what it reports ([`Recorder::needs_between`], asked with the step's end
+/// row, which the step's last evaluation gives for nothing): where a peak could rise.
 struct Between {
     /// Rows a step gives, its end's included.
     per_step: usize,
     x: Vec<f64>,
     d: Vec<f64>,
+    /// The step's end row.
+    end: Vec<f64>,
     saved: Scratch,
     /// Derivative evaluations so far.
     evaluations: usize,
 }
 
 impl Between {
-    fn new(sim: &Sim, n: usize, per_step: usize) -> Self {
-        Self { per_step, x: vec![0.0; n], d: vec![0.0; n], saved: sim.ws.scratch.clone(), evaluations: 0 }
+    fn new(sim: &Sim, n: usize, columns: usize, per_step: usize) -> Self {
+        Self { per_step, x: vec![0.0; n], d: vec![0.0; n], end: vec![0.0; columns], saved: sim.ws.scratch.clone(), evaluations: 0 }
     }
 
     /// Rows evenly between the last row at `t_row` and the stepper's present time, where
@@ -235,6 +239,15 @@ impl Between {
         let Some((a, b)) = stepper.dense_span() else { return };
         let slack = 1e-12 * t_new.abs().max(1.0);
         if !(t_new > t_row && a <= t_row + slack && t_new <= b + slack) {
+            return;
+        }
+        // The end row, from the evaluation the next pass makes current anyway.
+        stepper.evaluate_current(sim);
+        let x = stepper.state();
+        for (v, s) in self.end.iter_mut().zip(sources) {
+            *v = sim.channel_value(s, x);
+        }
+        if !rec.needs_between(t_row, row, t_new, &self.end) {
             return;
         }
         self.saved.copy_from(&sim.ws.scratch);

@@ -128,6 +128,9 @@ impl Recorder for DropMetricSet {
             l.record(t, row);
         }
     }
+    fn needs_between(&self, t0: f64, start: &[f64], t1: f64, end: &[f64]) -> bool {
+        self.legs.iter().any(|l| l.needs_between(t0, start, t1, end))
+    }
 }
 
 impl MetricSet for DropMetricSet {

@@ -66,9 +66,12 @@ pub enum Solver {
         /// Rows each step gives the metrics and the time history (1 to 8): at 1 the step's
         /// end; at n also n − 1 evenly between, the state there from the method's
         /// continuous extension and the outputs from one derivative evaluation each, which
-        /// leaves the integration itself untouched. Peaks and RMS figures of a response
-        /// broadband beyond what the steps resolve (a rough runway's at speed) are then
-        /// sampled finely without holding the integrator to short steps.
+        /// leaves the integration itself untouched. Peaks of a response broadband beyond
+        /// what the steps resolve (a rough runway's at speed) are then sampled finely
+        /// without holding the integrator to short steps. The rows between are computed
+        /// only in steps where the metrics could take a new peak from them (the larger end
+        /// within twice the signal's variation over the step of a running peak); the
+        /// peaks are then those of rows in every step to the bit.
         #[serde(default = "one_row")]
         rows_per_step: usize,
     },

@@ -163,6 +163,10 @@ impl<R: Recorder> Recorder for Select<'_, R> {
         }
         self.inner.record(t, &self.buf);
     }
+    /// A selection goes to a history or a writer, which keep what rows come.
+    fn needs_between(&self, _: f64, _: &[f64], _: f64, _: &[f64]) -> bool {
+        false
+    }
     fn finish(&mut self) {
         self.inner.finish();
     }

@@ -143,6 +143,13 @@ impl Recorder for TaxiFigures {
         self.loads.record(t, row);
         self.shimmy.record(t, row);
     }
+    /// Unkicked, the shimmy fit has no response of its own to resolve.
+    fn needs_between(&self, t0: f64, start: &[f64], t1: f64, end: &[f64]) -> bool {
+        self.turn.needs_between(t0, start, t1, end)
+            || self.ride.needs_between(t0, start, t1, end)
+            || self.loads.needs_between(t0, start, t1, end)
+            || (self.kicked && self.shimmy.needs_between(t0, start, t1, end))
+    }
 }
 
 /// The taxi's metrics: the turn, the kick's shimmy figures and every leg's drop metrics.

@@ -50,6 +50,9 @@ impl<F: OwnFigures> Recorder for WithLegs<F> {
         self.own.record(t, row);
         self.legs.record(t, row);
     }
+    fn needs_between(&self, t0: f64, start: &[f64], t1: f64, end: &[f64]) -> bool {
+        self.own.needs_between(t0, start, t1, end) || self.legs.needs_between(t0, start, t1, end)
+    }
 }
 
 impl<F: OwnFigures> MetricSet for WithLegs<F> {
