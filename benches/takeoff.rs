@@ -10,6 +10,8 @@
 //!   what the stiff integrator buys).
 //! - `rough_runway_2km_case`: the shipped 6-DOF single-aisle aircraft over 2 km of the ISO
 //!   8608 class A random runway at 70 m/s (28.6 s). Budget: 60 ms.
+//! - `rough_runway_2km_wide_body_case`: the shipped 3-DOF wide-body on its four-wheel bogie
+//!   mains (ten tyres) over the same 2 km at 70 m/s.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use gearsim::scenario::run_metrics;
@@ -46,6 +48,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let model = gearsim::scenario::run::assemble(&rough).unwrap();
             black_box(run_metrics(&rough, &model, &[]).unwrap().1[0])
+        })
+    });
+    let wide_rough = config("wide_body_rough_runway", &["scenario.speed=70", "scenario.duration=28.571", "scenario.window=26"]);
+    g.bench_function("rough_runway_2km_wide_body_case", |b| {
+        b.iter(|| {
+            let model = gearsim::scenario::run::assemble(&wide_rough).unwrap();
+            black_box(run_metrics(&wide_rough, &model, &[]).unwrap().1[0])
         })
     });
     g.finish();

@@ -1475,10 +1475,11 @@ impl gearsim::record::Recorder for EveryRow {
 /// the rows at every step to the bit: the shipped single-aisle case, 6 s at 70 m/s on
 /// class A, against the same run with a recorder that asks for every step's rows. Every
 /// peak load, load factor, stroke, tyre deflection and ride peak is the same bits; the
-/// ride RMS, which integrates the rows it gets, within 0.1 % (0.05 % over the full 2 km);
+/// ride RMS, which integrates the rows it gets, within 0.2 % (0.12 % the most on the
+/// shipped rough runways over their whole length);
 /// the integration itself is untouched (the same steps and final state), and the rows
-/// between cost at most 60 % of their evaluations at every step (38 % over the 2 km,
-/// 11 500 fewer evaluations of 89 000).
+/// between cost at most half their evaluations at every step (a fifth over the 2 km:
+/// 15 900 fewer evaluations of 89 000).
 #[test]
 fn rows_between_are_taken_where_a_peak_could_rise_with_the_same_peaks() {
     let cfg = load("single_aisle_rough_runway", &["scenario.speed=70", "scenario.duration=6", "scenario.window=5"]);
@@ -1505,7 +1506,7 @@ fn rows_between_are_taken_where_a_peak_could_rise_with_the_same_peaks() {
     assert!(all.final_state.iter().zip(&few.final_state).all(|(a, b)| a.to_bits() == b.to_bits()));
     // Two rows between a step's ends, one evaluation each: at least 40 % of them saved.
     let saved = all.evaluations - few.evaluations;
-    assert!(saved as f64 > 0.4 * (2 * all.steps) as f64, "{saved} fewer of {} evaluations, {} steps", all.evaluations, all.steps);
+    assert!(saved as f64 > 0.5 * (2 * all.steps) as f64, "{saved} fewer of {} evaluations, {} steps", all.evaluations, all.steps);
     let mut peaks = 0;
     for (name, a) in &m_all {
         let b = m_few[name];
@@ -1526,7 +1527,7 @@ fn rows_between_are_taken_where_a_peak_could_rise_with_the_same_peaks() {
             assert_eq!(a.to_bits(), b.to_bits(), "{name}: {a} at every step's rows, {b} where a peak could rise");
             peaks += 1;
         } else if name.contains("acceleration_rms") {
-            assert!((b / a - 1.0).abs() < 1e-3, "{name}: {a} against {b}");
+            assert!((b / a - 1.0).abs() < 2e-3, "{name}: {a} against {b}");
         }
     }
     assert!(peaks >= 30, "{peaks} peaks compared");

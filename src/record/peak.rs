@@ -26,9 +26,12 @@ pub const CURVATURE_RATIO: f64 = 2.0;
 
 /// How far past its ends a step's samples may reach, in units of the signal's variation
 /// over the step: [`Peak::may_rise`]. A sine sampled at its Nyquist rate reaches half its
-/// step-to-step change past the larger end; twice the variation leaves room for the
-/// broadband signals of a rough runway.
-pub const BETWEEN_MARGIN: f64 = 2.0;
+/// step-to-step change past the larger end; the whole variation leaves room for the
+/// broadband signals of a rough runway. At 1 every peak of the shipped rough runways (the
+/// single-aisle at 20, 40 and 70 m/s on class A and B, 6- and 3-DOF, the wide-body at 40
+/// and 70 m/s) is that of rows in every step to the bit, and a fifth of the steps take
+/// their rows between (at 2, a third).
+pub const BETWEEN_MARGIN: f64 = 1.0;
 
 /// Running maximum of y(t) with the time it occurs.
 #[derive(Debug, Clone, Copy)]

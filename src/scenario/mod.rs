@@ -70,8 +70,8 @@ pub enum Solver {
         /// what the steps resolve (a rough runway's at speed) are then sampled finely
         /// without holding the integrator to short steps. The rows between are computed
         /// only in steps where the metrics could take a new peak from them (the larger end
-        /// within twice the signal's variation over the step of a running peak); the
-        /// peaks are then those of rows in every step to the bit.
+        /// within the signal's variation over the step of a running peak); the peaks are
+        /// then those of rows in every step to the bit on the shipped rough runways.
         #[serde(default = "one_row")]
         rows_per_step: usize,
     },
