@@ -173,14 +173,14 @@ impl DropMetrics {
 const PEAK_FLOORS: [f64; 7] = [1.0, 1.0, 1.0, 1.0, 1e-6, 1e-6, 1.0];
 
 impl DropMetrics {
-    /// The vertical load (N) and the seven signals whose peaks are tracked, from a row:
-    /// the vertical load, the ground drag, the fore–aft leg load aft and forward (minus
-    /// the bending force on the axle, and it), the stroke, the load factor and |side load|.
+    /// The seven signals whose peaks are tracked, from a row: the vertical load, the
+    /// ground drag, the fore–aft leg load aft and forward (minus the bending force on the
+    /// axle, and it), the stroke, the load factor and |side load|.
     #[inline]
-    fn peaked(&self, row: &[f64]) -> (f64, [f64; 7]) {
+    fn peaked(&self, row: &[f64]) -> [f64; 7] {
         let [iv, id, ib, is, _, inz, _, iside] = self.idx;
         let aft = -row[ib];
-        (row[iv], [row[iv], row[id], aft, -aft, row[is], row[inz], row[iside].abs()])
+        [row[iv], row[id], aft, -aft, row[is], row[inz], row[iside].abs()]
     }
 }
 
@@ -198,7 +198,8 @@ impl Recorder for DropMetrics {
     fn record(&mut self, t: f64, row: &[f64]) {
         let [_, _, _, is, iforce, ..] = self.idx;
         let (s, fs) = (row[is], row[iforce]);
-        let (fv, peaked) = self.peaked(row);
+        let peaked = self.peaked(row);
+        let fv = peaked[0];
         for (p, y) in self.peaks.iter_mut().zip(peaked) {
             p.push(t, y);
         }
@@ -237,8 +238,7 @@ impl Recorder for DropMetrics {
         if self.compressing {
             return true;
         }
-        let (_, peaked) = self.peaked(end);
-        if self.peaks.iter().zip(peaked).zip(PEAK_FLOORS).any(|((p, y), floor)| p.may_rise(t1, y, floor)) {
+        if self.peaks.iter().zip(self.peaked(end)).zip(PEAK_FLOORS).any(|((p, y), floor)| p.may_rise(t1, y, floor)) {
             return true;
         }
         let reaches = |i: usize, best: f64| {
