@@ -165,9 +165,34 @@ fn touchdown_run_writes_its_figures_and_side_view() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let svg = std::fs::read_to_string(out.join("side_view.svg")).unwrap();
     assert!(svg.contains("Side view at release") && svg.contains("nose") && svg.contains("CG"), "side view lacks its labels");
+    assert!(svg.contains("mm above the runway"), "released in the air, its lowest tyre's height");
     let s: serde_json::Value = serde_json::from_reader(File::open(out.join("summary.json")).unwrap()).unwrap();
     assert!(s["aircraft"]["peak_load_factor"].as_f64().unwrap() > 1.5);
     assert_eq!(s["legs"].as_array().unwrap().len(), 3);
+}
+
+/// A ground start's side view (the wide-body on its bogies, which it draws with both axles
+/// of each bogie and a tyre on each) gives how far its tyres are deflected — 112 mm, the
+/// mains' static deflection — not a negative height above the runway.
+#[test]
+fn a_ground_start_side_view_gives_the_tyres_deflection() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("wb");
+    let o = gearsim()
+        .arg("run")
+        .arg(example("wide_body_rough_runway"))
+        .args(["--set", "scenario.duration=0.5", "--set", "scenario.window=0.2", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(out.join("side_view.svg")).unwrap();
+    let at = svg.find("tyres deflected up to ").expect("the deflection in the title") + "tyres deflected up to ".len();
+    let mm: f64 = svg[at..].split(' ').next().unwrap().parse().unwrap();
+    assert!(!svg.contains("mm above the runway"));
+    // The mains' 1400x530R23 at 225 kN a tyre deflects about a quarter of its 0.408 m
+    // section height.
+    assert!((100.0..125.0).contains(&mm), "{mm} mm");
 }
 
 /// `gearsim linearise` on the flexible aircraft prints its modes and writes

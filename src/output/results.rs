@@ -142,8 +142,9 @@ pub fn write_figures(r: &CaseResult, dir: &Path) -> Result<Vec<PathBuf>, OutputE
 }
 
 /// The whole aircraft at release, seen from the side: its body axis through the CG at the
-/// trimmed pitch, each leg's strut from its attachment to its axle and its tyre, the
-/// aerodynamic reference point and the runway.
+/// trimmed pitch, each leg's strut from its attachment to its axle and its tyre (a bogie's
+/// beam from its pivot to each of its axles, a tyre on each), the aerodynamic reference
+/// point and the runway.
 fn side_view(r: &CaseResult) -> (String, Vec<plot::Shape>) {
     use plot::Shape;
     let m = &r.model;
@@ -159,9 +160,26 @@ fn side_view(r: &CaseResult) -> (String, Vec<plot::Shape>) {
         let (axle, _) = leg.axle.motion(&x[leg.axle_offset..]);
         shapes.push(Shape::Line { label: format!(" {}", leg.name), points: vec![up(&axle), up(&ra)], colour: k, dashed: false });
         let radius = leg.wheels.iter().map(|w| w.tyre.radius).fold(0.0, f64::max);
-        shapes.push(Shape::Circle { centre: up(&axle), radius, colour: k });
+        // The wheels' centres: the axle, or each of a bogie's axles where its pitch puts it.
+        let centres: Vec<nalgebra::Vector3<f64>> = match &leg.bogie {
+            None => vec![axle],
+            Some(b) => (0..b.params.axles.len())
+                .map(|i| {
+                    let (r, _) = b.params.axle_position(i, x[b.offset]);
+                    axle + body.direction(&nalgebra::Vector3::new(r[0], 0.0, r[1]))
+                })
+                .collect(),
+        };
+        if leg.bogie.is_some() {
+            for c in &centres {
+                shapes.push(Shape::Line { label: String::new(), points: vec![up(&axle), up(c)], colour: k, dashed: false });
+            }
+        }
+        for c in &centres {
+            shapes.push(Shape::Circle { centre: up(c), radius, colour: k });
+            lowest = lowest.min(-c.z - radius);
+        }
         reach = reach.max((ra.x - body.position.x).abs() + 5.0);
-        lowest = lowest.min(-axle.z - radius);
     }
     let axis = body.direction(&nalgebra::Vector3::x());
     let (p0, p1) = (body.position - axis * reach, body.position + axis * reach);
@@ -176,10 +194,12 @@ fn side_view(r: &CaseResult) -> (String, Vec<plot::Shape>) {
     let (gx0, gx1) = (body.position.x - reach, body.position.x + reach);
     shapes.push(Shape::Line { label: String::new(), points: vec![(gx0, 0.0), (gx1, 0.0)], colour: usize::MAX, dashed: false });
     let pitch = m.airframe.pitch(a).to_degrees();
-    let title = format!(
-        "Side view at release — pitch {pitch:.2}°, sink {:.2} m/s, lowest tyre {:.0} mm above the runway",
-        a[crate::model::aircraft::state::W],
-        lowest * 1e3
-    );
+    // On the ground the undeflected tyre circles reach below the runway by the deflection.
+    let clearance = if lowest < 0.0 {
+        format!("tyres deflected up to {:.0} mm", -lowest * 1e3)
+    } else {
+        format!("lowest tyre {:.0} mm above the runway", lowest * 1e3)
+    };
+    let title = format!("Side view at release — pitch {pitch:.2}°, sink {:.2} m/s, {clearance}", a[crate::model::aircraft::state::W]);
     (title, shapes)
 }
