@@ -16,7 +16,7 @@
 
 use serde::Serialize;
 
-use super::peak::BETWEEN_MARGIN;
+use super::peak::may_pass;
 use super::{Peak, Recorder};
 use crate::system::Channel;
 
@@ -232,8 +232,7 @@ impl Recorder for DropMetrics {
 
     /// Over the first compression every row counts (the absorbed work is integrated over
     /// the rows); after it, the rows between count where a peak could rise, or the strut
-    /// force's or a tyre's deflection's largest value (unrefined) could, within
-    /// [`BETWEEN_MARGIN`] times the step's change.
+    /// force's or a tyre's deflection's largest value (unrefined) could ([`may_pass`]).
     fn needs_between(&self, _t0: f64, start: &[f64], t1: f64, end: &[f64]) -> bool {
         if self.compressing {
             return true;
@@ -241,10 +240,7 @@ impl Recorder for DropMetrics {
         if self.peaks.iter().zip(self.peaked(end)).zip(PEAK_FLOORS).any(|((p, y), floor)| p.may_rise(t1, y, floor)) {
             return true;
         }
-        let reaches = |i: usize, best: f64| {
-            let (y0, y1) = (start[i], end[i]);
-            y0.max(y1) + BETWEEN_MARGIN * (y1 - y0).abs() >= best
-        };
-        reaches(self.idx[4], self.s.peak_strut_force) || self.tyre_idx.iter().zip(&self.tyre_max).any(|(&i, &m)| reaches(i, m))
+        let passes = |i: usize, best: f64| may_pass(start[i], end[i], best);
+        passes(self.idx[4], self.s.peak_strut_force) || self.tyre_idx.iter().zip(&self.tyre_max).any(|(&i, &m)| passes(i, m))
     }
 }

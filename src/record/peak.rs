@@ -33,6 +33,15 @@ pub const CURVATURE_RATIO: f64 = 2.0;
 /// their rows between (at 2, a third).
 pub const BETWEEN_MARGIN: f64 = 1.0;
 
+/// Whether a running maximum `best` (unrefined, kept from the rows alone) could be passed
+/// between a step's end rows y0 and y1: the larger, raised by [`BETWEEN_MARGIN`] times the
+/// change between them, reaches it. [`Peak::may_rise`] is the same test with the slope
+/// into the step as well.
+#[inline]
+pub fn may_pass(y0: f64, y1: f64, best: f64) -> bool {
+    y0.max(y1) + BETWEEN_MARGIN * (y1 - y0).abs() >= best
+}
+
 /// Running maximum of y(t) with the time it occurs.
 #[derive(Debug, Clone, Copy)]
 pub struct Peak {

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::record::peak::BETWEEN_MARGIN;
+use crate::record::peak::may_pass;
 use crate::record::Recorder;
 use crate::system::Channel;
 
@@ -155,16 +155,14 @@ impl Recorder for ChannelReducers {
     }
 
     /// Where an extreme (max, min, max |x| and their times) could be passed between the
-    /// step's ends, within [`BETWEEN_MARGIN`] times the step's change; the integrals and
-    /// the final value take the rows they get.
+    /// step's ends ([`may_pass`]); the integrals and the final value take the rows they get.
     fn needs_between(&self, _t0: f64, start: &[f64], _t1: f64, end: &[f64]) -> bool {
         self.acc.iter().zip(&self.index).zip(&self.reduce).any(|((a, &i), r)| {
             let (y0, y1) = (start[i], end[i]);
-            let d = BETWEEN_MARGIN * (y1 - y0).abs();
             match r {
-                Reduce::Max | Reduce::TimeOfMax => y0.max(y1) + d >= a.max,
-                Reduce::Min | Reduce::TimeOfMin => y0.min(y1) - d <= a.min,
-                Reduce::MaxAbs => y0.abs().max(y1.abs()) + d >= a.max_abs,
+                Reduce::Max | Reduce::TimeOfMax => may_pass(y0, y1, a.max),
+                Reduce::Min | Reduce::TimeOfMin => may_pass(-y0, -y1, -a.min),
+                Reduce::MaxAbs => may_pass(y0.abs(), y1.abs(), a.max_abs),
                 Reduce::Final | Reduce::Mean | Reduce::Rms | Reduce::Integral => false,
             }
         })

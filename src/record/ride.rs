@@ -166,6 +166,13 @@ impl RideMetrics {
         vec!["aircraft.load_factor".to_string(), "aircraft.pitch_acceleration".to_string()]
     }
 
+    /// The load factor at the cockpit `arm` metres ahead of the CG, from a row: the CG's
+    /// and the pitch acceleration's share.
+    #[inline]
+    fn cockpit_of(&self, row: &[f64], arm: f64) -> f64 {
+        row[self.idx[0]] + row[self.idx[1]].to_radians() * arm / crate::model::G
+    }
+
     /// The summary line: RMS and peak at the CG and, with an arm, at the cockpit.
     pub fn summary_line(&self) -> String {
         let mut s = format!("vertical load factor about 1 g: CG {:.3} g RMS, {:.3} g peak", self.cg.rms(), self.cg.peak());
@@ -203,7 +210,7 @@ impl Recorder for RideMetrics {
         let nz = row[self.idx[0]];
         self.cg.add(t, nz);
         if let Some(arm) = self.arm {
-            self.cockpit.add(t, nz + row[self.idx[1]].to_radians() * arm / crate::model::G);
+            self.cockpit.add(t, self.cockpit_of(row, arm));
         }
     }
     /// In the window, where a peak excursion could grow (the RMS integrates the rows it
@@ -213,9 +220,8 @@ impl Recorder for RideMetrics {
         if t1 < self.window_start {
             return false;
         }
-        let nz = end[self.idx[0]];
         let rises = |p: &Point, n: f64| p.up.may_rise(t1, n - 1.0, RIDE_FLOOR) || p.down.may_rise(t1, 1.0 - n, RIDE_FLOOR);
-        rises(&self.cg, nz) || self.arm.is_some_and(|arm| rises(&self.cockpit, nz + end[self.idx[1]].to_radians() * arm / crate::model::G))
+        rises(&self.cg, end[self.idx[0]]) || self.arm.is_some_and(|arm| rises(&self.cockpit, self.cockpit_of(end, arm)))
     }
 }
 

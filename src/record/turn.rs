@@ -12,6 +12,7 @@
 
 use serde::Serialize;
 
+use super::peak::may_pass;
 use super::Recorder;
 
 /// A turn radius (m) past which the run is straight, its radius infinite: the track of a
@@ -255,11 +256,7 @@ impl Recorder for TurnMetrics {
     /// Where a leg's largest yaw moment (unrefined) could grow; the window's means take
     /// the rows they get.
     fn needs_between(&self, _t0: f64, start: &[f64], _t1: f64, end: &[f64]) -> bool {
-        self.legs.iter().any(|l| {
-            let (y0, y1) = (start[l.yaw].abs(), end[l.yaw].abs());
-            let top = y0.max(y1) + crate::record::peak::BETWEEN_MARGIN * (y1 - y0).abs();
-            top >= l.peak_yaw && top >= YAW_FLOOR
-        })
+        self.legs.iter().any(|l| may_pass(start[l.yaw].abs(), end[l.yaw].abs(), l.peak_yaw.max(YAW_FLOOR)))
     }
 }
 
