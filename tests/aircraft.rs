@@ -969,6 +969,17 @@ fn parked_on_a_slope_the_locked_brakes_hold_the_slope_force() {
     assert!(y.last().unwrap().abs() < 1e-3, "drifts sideways {} m", y.last().unwrap());
 }
 
+/// What a ground start's legs carry between them: the whole aircraft's weight (the legs'
+/// unsprung masses included) less the lift and the thrust's vertical share at the start
+/// (a run recorded with `output.channels = ["all"]`).
+fn carried_at_start(cfg: &Config, r: &crate::common::Ran) -> f64 {
+    let model = assemble(cfg).unwrap();
+    let unsprung: f64 = model.legs.iter().map(|l| l.axle.mass).sum();
+    let weight = (model.airframe.mass() + unsprung) * G;
+    let at_start = |n: &str| column(r, n)[0];
+    weight - at_start("aircraft.lift") - at_start("aircraft.thrust") * at_start("aircraft.pitch").to_radians().sin()
+}
+
 /// The shipped rough-runway case (CS/FAR 25.491), shortened to 8 s at 40 m/s: the same
 /// seed gives the same bits; the class B profile (four times the PSD of class A, twice
 /// its RMS height) shakes the CG and the cockpit harder than class A, and the smooth
@@ -1006,11 +1017,7 @@ fn rough_runway_leg_load_factors_are_the_loads_over_their_static_share() {
     let cfg = load("single_aisle_rough_runway", &o);
     let rough = run(&cfg);
     let smooth = run(&load("single_aisle_rough_runway", &[o[0], o[1], "runway={ friction_scale = 1.0 }"]));
-    let model = assemble(&cfg).unwrap();
-    let unsprung: f64 = model.legs.iter().map(|l| l.axle.mass).sum();
-    let weight = (model.airframe.mass() + unsprung) * G;
-    let at_start = |n: &str| crate::common::column(&rough, n)[0];
-    let carried = weight - at_start("aircraft.lift") - at_start("aircraft.thrust") * at_start("aircraft.pitch").to_radians().sin();
+    let carried = carried_at_start(&cfg, &rough);
     let statics: f64 = ["nose", "left_main", "right_main"].iter().map(|l| rough.metric(&format!("{l}_static_vertical_load"))).sum();
     assert!((statics / carried - 1.0).abs() < 1e-6, "Σ static loads {statics} N against W − L − T·sin θ = {carried} N");
     for leg in ["nose", "left_main", "right_main"] {
@@ -1043,11 +1050,8 @@ fn a_ground_start_trims_with_a_leg_set_higher_and_names_one_that_cannot_reach() 
     let z = 1.122 - 0.15;
     let cfg = load("single_aisle_rough_runway", &[&o[..], &[raised(z).as_str()]].concat());
     let r = run(&cfg);
-    let model = assemble(&cfg).unwrap();
-    let unsprung: f64 = model.legs.iter().map(|l| l.axle.mass).sum();
-    let weight = (model.airframe.mass() + unsprung) * G;
+    let carried = carried_at_start(&cfg, &r);
     let at_start = |n: &str| crate::common::column(&r, n)[0];
-    let carried = weight - at_start("aircraft.lift") - at_start("aircraft.thrust") * at_start("aircraft.pitch").to_radians().sin();
     let statics: Vec<f64> = ["nose", "left_main", "right_main"].iter().map(|l| r.metric(&format!("{l}_static_vertical_load"))).collect();
     assert!(statics.iter().all(|&f| f > 1e4), "every leg carries the aircraft: {statics:?}");
     let sum: f64 = statics.iter().sum();
@@ -1433,11 +1437,7 @@ fn the_wide_body_rolls_its_bogies_over_the_rough_runway() {
     let cfg = load("wide_body_rough_runway", &o);
     let rough = run(&cfg);
     let smooth = run(&load("wide_body_rough_runway", &[o[0], o[1], o[2], "runway={ friction_scale = 1.0 }"]));
-    let model = assemble(&cfg).unwrap();
-    let unsprung: f64 = model.legs.iter().map(|l| l.axle.mass).sum();
-    let weight = (model.airframe.mass() + unsprung) * G;
-    let at_start = |n: &str| column(&rough, n)[0];
-    let carried = weight - at_start("aircraft.lift") - at_start("aircraft.thrust") * at_start("aircraft.pitch").to_radians().sin();
+    let carried = carried_at_start(&cfg, &rough);
     let statics: f64 = ["nose", "left_main", "right_main"].iter().map(|l| rough.metric(&format!("{l}_static_vertical_load"))).sum();
     assert!((statics / carried - 1.0).abs() < 1e-6, "Σ static loads {statics} N against W − L − T·sin θ = {carried} N");
     for leg in ["nose", "left_main", "right_main"] {

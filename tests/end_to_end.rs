@@ -171,30 +171,6 @@ fn touchdown_run_writes_its_figures_and_side_view() {
     assert_eq!(s["legs"].as_array().unwrap().len(), 3);
 }
 
-/// A ground start's side view (the wide-body on its bogies, which it draws with both axles
-/// of each bogie and a tyre on each) gives how far its tyres are deflected — 112 mm, the
-/// mains' static deflection — not a negative height above the runway.
-#[test]
-fn a_ground_start_side_view_gives_the_tyres_deflection() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("wb");
-    let o = gearsim()
-        .arg("run")
-        .arg(example("wide_body_rough_runway"))
-        .args(["--set", "scenario.duration=0.5", "--set", "scenario.window=0.2", "--quiet", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let svg = std::fs::read_to_string(out.join("side_view.svg")).unwrap();
-    let at = svg.find("tyres deflected up to ").expect("the deflection in the title") + "tyres deflected up to ".len();
-    let mm: f64 = svg[at..].split(' ').next().unwrap().parse().unwrap();
-    assert!(!svg.contains("mm above the runway"));
-    // The mains' 1400x530R23 at 225 kN a tyre deflects about a quarter of its 0.408 m
-    // section height.
-    assert!((100.0..125.0).contains(&mm), "{mm} mm");
-}
-
 /// `gearsim linearise` on the flexible aircraft prints its modes and writes
 /// `linearisation.json` (A of the dynamic states, B of every input, C and D of the chosen
 /// channel, the modes) and `modes.parquet`; among the modes the wing bending at 2.79 Hz.

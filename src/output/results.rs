@@ -203,3 +203,40 @@ fn side_view(r: &CaseResult) -> (String, Vec<plot::Shape>) {
     let title = format!("Side view at release — pitch {pitch:.2}°, sink {:.2} m/s, {clearance}", a[crate::model::aircraft::state::W]);
     (title, shapes)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The wide-body's side view at its ground start draws a tyre at each wheel centre —
+    /// the nose's axle and both axles of each bogie, five tyres — with each bogie's beam
+    /// from its pivot to its axles; every tyre circle reaches below the runway by its
+    /// deflection, and the title gives the largest (the circles' lowest point).
+    #[test]
+    fn a_bogie_is_drawn_with_a_tyre_on_each_axle() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/configs/wide_body_rough_runway.toml");
+        let o = ["scenario.duration=0.05".to_string(), "scenario.window=0.02".to_string()];
+        let cfg = crate::config::load(&path, &o).unwrap();
+        let r = run_case(&cfg, None::<crate::record::Discard>, &mut crate::scenario::driver::Quiet).unwrap();
+        let (title, shapes) = side_view(&r);
+        let circles: Vec<(f64, f64, f64)> = shapes
+            .iter()
+            .filter_map(|s| if let plot::Shape::Circle { centre, radius, .. } = s { Some((centre.0, centre.1, *radius)) } else { None })
+            .collect();
+        assert_eq!(circles.len(), 5, "{circles:?}");
+        let beams = shapes.iter().filter(|s| matches!(s, plot::Shape::Line { label, .. } if label.is_empty())).count();
+        assert_eq!(beams, 4 + 1, "two beam arms a bogie and the runway");
+        // Behind the nose's tyre (the foremost), the mains' four: the left and right bogies
+        // coincide from the side, each with a tyre fore and one aft of its pivot, the
+        // bogie's wheelbase apart (the beam all but level at the start).
+        let b = &r.model.legs.iter().find_map(|l| l.bogie.as_ref()).unwrap().params;
+        let wheelbase = (b.axles[0] - b.axles[1]).abs();
+        let mut xs: Vec<f64> = circles.iter().map(|c| c.0).collect();
+        xs.sort_by(f64::total_cmp);
+        assert!((xs[0] - xs[1]).abs() < 1e-9 && (xs[2] - xs[3]).abs() < 1e-9, "{xs:?}");
+        assert!(((xs[2] - xs[0]) / wheelbase - 1.0).abs() < 1e-3, "{} m apart, the wheelbase {wheelbase} m", xs[2] - xs[0]);
+        assert!(circles.iter().all(|c| c.1 - c.2 < 0.0), "every tyre deflected: {circles:?}");
+        let lowest = circles.iter().map(|c| c.1 - c.2).fold(f64::INFINITY, f64::min);
+        assert!(title.contains(&format!("tyres deflected up to {:.0} mm", -lowest * 1e3)), "{title}");
+    }
+}
