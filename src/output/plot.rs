@@ -55,6 +55,34 @@ fn bounds<'a>(it: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Each series' colour index: a label drawn in an earlier panel keeps its colour (the same
+/// leg is the same colour in every panel of a figure), and a new one takes the first colour
+/// not yet used in its panel (past the palette, the series' position cycles through it).
+fn series_colours(panels: &[Panel]) -> Vec<Vec<usize>> {
+    let mut known: Vec<(&str, usize)> = Vec::new();
+    panels
+        .iter()
+        .map(|panel| {
+            let mut colours: Vec<Option<usize>> = panel
+                .series
+                .iter()
+                .map(|(label, ..)| known.iter().find(|(l, _)| !label.is_empty() && l == label).map(|&(_, c)| c))
+                .collect();
+            for i in 0..colours.len() {
+                if colours[i].is_none() {
+                    let free = (0..COLOURS.len()).find(|c| !colours.contains(&Some(*c))).unwrap_or(i % COLOURS.len());
+                    colours[i] = Some(free);
+                    let label = panel.series[i].0.as_str();
+                    if !label.is_empty() {
+                        known.push((label, free));
+                    }
+                }
+            }
+            colours.into_iter().map(|c| c.unwrap_or(0)).collect()
+        })
+        .collect()
+}
+
 fn draw_panels<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
@@ -68,6 +96,7 @@ where
     root.fill(&WHITE).map_err(draw)?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(draw)?;
     let areas = root.split_evenly((panels.len(), 1));
+    let colours = series_colours(panels);
     for (k, (panel, area)) in panels.iter().zip(areas).enumerate() {
         let (x0, x1) = bounds(panel.series.iter().flat_map(|s| s.1.iter()));
         let (y0, y1) = bounds(panel.series.iter().flat_map(|s| s.2.iter()));
@@ -92,7 +121,7 @@ where
             }
         }
         for (i, (label, xs, ys)) in panel.series.iter().enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
+            let colour = COLOURS[colours[k][i]];
             let s = chart
                 .draw_series(LineSeries::new(xs.iter().zip(ys.iter()).map(|(&x, &y)| (x, y)), colour.stroke_width(2)))
                 .map_err(draw)?;
@@ -251,4 +280,27 @@ pub fn side_view(stem: &Path, title: &str, shapes: &[Shape], size: (u32, u32)) -
     draw_side_view(BitMapBackend::new(&png, size).into_drawing_area(), title, shapes, size).map_err(|e| OutputError::write(&png, e))?;
     draw_side_view(SVGBackend::new(&svg, size).into_drawing_area(), title, shapes, size).map_err(|e| OutputError::write(&svg, e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel<'a>(labels: &[&str], x: &'a [f64]) -> Panel<'a> {
+        Panel { y_label: String::new(), series: labels.iter().map(|l| (l.to_string(), x, vec![0.0])).collect() }
+    }
+
+    /// A leg drawn in several panels keeps one colour: the 3-DOF straight roll draws the
+    /// nose and both mains in its load and stroke panels and only the mains in the bogie
+    /// pitch panel, where the right main used to take the nose's colour (the second).
+    #[test]
+    fn a_label_keeps_its_colour_across_the_panels() {
+        let x = [0.0];
+        let legs = ["left_main", "nose", "right_main"];
+        let c = series_colours(&[panel(&legs, &x), panel(&legs, &x), panel(&["left_main", "right_main"], &x)]);
+        assert_eq!(c, vec![vec![0, 1, 2], vec![0, 1, 2], vec![0, 2]]);
+        // New labels fill the colours their panel leaves free; past the palette they cycle.
+        let c = series_colours(&[panel(&["a", "b"], &x), panel(&["c", "b", "d", "e", "f"], &x), panel(&["", ""], &x)]);
+        assert_eq!(c, vec![vec![0, 1], vec![0, 1, 2, 3, 0], vec![0, 1]]);
+    }
 }
