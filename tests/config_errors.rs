@@ -1,7 +1,7 @@
 //! Bad input: every class of configuration error gives a message naming the file, the
 //! field, the value and the rule, exit code 2, and writes nothing.
 
-use crate::common::{edit, example, gearsim, scratch_studies};
+use crate::common::{edit, example, gearsim, root, scratch_studies};
 
 /// Runs `gearsim run` on the (broken) spin-up example in a scratch copy; returns stderr
 /// after checking the exit code and that no results folder was created.
@@ -358,7 +358,8 @@ fn a_taxi_checks_only_the_instants_it_uses() {
 
 /// The wide-body's 3-DOF airframe runs a taxi as a straight roll (its rough runway); a
 /// steering command or a yaw kick on it is refused by name, since only a 5- or 6-DOF
-/// airframe can turn.
+/// airframe can turn, and so is a steering component on one of its legs (whose swivel
+/// nothing would turn).
 #[test]
 fn a_three_dof_taxi_refuses_a_turn_and_a_kick() {
     let load = |o: &[&str]| {
@@ -373,4 +374,12 @@ fn a_three_dof_taxi_refuses_a_turn_and_a_kick() {
             "{e}"
         );
     }
+    // The single-aisle's rough runway, its steered nose kept, on its 3-DOF aircraft file.
+    let dir = tempfile::tempdir().unwrap();
+    let src = std::fs::read_to_string(example("single_aisle_rough_runway")).unwrap();
+    let components = root().join("studies/components").display().to_string();
+    let p = dir.path().join("three_dof_steered.toml");
+    std::fs::write(&p, src.replace("single_aisle_6dof.toml", "single_aisle.toml").replace("../components", &components)).unwrap();
+    let e = gearsim::config::load(&p, &[]).unwrap_err().to_string();
+    assert!(e.contains("gear.nose.steering") && e.contains("no lateral freedom") && e.contains("kind = \"five_dof\""), "{e}");
 }

@@ -1385,6 +1385,17 @@ fn cross_checks(
             }
         }
     }
+    // Nor does its nose wheel swivel: a steering there would add states that never move.
+    if aircraft.kind() == "longitudinal" {
+        for leg in legs.iter().filter(|l| l.steering.is_some()) {
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: format!("gear.{}.steering", leg.name),
+                value: "a steering".into(),
+                rule: "a 3-DOF aircraft (kind = \"longitudinal\") has no lateral freedom, so nothing turns its swivel: leave the steering out, or use kind = \"five_dof\" or \"rigid_body\"".into(),
+            });
+        }
+    }
     if let crate::scenario::ScenarioSpec::Braking(b) = scenario {
         if b.brake_pressure > 0.0 && !legs.iter().any(|l| l.brake.is_some()) {
             errors.push(ConfigError::Invalid {
