@@ -524,10 +524,17 @@ fn twin_wheels_sharing_a_tyre_evaluation_give_the_same_bits() {
 /// evaluation each, the rows between evenly spaced and on the solution — the aircraft's
 /// distance within 0.1 mm of the line between the ends (it rolls at a held 40 m/s, so a
 /// row from a stale or a wrong step would be off by tenths of a metre) — and rows between
-/// in some steps but not in all.
+/// in some steps but not in all. A step's end row, read once for the rows between and
+/// recorded as read, is the one-row run's there too — the autothrottle's throttle among
+/// it, which jumps at its 20 Hz samples, where the row is read again after the jump.
 #[test]
 fn rows_between_steps_leave_the_integration_untouched() {
-    let o = ["scenario.duration=2", "scenario.window=1", "output.every=1", "output.channels=[\"aircraft.x\", \"gear.nose.vertical_load\"]"];
+    let o = [
+        "scenario.duration=2",
+        "scenario.window=1",
+        "output.every=1",
+        "output.channels=[\"aircraft.x\", \"gear.nose.vertical_load\", \"input.throttle\"]",
+    ];
     let one = run(&load("single_aisle_rough_runway", &[&o[..], &["solver.rows_per_step=1"]].concat()));
     let three = run(&load("single_aisle_rough_runway", &[&o[..], &["solver.rows_per_step=3"]].concat()));
     let (a, b) = (&one.result.outcome, &three.result.outcome);
@@ -547,11 +554,16 @@ fn rows_between_steps_leave_the_integration_untouched() {
     }
     let (x1, x3) = (column(&one, "aircraft.x"), column(&three, "aircraft.x"));
     let (f1, f3) = (column(&one, "gear.nose.vertical_load"), column(&three, "gear.nose.vertical_load"));
+    let (u1, u3) = (column(&one, "input.throttle"), column(&three, "input.throttle"));
     let mut with_rows = 0;
     for (k, w) in at.windows(2).enumerate() {
         let (i, n) = (w[0], w[1] - w[0]);
         assert!(n == 1 || n == 3, "{} rows from step end {k} to the next", n);
-        assert_eq!((x3[i].to_bits(), f3[i].to_bits()), (x1[k].to_bits(), f1[k].to_bits()), "row {k} at the step's end");
+        assert_eq!(
+            (x3[i].to_bits(), f3[i].to_bits(), u3[i].to_bits()),
+            (x1[k].to_bits(), f1[k].to_bits(), u1[k].to_bits()),
+            "row {k} at the step's end"
+        );
         if n == 3 {
             with_rows += 1;
             let h = t3[i + 3] - t3[i];
@@ -564,6 +576,8 @@ fn rows_between_steps_leave_the_integration_untouched() {
     }
     assert_eq!(b.evaluations, a.evaluations + 2 * with_rows, "one evaluation a row between");
     assert!(with_rows > 0 && with_rows < t1.len() - 1, "rows between in {with_rows} of {} steps", t1.len() - 1);
+    // The throttle moves at the samples (the row after a jump is read again).
+    assert!(u1.windows(2).filter(|w| w[0] != w[1]).count() >= 20, "the autothrottle's samples");
 }
 
 /// A sampled controller runs at its own period and holds its output in between (zero-order

@@ -176,8 +176,14 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
             status = RunStatus::Diverged { time: t, reason };
             break;
         }
-        for (v, s) in row.iter_mut().zip(&sources) {
-            *v = sim.channel_value(s, x);
+        // The row Between read at this step's end, unless an input has jumped since.
+        match between.as_mut().and_then(|b| b.end_at.take().filter(|&te| te == t && !(jumped || at_sample)).map(|_| &b.end)) {
+            Some(end) => row.copy_from_slice(end),
+            None => {
+                for (v, s) in row.iter_mut().zip(&sources) {
+                    *v = sim.channel_value(s, x);
+                }
+            }
         }
         rec.record(t, &row);
         if (stepper.at_end() && (!S::EXACT_STOPS || t >= t_end)) || sim.stop_reached(t, x) {
@@ -207,13 +213,15 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
 /// the same bits as without them. They are computed only where the recorder says they
 /// could change what it reports ([`Recorder::needs_between`], asked with the step's end
 /// row, which the step's last evaluation gives for nothing): where a peak could rise.
+/// The next pass records that end row as read here, unless an input jumped at its time.
 struct Between {
     /// Rows a step gives, its end's included.
     per_step: usize,
     x: Vec<f64>,
     d: Vec<f64>,
-    /// The step's end row.
+    /// The step's end row, and the time it was read at (taken by the next pass).
     end: Vec<f64>,
+    end_at: Option<f64>,
     saved: Scratch,
     /// Derivative evaluations so far.
     evaluations: usize,
@@ -221,7 +229,15 @@ struct Between {
 
 impl Between {
     fn new(sim: &Sim, n: usize, columns: usize, per_step: usize) -> Self {
-        Self { per_step, x: vec![0.0; n], d: vec![0.0; n], end: vec![0.0; columns], saved: sim.ws.scratch.clone(), evaluations: 0 }
+        Self {
+            per_step,
+            x: vec![0.0; n],
+            d: vec![0.0; n],
+            end: vec![0.0; columns],
+            end_at: None,
+            saved: sim.ws.scratch.clone(),
+            evaluations: 0,
+        }
     }
 
     /// Rows evenly between the last row at `t_row` and the stepper's present time, where
@@ -247,6 +263,7 @@ impl Between {
         for (v, s) in self.end.iter_mut().zip(sources) {
             *v = sim.channel_value(s, x);
         }
+        self.end_at = Some(t_new);
         if !rec.needs_between(t_row, row, t_new, &self.end) {
             return;
         }
