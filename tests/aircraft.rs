@@ -980,6 +980,23 @@ fn carried_at_start(cfg: &Config, r: &crate::common::Ran) -> f64 {
     weight - at_start("aircraft.lift") - at_start("aircraft.thrust") * at_start("aircraft.pitch").to_radians().sin()
 }
 
+/// The rough-runway load factors' common checks (runs recorded with `output.channels =
+/// ["all"]`): the legs' static loads sum to what they carry at the start within 1e-6, the
+/// smooth runway holds every leg's dynamic and least factors within `smooth` of 1, and
+/// class A swings each by more than 2 % both ways.
+fn check_rough_and_smooth_load_factors(cfg: &Config, rough: &crate::common::Ran, smooth: &crate::common::Ran, tolerance: f64) {
+    let carried = carried_at_start(cfg, rough);
+    let statics: f64 = ["nose", "left_main", "right_main"].iter().map(|l| rough.metric(&format!("{l}_static_vertical_load"))).sum();
+    assert!((statics / carried - 1.0).abs() < 1e-6, "Σ static loads {statics} N against W − L − T·sin θ = {carried} N");
+    for leg in ["nose", "left_main", "right_main"] {
+        let f = |r: &crate::common::Ran, q: &str| r.metric(&format!("{leg}_{q}"));
+        let (up, down) = (f(smooth, "dynamic_load_factor"), f(smooth, "min_load_factor"));
+        assert!((up - 1.0).abs() < tolerance && (down - 1.0).abs() < tolerance, "{leg} on the smooth runway: {down} to {up}");
+        let (up, down) = (f(rough, "dynamic_load_factor"), f(rough, "min_load_factor"));
+        assert!(up > 1.02 && down < 0.98, "{leg} on class A: {down} to {up}");
+    }
+}
+
 /// The shipped rough-runway case (CS/FAR 25.491), shortened to 8 s at 40 m/s: the same
 /// seed gives the same bits; the class B profile (four times the PSD of class A, twice
 /// its RMS height) shakes the CG and the cockpit harder than class A, and the smooth
@@ -1017,16 +1034,10 @@ fn rough_runway_leg_load_factors_are_the_loads_over_their_static_share() {
     let cfg = load("single_aisle_rough_runway", &o);
     let rough = run(&cfg);
     let smooth = run(&load("single_aisle_rough_runway", &[o[0], o[1], "runway={ friction_scale = 1.0 }"]));
-    let carried = carried_at_start(&cfg, &rough);
-    let statics: f64 = ["nose", "left_main", "right_main"].iter().map(|l| rough.metric(&format!("{l}_static_vertical_load"))).sum();
-    assert!((statics / carried - 1.0).abs() < 1e-6, "Σ static loads {statics} N against W − L − T·sin θ = {carried} N");
+    check_rough_and_smooth_load_factors(&cfg, &rough, &smooth, 2e-3);
     for leg in ["nose", "left_main", "right_main"] {
-        let f = |r: &crate::common::Ran, q: &str| r.metric(&format!("{leg}_{q}"));
-        let (up, down) = (f(&smooth, "dynamic_load_factor"), f(&smooth, "min_load_factor"));
-        assert!((up - 1.0).abs() < 2e-3 && (down - 1.0).abs() < 2e-3, "{leg} on the smooth runway: {down} to {up}");
-        let (up, down) = (f(&rough, "dynamic_load_factor"), f(&rough, "min_load_factor"));
-        assert!(up > 1.02 && down < 0.98, "{leg} on class A: {down} to {up}");
-        let peak = f(&rough, "peak_vertical_load") / f(&rough, "static_vertical_load");
+        let f = |q: &str| rough.metric(&format!("{leg}_{q}"));
+        let (up, peak) = (f("dynamic_load_factor"), f("peak_vertical_load") / f("static_vertical_load"));
         assert_eq!(up.to_bits(), peak.to_bits(), "{leg}: {up} against {peak}");
     }
     // Straight: the turn's radius is infinite, not the 10¹⁷ m of a roundoff turn rate.
@@ -1437,16 +1448,7 @@ fn the_wide_body_rolls_its_bogies_over_the_rough_runway() {
     let cfg = load("wide_body_rough_runway", &o);
     let rough = run(&cfg);
     let smooth = run(&load("wide_body_rough_runway", &[o[0], o[1], o[2], "runway={ friction_scale = 1.0 }"]));
-    let carried = carried_at_start(&cfg, &rough);
-    let statics: f64 = ["nose", "left_main", "right_main"].iter().map(|l| rough.metric(&format!("{l}_static_vertical_load"))).sum();
-    assert!((statics / carried - 1.0).abs() < 1e-6, "Σ static loads {statics} N against W − L − T·sin θ = {carried} N");
-    for leg in ["nose", "left_main", "right_main"] {
-        let f = |r: &crate::common::Ran, q: &str| r.metric(&format!("{leg}_{q}"));
-        let (up, down) = (f(&smooth, "dynamic_load_factor"), f(&smooth, "min_load_factor"));
-        assert!((up - 1.0).abs() < 5e-3 && (down - 1.0).abs() < 5e-3, "{leg} on the smooth runway: {down} to {up}");
-        let (up, down) = (f(&rough, "dynamic_load_factor"), f(&rough, "min_load_factor"));
-        assert!(up > 1.02 && down < 0.98, "{leg} on class A: {down} to {up}");
-    }
+    check_rough_and_smooth_load_factors(&cfg, &rough, &smooth, 5e-3);
     let swing = |r: &crate::common::Ran| {
         let p = column(r, "gear.left_main.bogie.pitch");
         let k0 = p.len() / 6;
