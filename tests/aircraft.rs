@@ -1019,6 +1019,51 @@ fn rough_runway_shakes_the_aircraft_by_its_roughness() {
     assert!(a.metric("left_main_peak_vertical_load") > 1.05 * smooth.metric("left_main_peak_vertical_load"));
 }
 
+/// The strut friction's regularised Coulomb law (`friction.regularisation_velocity` v_r:
+/// F_f = F_c·tanh(ṡ/v_r) near rest) lets a strut that ideal Coulomb friction would hold
+/// creep at up to v_r. Drops stroke at metres a second and do not notice (every drop
+/// figure within 0.5 % of v_r = 1e-4 m/s), but over a rough runway the struts move at
+/// centimetres a second and spend much of the roll stuck, so the ride figures depend on
+/// v_r. This pins what the README states for the shipped case shortened to 8 s at
+/// 40 m/s, against the ideal-stick limit — v_r = 1e-4 m/s under the Rosenbrock method
+/// (rtol 1e-5, atol 1e-6: the law's slope there, F_c/v_r on an unsprung mass, is a
+/// stiff mode near −10⁵ s⁻¹), which 3e-4 m/s reproduces within 0.2 % (converged):
+/// - the shipped v_r = 0.01 m/s reads the ride figures low (its creep damps what a
+///   stuck strut passes on): the CG's RMS by 2.3 %, the cockpit's by 1.2 %, and their
+///   peaks by about 1 %; every figure within 3 % of the limit;
+/// - v_r = 0.003 m/s (2.4 times the evaluations) is within 0.5 % on every figure, and
+///   nearer the limit than 0.01 m/s on every one.
+#[test]
+fn rough_runway_ride_figures_converge_as_the_strut_friction_regularisation_falls() {
+    let with = |v: &str, solver: Option<&str>| {
+        let mut o = vec!["scenario.duration=8".to_string(), "scenario.window=6".to_string()];
+        for leg in ["nose", "left_main", "right_main"] {
+            o.push(format!("gear.{leg}.oleo.friction.regularisation_velocity={v}"));
+        }
+        o.extend(solver.map(String::from));
+        let o: Vec<&str> = o.iter().map(String::as_str).collect();
+        run(&load("single_aisle_rough_runway", &o))
+    };
+    let rosenbrock = Some("solver={method=\"rosenbrock\", rtol=1e-5, atol=1e-6}");
+    let limit = with("1e-4", rosenbrock);
+    let near = with("3e-4", rosenbrock);
+    let shipped = run(&load("single_aisle_rough_runway", &["scenario.duration=8", "scenario.window=6"]));
+    let finer = with("0.003", None);
+    let err = |r: &crate::common::Ran, m: &str| r.metric(m) / limit.metric(m) - 1.0;
+    let ride = ["cg_vertical_acceleration_rms", "cg_vertical_acceleration_peak", "cockpit_vertical_acceleration_rms", "cockpit_vertical_acceleration_peak"];
+    let loads = ["left_main_dynamic_load_factor", "left_main_min_load_factor", "nose_dynamic_load_factor", "nose_min_load_factor", "left_main_max_stroke", "nose_max_stroke"];
+    for m in ride.iter().chain(&loads) {
+        let (e_near, e_shipped, e_finer) = (err(&near, m), err(&shipped, m), err(&finer, m));
+        eprintln!("{m}: v_r 0.01 {:+.3} %, 0.003 {:+.3} %, 3e-4 {:+.3} %", 100.0 * e_shipped, 100.0 * e_finer, 100.0 * e_near);
+        assert!(e_near.abs() < 2e-3, "{m}: 3e-4 m/s is {e_near:+.4} off 1e-4 m/s");
+        assert!(e_shipped.abs() < 0.03, "{m}: the shipped 0.01 m/s is {e_shipped:+.4} off the limit");
+        assert!(e_finer.abs() < 5e-3 && e_finer.abs() < e_shipped.abs(), "{m}: 0.003 m/s {e_finer:+.4}, 0.01 m/s {e_shipped:+.4}");
+    }
+    for (m, low) in [("cg_vertical_acceleration_rms", 0.015), ("cockpit_vertical_acceleration_rms", 0.008)] {
+        assert!(err(&shipped, m) < -low, "{m}: the shipped 0.01 m/s is {:+.4} off the limit", err(&shipped, m));
+    }
+}
+
 /// Each leg's dynamic load factors on the rough runway (its largest and least vertical
 /// load over its static load at the start), 8 s at 40 m/s. The static loads carry the
 /// aircraft: their sum is the weight less the lift and the thrust's vertical share at the
