@@ -1031,8 +1031,8 @@ fn rough_runway_shakes_the_aircraft_by_its_roughness() {
 /// - the shipped v_r = 0.01 m/s reads the ride figures low (its creep damps what a
 ///   stuck strut passes on): the CG's RMS by 2.3 %, the cockpit's by 1.2 %, and their
 ///   peaks by about 1 %; every figure within 3 % of the limit;
-/// - v_r = 0.003 m/s (2.4 times the evaluations) is within 0.5 % on every figure, and
-///   nearer the limit than 0.01 m/s on every one.
+/// - v_r = 0.003 m/s (2.4 times the evaluations) is within 0.5 % on each figure checked
+///   (ride, load factors, strokes), and nearer the limit than 0.01 m/s on every one.
 #[test]
 fn rough_runway_ride_figures_converge_as_the_strut_friction_regularisation_falls() {
     let with = |v: &str, solver: Option<&str>| {

@@ -22,6 +22,15 @@
 //!   value near zero speed (a Stribeck peak) and is regularised through zero:
 //!   F_f = F_c·(1 + (k_b − 1)·exp(−(ṡ/v_s)²))·tanh(ṡ/v_r). The strut thus creeps below v_r
 //!   and breaks out once the net force exceeds k_b·F_c.
+//!
+//!   v_r is a modelling choice as much as a numerical one. A drop strokes at metres a
+//!   second and does not notice it: at the default 0.01 m/s every drop figure is within
+//!   0.5 % of v_r = 1e-4 m/s. A strut rolling over a rough runway moves at centimetres a
+//!   second and is stuck much of the time, and its creep at up to v_r damps what a stuck
+//!   strut passes on: at 0.01 m/s the single-aisle's ride RMS reads 1–3 % low against the
+//!   ideal-stick limit (the rough-runway test in `tests/aircraft.rs`), at 0.003 m/s within
+//!   0.5 % (its peaks within 1.5 %), at 1.7–2.5 times the derivative evaluations — the law's slope F_c/v_r on the
+//!   unsprung mass is the stiffest mode an explicit step sees.
 //! - End stops: unilateral springs with damping beyond s < 0 and s > S; the damping grows
 //!   with penetration p over a ramp depth d (F = k·p + c·ramp(p/d)·ṗ, Hunt–Crossley's
 //!   form), so the force is continuous when a stop is reached instead of jumping by c·ṡ.
@@ -137,7 +146,8 @@ pub struct StrutFriction {
     #[serde(default = "default_stribeck")]
     pub stribeck_velocity: f64,
     /// Regularisation velocity v_r of the friction sign (m/s). Smaller is closer to ideal
-    /// Coulomb friction but makes the equations stiffer.
+    /// Coulomb friction but makes the equations stiffer: 0.01 suits drops and touchdowns;
+    /// ride RMS over a rough runway wants 0.003 for 0.5 % (see the module notes).
     #[serde(default = "default_vreg")]
     pub regularisation_velocity: f64,
 }
