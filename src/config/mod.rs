@@ -914,6 +914,21 @@ struct Top {
     #[serde(default)]
     #[allow(dead_code)]
     autobrake: Option<Value>,
+    /// The strut friction law of every leg's oleo.
+    #[serde(default)]
+    #[allow(dead_code)]
+    strut_friction: Option<Value>,
+}
+
+/// `[strut_friction]`: the friction law of every leg's (physical) oleo, over what the oleo
+/// files say — the same strut sticks on a rough runway as in a drop, but a drop does not
+/// need the stick law and a ride does.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrutFrictionTop {
+    law: crate::model::oleo::FrictionLaw,
+    #[serde(default)]
+    stick_time: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -965,7 +980,7 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
     // The top level and each leg are read from shallow copies: their component tables are
     // read once each, below, not cloned again here.
     let top: Option<Top> = typed(
-        shallow(&doc, &["aircraft", "runway", "scenario", "solver", "output", "events", "antiskid", "autobrake"], Some("gear")),
+        shallow(&doc, &["aircraft", "runway", "scenario", "solver", "output", "events", "antiskid", "autobrake", "strut_friction"], Some("gear")),
         path,
         "",
         &mut errors,
@@ -994,6 +1009,16 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         None => Some(None),
         Some(v) => typed(v.clone(), &file("autobrake"), "", &mut errors).map(Some),
     };
+    let mut strut_friction: Option<StrutFrictionTop> =
+        doc.get("strut_friction").and_then(|v| typed(v.clone(), path, "strut_friction", &mut errors));
+    if let Some(t) = strut_friction.as_mut().and_then(|sf| sf.stick_time.take_if(|t| !(*t >= 1e-6 && *t <= 0.1))) {
+        errors.push(ConfigError::Invalid {
+            file: path.to_path_buf(),
+            field: "strut_friction.stick_time".into(),
+            value: t.to_string(),
+            rule: "must lie in [1e-6, 0.1] s".into(),
+        });
+    }
     if let Some(Some(a)) = &autobrake {
         let mut c = Checks::default();
         a.check(&mut c);
@@ -1046,7 +1071,13 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
         }
         let Some(lt) = typed::<LegTop>(shallow(lv, &LEG_COMPONENTS, Some("tyre_at")), path, &prefix, &mut errors) else { continue };
         let comp = |k: &str| lv.get(k).cloned().unwrap_or(Value::Table(Default::default()));
-        let oleo: Option<OleoParams> = typed(comp("oleo"), &file(&format!("{prefix}.oleo")), "", &mut errors);
+        let mut oleo: Option<OleoParams> = typed(comp("oleo"), &file(&format!("{prefix}.oleo")), "", &mut errors);
+        if let (Some(OleoParams::Physical(o)), Some(sf)) = (&mut oleo, &strut_friction) {
+            o.friction.law = sf.law;
+            if let Some(t) = sf.stick_time {
+                o.friction.stick_time = t;
+            }
+        }
         let structure: Option<LegParams> = typed(comp("structure"), &file(&format!("{prefix}.structure")), "", &mut errors);
         let tyre: Option<TyreParams> = typed(comp("tyre"), &file(&format!("{prefix}.tyre")), "", &mut errors);
         let wheel: Option<WheelParams> = typed(comp("wheel"), &file(&format!("{prefix}.wheel")), "", &mut errors);
@@ -1393,6 +1424,18 @@ fn cross_checks(
                 field: format!("gear.{}.steering", leg.name),
                 value: "a steering".into(),
                 rule: "a 3-DOF aircraft (kind = \"longitudinal\") has no lateral freedom, so nothing turns its swivel: leave the steering out, or use kind = \"five_dof\" or \"rigid_body\"".into(),
+            });
+        }
+    }
+    // The stick law reads the airframe's acceleration at the attachment from its rigid
+    // freedoms; a flexible airframe's modes move the attachment too.
+    if !aircraft.modes().is_empty() {
+        for leg in legs.iter().filter(|l| matches!(&l.oleo, OleoParams::Physical(o) if o.friction.law == crate::model::oleo::FrictionLaw::Stick)) {
+            errors.push(ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: format!("gear.{}.oleo.friction.law", leg.name),
+                value: "\"stick\"".into(),
+                rule: "the stick law does not yet hold a strut on a flexible airframe (aircraft modes): use law = \"regularised\", or drop the modes".into(),
             });
         }
     }

@@ -65,6 +65,9 @@ pub trait OdeSystem {
     fn feedback_dim(&self) -> usize {
         self.dim()
     }
+    /// Told when a trim starts and ends evaluating: a system whose laws hold anything
+    /// wherever it is put (ideal-stick friction) lets go of it for the trim.
+    fn set_trimming(&mut self, _on: bool) {}
 }
 
 /// Which sign changes of an event function count.

@@ -286,6 +286,35 @@ impl Airframe {
         }
     }
 
+    /// The acceleration of the CG and the angular acceleration (earth axes) in the
+    /// derivatives `d` at state `x`.
+    pub fn accelerations(&self, x: &[f64], d: &[f64], body: &BodyMotion) -> (Vector3<f64>, Vector3<f64>) {
+        match self {
+            Self::DropMass(_) => (Vector3::new(d[2], 0.0, d[3]), Vector3::zeros()),
+            Self::Longitudinal(_) => (Vector3::new(d[2], 0.0, d[3]), Vector3::new(0.0, d[lon::Q], 0.0)),
+            Self::RigidBody(_) => {
+                (Vector3::new(d[2], d[rb::V], d[3]), body.attitude * Vector3::new(d[rb::P], d[rb::Q], d[rb::R]))
+            }
+            Self::FiveDof(a) => (Vector3::new(d[2], d[fd::V], d[3]), body.attitude * a.angular_acceleration(x, d)),
+        }
+    }
+
+    /// e₁ · the acceleration of the point at lever r₁ from the CG that a unit force along e₂
+    /// at lever r₂ gives the airframe (earth axes; 1/kg): the airframe's part of the
+    /// mobility between two gear attachments. The 5-DOF airframe's is its rigid body's.
+    pub fn mobility(&self, body: &BodyMotion, r1: &Vector3<f64>, e1: &Vector3<f64>, r2: &Vector3<f64>, e2: &Vector3<f64>) -> f64 {
+        let spatial = |b: &RigidBodyModel| {
+            let (m1, m2) = (body.attitude.transpose() * r1.cross(e1), body.attitude.transpose() * r2.cross(e2));
+            e1.dot(e2) / b.mass + m1.dot(&(b.inverse_inertia() * m2))
+        };
+        match self {
+            Self::DropMass(a) => (e1.z * e2.z + if a.horizontal_free { e1.x * e2.x } else { 0.0 }) / a.mass,
+            Self::Longitudinal(a) => (e1.x * e2.x + e1.z * e2.z) / a.mass + r1.cross(e1).y * r2.cross(e2).y / a.pitch_inertia,
+            Self::RigidBody(a) => spatial(a),
+            Self::FiveDof(a) => spatial(&a.body),
+        }
+    }
+
     pub fn mechanical_energy(&self, x: &[f64]) -> f64 {
         match self {
             Self::DropMass(a) => a.mechanical_energy(x),

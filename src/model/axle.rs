@@ -124,6 +124,29 @@ impl Axle {
         }
     }
 
+    /// The acceleration in the derivatives `d` (earth axes; a planar axle's y is 0).
+    #[inline]
+    pub fn acceleration(&self, d: &[f64]) -> Vector3<f64> {
+        if self.planar {
+            Vector3::new(d[2], 0.0, d[3])
+        } else {
+            Vector3::new(d[3], d[4], d[5])
+        }
+    }
+
+    /// Adds a force's acceleration to the derivatives `d`.
+    #[inline]
+    pub fn add_force(&self, force: &Vector3<f64>, d: &mut [f64]) {
+        if self.planar {
+            d[2] += force.x / self.mass;
+            d[3] += force.z / self.mass;
+        } else {
+            d[3] += force.x / self.mass;
+            d[4] += force.y / self.mass;
+            d[5] += force.z / self.mass;
+        }
+    }
+
     /// Kinetic and potential energy of the unsprung mass (J), potential datum z = 0.
     pub fn mechanical_energy(&self, r: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
         0.5 * self.mass * (v.x.powi(2) + v.y.powi(2) + v.z.powi(2)) - self.mass * super::G * r.z

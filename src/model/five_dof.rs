@@ -91,6 +91,14 @@ fn body_rates(theta: f64, theta_rate: f64, psi_rate: f64) -> Vector3<f64> {
 }
 
 impl FiveDofModel {
+    /// The angular acceleration in body axes from the derivatives `d` at state `x`.
+    pub fn angular_acceleration(&self, x: &[f64], d: &[f64]) -> Vector3<f64> {
+        let (theta, theta_rate, psi_rate) = (x[state::THETA], x[state::Q], x[state::PSI_RATE]);
+        let (s, c) = theta.sin_cos();
+        let jdot_qdot = Vector3::new(-c * theta_rate * psi_rate, 0.0, -s * theta_rate * psi_rate);
+        Vector3::y() * d[state::Q] + Vector3::new(-s, 0.0, c) * d[state::PSI_RATE] + jdot_qdot
+    }
+
     #[inline]
     pub fn motion(&self, x: &[f64]) -> BodyMotion {
         let att = UnitQuaternion::from_euler_angles(0.0, x[state::THETA], x[state::PSI]).to_rotation_matrix();

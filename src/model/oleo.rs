@@ -23,14 +23,27 @@
 //!   F_f = F_c·(1 + (k_b − 1)·exp(−(ṡ/v_s)²))·tanh(ṡ/v_r). The strut thus creeps below v_r
 //!   and breaks out once the net force exceeds k_b·F_c.
 //!
-//!   v_r is a modelling choice as much as a numerical one. A drop strokes at metres a
-//!   second and does not notice it: at the default 0.01 m/s every drop figure is within
-//!   0.5 % of v_r = 1e-4 m/s. A strut rolling over a rough runway moves at centimetres a
-//!   second and is stuck much of the time, and its creep at up to v_r damps what a stuck
-//!   strut passes on: at 0.01 m/s the single-aisle's ride RMS reads 1–3 % low against the
-//!   ideal-stick limit (the rough-runway test in `tests/aircraft.rs`), at 0.003 m/s within
-//!   0.5 % (its peaks within 1.5 %), at 1.7–2.5 times the derivative evaluations — the law's slope F_c/v_r on the
-//!   unsprung mass is the stiffest mode an explicit step sees.
+//!   That is the regularised law (`friction.law = "regularised"`, the default), and v_r is
+//!   a modelling choice as much as a numerical one. A drop strokes at metres a second and
+//!   does not notice it: at the default 0.01 m/s every drop figure is within 0.5 % of
+//!   v_r = 1e-4 m/s. A strut rolling over a rough runway moves at centimetres a second and
+//!   is stuck much of the time, and its creep at up to v_r damps what a stuck strut passes
+//!   on: at 0.01 m/s the single-aisle's ride RMS reads 1–3 % low against ideal stick.
+//!   Smaller v_r costs steps: the law's slope F_c/v_r on the unsprung mass is the stiffest
+//!   mode an explicit step sees.
+//!
+//!   The stick law (`friction.law = "stick"`) is ideal Coulomb friction with stiction: a
+//!   sliding strut feels F_c·S(ṡ)·sign(ṡ), S(ṡ) = 1 + (k_b − 1)·exp(−(ṡ/v_s)²) the Stribeck
+//!   factor above; a strut at rest is held by whatever force keeps it there, up to the
+//!   breakout force F_c·S(0) = k_b·F_c. That
+//!   force is not the strut's alone to know — it is what cancels the closure acceleration
+//!   the rest of the system gives, through the unsprung mass and the airframe — so the
+//!   system solves it each evaluation ([`crate::system::stick`]): the friction F that
+//!   gives s̈ = −ṡ/τ, clamped to ±F_c·S(ṡ). Far from rest the clamp holds and the law
+//!   is Coulomb's; near rest F brings what rate is left to rest over τ (`stick_time`,
+//!   1 ms) instead of stopping it dead, the law's one smoothing, and then holds the strut
+//!   without creep. Over a rough runway it gives the ideal-stick figures (those of the
+//!   regularised law as v_r → 0) within 0.5 %, at the regularised law's cost at 0.01 m/s.
 //! - End stops: unilateral springs with damping beyond s < 0 and s > S; the damping grows
 //!   with penetration p over a ramp depth d (F = k·p + c·ramp(p/d)·ṗ, Hunt–Crossley's
 //!   form), so the force is continuous when a stop is reached instead of jumping by c·ṡ.
@@ -145,11 +158,34 @@ pub struct StrutFriction {
     /// Stribeck velocity v_s over which breakout decays to sliding (m/s).
     #[serde(default = "default_stribeck")]
     pub stribeck_velocity: f64,
-    /// Regularisation velocity v_r of the friction sign (m/s). Smaller is closer to ideal
-    /// Coulomb friction but makes the equations stiffer: 0.01 suits drops and touchdowns;
-    /// ride RMS over a rough runway wants 0.003 for 0.5 % (see the module notes).
+    /// How the friction holds a strut at rest: `"regularised"` (the default) or `"stick"`
+    /// (see the module notes). A configuration's `[strut_friction]` sets it for every leg.
+    #[serde(default)]
+    pub law: FrictionLaw,
+    /// Regularisation velocity v_r of the friction sign under the regularised law (m/s).
+    /// Smaller is closer to ideal Coulomb friction but makes the equations stiffer: 0.01
+    /// suits drops and touchdowns; a rough runway's ride figures want the stick law.
     #[serde(default = "default_vreg")]
     pub regularisation_velocity: f64,
+    /// Under the stick law, the time τ over which a held strut's closure rate is brought
+    /// to rest (s): the law's one smoothing, 1 ms by default.
+    #[serde(default = "default_stick_time")]
+    pub stick_time: f64,
+}
+
+/// How strut friction holds a strut at rest.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionLaw {
+    /// F_c·tanh(ṡ/v_r): a strut creeps below v_r.
+    #[default]
+    Regularised,
+    /// Ideal stick: the force that holds the strut, up to the breakout force.
+    Stick,
+}
+
+fn default_stick_time() -> f64 {
+    1e-3
 }
 
 fn default_bearing_sep() -> f64 {
@@ -177,7 +213,9 @@ impl Default for StrutFriction {
             axle_to_lower_bearing: default_axle_offset(),
             breakout_factor: default_breakout(),
             stribeck_velocity: default_stribeck(),
+            law: FrictionLaw::Regularised,
             regularisation_velocity: default_vreg(),
+            stick_time: default_stick_time(),
         }
     }
 }
@@ -350,6 +388,7 @@ fn check_friction(f: &StrutFriction, c: &mut Checks) {
     c.in_range("friction.breakout_factor", f.breakout_factor, 1.0, 10.0);
     c.positive("friction.stribeck_velocity", f.stribeck_velocity);
     c.positive("friction.regularisation_velocity", f.regularisation_velocity);
+    c.in_range("friction.stick_time", f.stick_time, 1e-6, 0.1);
 }
 
 fn check_stops(s: &EndStops, c: &mut Checks) {
@@ -410,6 +449,10 @@ pub struct StrutForces {
     pub stop_elastic: f64,
     /// Absolute gas pressure (Pa); 0 for the tabular model.
     pub gas_pressure: f64,
+    /// Under the stick law, the largest friction force the seals and bearings give at
+    /// this closure rate (N): the breakout force at rest; the friction itself is solved
+    /// with the airframe ([`crate::system::stick`]) and is 0 here.
+    pub friction_limit: f64,
 }
 
 /// The assembled oleo: data turned into step-loop tables.
@@ -559,6 +602,18 @@ impl OleoModel {
         }
     }
 
+    /// The stick law's time τ (s), where the strut has friction under it.
+    pub fn stick_time(&self) -> Option<f64> {
+        match &self.kind {
+            Kind::Physical { friction: f, .. }
+                if f.law == FrictionLaw::Stick && (f.seal_coefficient > 0.0 || f.bearing_coefficient > 0.0) =>
+            {
+                Some(f.stick_time)
+            }
+            _ => None,
+        }
+    }
+
     /// Spring (gas) force at stroke s (N), from the pre-processed table.
     #[inline]
     pub fn spring_force(&self, s: f64) -> f64 {
@@ -610,6 +665,7 @@ impl OleoModel {
     #[inline(always)]
     pub fn forces(&self, s: f64, sdot: f64, q: f64) -> StrutForces {
         let spring = self.spring_force(s);
+        let mut friction_limit = 0.0;
         let (damping, friction, gas_pressure) = match &self.kind {
             Kind::Physical { k_compression, inv_cd2, k_recoil, pneumatic_area, atmospheric, friction } => {
                 let k = if sdot >= 0.0 { k_compression.eval(s) * inv_cd2 } else { *k_recoil };
@@ -625,7 +681,11 @@ impl OleoModel {
                     // exp(−r²) is below 1e-11 past |r| = 5: skip it on fast strokes.
                     let stribeck =
                         if f.breakout_factor > 1.0 && r.abs() < 5.0 { 1.0 + (f.breakout_factor - 1.0) * (-r * r).exp() } else { 1.0 };
-                    ff = coulomb * stribeck * smooth_sign(sdot, f.regularisation_velocity);
+                    if f.law == FrictionLaw::Stick {
+                        friction_limit = coulomb * stribeck;
+                    } else {
+                        ff = coulomb * stribeck * smooth_sign(sdot, f.regularisation_velocity);
+                    }
                 }
                 (fh, ff, spring / pneumatic_area + atmospheric)
             }
@@ -654,6 +714,7 @@ impl OleoModel {
             stop,
             stop_elastic,
             gas_pressure,
+            friction_limit,
         }
     }
 
@@ -731,6 +792,7 @@ impl super::NumberFields for OleoParams {
             "friction.breakout_factor" => &mut o.friction.breakout_factor,
             "friction.stribeck_velocity" => &mut o.friction.stribeck_velocity,
             "friction.regularisation_velocity" => &mut o.friction.regularisation_velocity,
+            "friction.stick_time" => &mut o.friction.stick_time,
             "end_stops.extension_stiffness" => &mut o.end_stops.extension_stiffness,
             "end_stops.extension_damping" => &mut o.end_stops.extension_damping,
             "end_stops.compression_stiffness" => &mut o.end_stops.compression_stiffness,

@@ -208,6 +208,11 @@ fn attitude(x: &[f64]) -> UnitQuaternion<f64> {
 }
 
 impl RigidBodyModel {
+    /// The inverse of the inertia tensor (body axes).
+    pub fn inverse_inertia(&self) -> &Matrix3<f64> {
+        &self.inv_inertia
+    }
+
     pub fn aero_params(&self) -> Option<&AeroParams> {
         self.aero.as_ref().map(|a| a.params())
     }

@@ -1060,6 +1060,9 @@ impl crate::integrate::OdeSystem for ApproachTrim<'_> {
     fn dim(&self) -> usize {
         0
     }
+    fn set_trimming(&mut self, on: bool) {
+        self.sim.set_trimming(on);
+    }
     fn rhs(&mut self, t: f64, v: &[f64], out: &mut [f64]) {
         let x = self.state(v);
         let model = self.sim.model.clone();

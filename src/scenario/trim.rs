@@ -113,6 +113,13 @@ pub fn wheel_unknowns(model: &crate::system::Model, speed: f64) -> Vec<[(usize, 
 
 /// Solves the trim problem in place on `x` at time t.
 pub fn trim<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &mut [f64], p: &TrimProblem) -> Result<TrimReport, TrimError> {
+    sys.set_trimming(true);
+    let r = solve(sys, t, x, p);
+    sys.set_trimming(false);
+    r
+}
+
+fn solve<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, x: &mut [f64], p: &TrimProblem) -> Result<TrimReport, TrimError> {
     let n = p.free.len();
     if n != p.targets.len() {
         return Err(TrimError::NotSquare { free: n, targets: p.targets.len() });

@@ -26,6 +26,7 @@ pub mod energy;
 pub mod inputs;
 pub mod layout;
 pub mod sampled;
+pub mod stick;
 
 use std::sync::Arc;
 
@@ -242,6 +243,8 @@ pub struct LegNode {
     pub structure: LegParams,
     pub frame: LegFrame,
     pub oleo: Arc<OleoModel>,
+    /// The ideal-stick friction's time constant (s), where the strut has it.
+    pub stick: Option<f64>,
     pub axle: Axle,
     /// State offset of the axle slice.
     pub axle_offset: usize,
@@ -319,6 +322,9 @@ pub struct LegKinematics {
     pub side: Vector3<f64>,
     pub side_deflection: f64,
     pub side_rate: f64,
+    /// The axle's velocity relative to the airframe as the body sees it (ṙ − ω × r, earth
+    /// axes).
+    pub relative_velocity: Vector3<f64>,
 }
 
 /// Scratch record of the last evaluation: each sub-system's evaluation record.
@@ -489,6 +495,7 @@ impl Model {
             let structure_ledger = ledger.register::<LegParams>();
             // Body axes have their origin at the CG.
             let a = l.attachment;
+            let oleo_model = oleo(&l.oleo);
             legs.push(LegNode {
                 name: l.name.clone(),
                 attachment: Vector3::new(a[0] - cg[0], a[1] - cg[1], a[2] - cg[2]),
@@ -500,7 +507,8 @@ impl Model {
                 bogie,
                 shaker: [usize::MAX; 3],
                 shaker_ledger: ledger.register::<Shaker>(),
-                oleo: oleo(&l.oleo),
+                stick: oleo_model.stick_time(),
+                oleo: oleo_model,
                 axle,
                 axle_offset,
                 wheels,
@@ -893,6 +901,7 @@ impl Model {
             side,
             side_deflection,
             side_rate,
+            relative_velocity: vrel,
         }
     }
 
@@ -1049,7 +1058,15 @@ pub struct Workspace {
     /// Per leg, the tyre deflection and stroke the event triggers last read.
     pub trigger_deflection: Vec<f64>,
     pub trigger_stroke: Vec<f64>,
+    /// Whether a trim is evaluating: ideal-stick friction then holds nothing (as the
+    /// regularised law at rest), so the trim finds the frictionless equilibrium.
+    pub trimming: bool,
+    /// Per leg, its strut's numbers for the stick law's friction solve.
+    pub stick: Vec<stick::StickLeg>,
+    /// The legs' mutual mobilities through the airframe (row-major, legs × legs; 1/kg).
+    pub stick_mobility: Vec<f64>,
 }
+
 
 impl Workspace {
     pub fn new(model: &Model) -> Self {
@@ -1075,6 +1092,9 @@ impl Workspace {
             stop: None,
             trigger_deflection: vec![0.0; n],
             trigger_stroke: vec![0.0; n],
+            trimming: false,
+            stick: vec![stick::StickLeg::default(); n],
+            stick_mobility: vec![0.0; n * n],
         }
     }
 }
@@ -1135,6 +1155,10 @@ impl OdeSystem for Sim {
         self.model.ledger_offset
     }
 
+    fn set_trimming(&mut self, on: bool) {
+        self.ws.trimming = on;
+    }
+
     fn rhs(&mut self, t: f64, x: &[f64], d: &mut [f64]) {
         if self.model.airframe.rotates() {
             self.rhs_of::<true>(t, x, d)
@@ -1176,7 +1200,7 @@ impl Sim {
         let carried = if ROTATES { body.rate.dot(&axle_axis) } else { 0.0 };
         let mut brake_reaction = 0.0;
         let mut modal_force = [0.0; MAX_MODES];
-        for (leg, ev) in m.legs.iter().zip(ws.scratch.legs.iter_mut()) {
+        for (j, (leg, ev)) in m.legs.iter().zip(ws.scratch.legs.iter_mut()).enumerate() {
             // Kinematics down: airframe → attachment → leg frame → axle → tyre contact.
             let LegKinematics {
                 axle: r_axle,
@@ -1190,6 +1214,7 @@ impl Sim {
                 side: el,
                 side_deflection,
                 side_rate,
+                relative_velocity: vrel,
             } = m.leg_kinematics_of::<ROTATES>(leg, &body, x);
             // The shaker's raised ground and its rate under the whole leg, and its force.
             let [ie, iv, iff] = leg.shaker;
@@ -1439,7 +1464,23 @@ impl Sim {
                 brake_reaction = 0.0;
             }
             let rates = &mut d[lo..];
-            feed::<OleoModel>(&leg.oleo_ledger, &strut, rates);
+            if let Some(tau) = leg.stick.filter(|_| !ws.trimming) {
+                // Its friction is solved with the airframe's, below.
+                ws.stick[j] = stick::StickLeg::held(
+                    es,
+                    el,
+                    r_axle - body.position,
+                    vrel,
+                    stroke_rate,
+                    strut.friction_limit,
+                    tau,
+                    leg.axle.mass,
+                    planar,
+                );
+            } else {
+                ws.stick[j].on = false;
+                feed::<OleoModel>(&leg.oleo_ledger, &strut, rates);
+            }
             feed::<LegParams>(&leg.structure_ledger, &st, rates);
             ev.oleo = strut;
             ev.structure = st;
@@ -1447,8 +1488,24 @@ impl Sim {
         }
         // The record is written in place: each airframe kind sets the same fields at every
         // evaluation, and the rest keep their zeros.
-        let ae = &mut ws.scratch.airframe;
-        m.airframe.derivatives(ac, &body, &f_air, &m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], ae);
+        m.airframe.derivatives(ac, &body, &f_air, &m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], &mut ws.scratch.airframe);
+        if ws.stick.iter().any(|s| s.on) {
+            // The stick law's friction ([`stick`]): solved against the accelerations just
+            // found, applied, and the airframe's derivatives taken again with it.
+            stick::solve(m, &mut ws.stick, &mut ws.stick_mobility, ac, d, &body);
+            let (df, dm) = stick::apply(m, &ws.stick, d, ROTATES);
+            for ((s, leg), ev) in ws.stick.iter().zip(&m.legs).zip(ws.scratch.legs.iter_mut()) {
+                if s.on {
+                    ev.oleo.friction = s.force;
+                    ev.oleo.total += s.force;
+                    feed::<OleoModel>(&leg.oleo_ledger, &ev.oleo, &mut d[lo..]);
+                }
+            }
+            f_air += df;
+            m_air += dm;
+            m.airframe.derivatives(ac, &body, &f_air, &m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], &mut ws.scratch.airframe);
+        }
+        let ae = &ws.scratch.airframe;
         match m.airframe {
             Airframe::DropMass(_) => feed::<SingleLegMass>(&m.airframe_ledger, ae, &mut d[lo..]),
             Airframe::Longitudinal(_) => feed::<LongitudinalModel>(&m.airframe_ledger, ae, &mut d[lo..]),

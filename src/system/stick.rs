@@ -1,0 +1,161 @@
+//! Ideal-stick strut friction through the tree ([`crate::model::oleo::FrictionLaw::Stick`]).
+//!
+//! A strut at rest is held by whatever friction keeps it there, up to its breakout force.
+//! That force is what cancels the closure acceleration the rest of the system gives the
+//! strut — the tyre, gas, orifice and stops on the unsprung mass, and the airframe's own
+//! acceleration at the attachment, to which every other leg contributes — so it is solved
+//! for after the first pass of an evaluation, with the strut friction of those legs left
+//! out:
+//!
+//! 1. each held leg's closure acceleration without its friction, s̈⁰ = −e_s·a_rel, from the
+//!    axle's acceleration and the airframe's at the axle point, a_rel = a_axle − a_cg −
+//!    ω̇ × R − ω × (ω × R) − 2 ω × v_rel (R the axle from the CG, v_rel its velocity as the
+//!    body sees it);
+//! 2. the legs' mobility matrix K, s̈ = s̈⁰ − K·F for friction forces F (positive in
+//!    compression): 1/m on the diagonal for the unsprung mass m, and through the airframe
+//!    e_s,i · (the acceleration at axle i per unit force along e_s,j at axle j)
+//!    ([`crate::model::airframe::Airframe::mobility`]);
+//! 3. the forces that give s̈ = −ṡ/τ, each clamped to its leg's ±F_c·S(ṡ), by projected
+//!    Gauss–Seidel: K is diagonally dominant (the airframe's part is under 1 % of 1/m), so
+//!    three sweeps leave a residual far below the integration's tolerance;
+//! 4. the forces applied: to each unsprung mass, and as one more gear force and moment on
+//!    the airframe, whose derivatives are taken again.
+//!
+//! A sliding strut far from rest has its clamp at Coulomb's ±F_c·S(ṡ); near rest the
+//! force brings the closure rate to rest over τ, then holds it, without the creep of the
+//! regularised law. The solve is continuous in the state (a clamp), so the integrators'
+//! error control sees no jumps. Without a held leg it costs one flag test a leg.
+
+use nalgebra::Vector3;
+
+use super::Model;
+use crate::model::aircraft::BodyMotion;
+
+/// A strut under the stick law in one evaluation: what the first pass found, and the
+/// friction force solved for it.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StickLeg {
+    /// Whether the leg is held this evaluation (its oleo has the stick law, and no trim is
+    /// evaluating).
+    pub on: bool,
+    /// Strut axis (earth axes, from the axle towards the attachment): the friction's line.
+    pub strut: Vector3<f64>,
+    /// The direction the closure is read along: the strut axis, or for a canted leg whose
+    /// axle has no lateral freedom, that axis with the lateral lock's share folded in.
+    pub projection: Vector3<f64>,
+    /// The unsprung mass's part of the diagonal mobility (1/kg).
+    pub axle_mobility: f64,
+    /// The axle from the CG (earth axes, m).
+    pub lever: Vector3<f64>,
+    /// The axle's velocity relative to the airframe as the body sees it (earth axes).
+    pub relative_velocity: Vector3<f64>,
+    pub stroke_rate: f64,
+    /// Largest friction magnitude at this closure rate (N).
+    pub limit: f64,
+    /// The stick law's time τ (s).
+    pub time: f64,
+    /// Closure acceleration without the friction (m/s²).
+    pub free_acceleration: f64,
+    /// The friction force solved (N, positive in compression).
+    pub force: f64,
+}
+
+impl StickLeg {
+    /// A held leg: the strut axis `strut` and side axis `side` (earth axes), the axle
+    /// `lever` from the CG, its relative velocity, the closure rate, the friction's limit
+    /// at that rate, the stick time, the unsprung `mass`; `planar` for an axle without
+    /// lateral freedom.
+    #[allow(clippy::too_many_arguments)]
+    pub fn held(
+        strut: Vector3<f64>,
+        side: Vector3<f64>,
+        lever: Vector3<f64>,
+        relative_velocity: Vector3<f64>,
+        stroke_rate: f64,
+        limit: f64,
+        time: f64,
+        mass: f64,
+        planar: bool,
+    ) -> Self {
+        // An axle held in the body's x–z plane moves only there; on a canted leg the
+        // lateral lock sets the axle's y from its x and z (side · r = 0), so a closure read
+        // along e_s is read along e_s − e_s,y·side/side_y on the x–z motion.
+        let (projection, along) = if planar && side.y.abs() < 1.0 - 1e-12 {
+            let p = Vector3::new(strut.x - strut.y * side.x / side.y, 0.0, strut.z - strut.y * side.z / side.y);
+            (p, Vector3::new(strut.x, 0.0, strut.z))
+        } else if planar {
+            (strut, Vector3::new(strut.x, 0.0, strut.z))
+        } else {
+            (strut, strut)
+        };
+        Self {
+            on: true,
+            strut,
+            projection,
+            axle_mobility: projection.dot(&along) / mass,
+            lever,
+            relative_velocity,
+            stroke_rate,
+            limit,
+            time,
+            ..Default::default()
+        }
+    }
+}
+
+/// Solves the held legs' friction forces from the first pass's derivatives `d` (the
+/// airframe's at `airframe` within it, state `x_air`); `mobility` is legs × legs scratch.
+pub fn solve(model: &Model, legs: &mut [StickLeg], mobility: &mut [f64], x_air: &[f64], d: &[f64], body: &BodyMotion) {
+    let (a_cg, w_dot) = model.airframe.accelerations(x_air, &d[model.airframe_offset..], body);
+    let w = body.rate;
+    let n = legs.len();
+    for (s, leg) in legs.iter_mut().zip(&model.legs) {
+        if s.on {
+            let a_axle = leg.axle.acceleration(&d[leg.axle_offset..]);
+            let r = s.lever;
+            let a_rel = a_axle - a_cg - w_dot.cross(&r) - w.cross(&w.cross(&r)) - 2.0 * w.cross(&s.relative_velocity);
+            s.free_acceleration = -a_rel.dot(&s.projection);
+            s.force = 0.0;
+        }
+    }
+    for i in 0..n {
+        for k in 0..n {
+            let (a, b) = (&legs[i], &legs[k]);
+            mobility[i * n + k] = if a.on && b.on {
+                model.airframe.mobility(body, &a.lever, &a.projection, &b.lever, &b.strut) + if i == k { a.axle_mobility } else { 0.0 }
+            } else {
+                0.0
+            };
+        }
+    }
+    for _ in 0..3 {
+        for i in 0..n {
+            if !legs[i].on {
+                continue;
+            }
+            let mut target = legs[i].free_acceleration + legs[i].stroke_rate / legs[i].time;
+            for k in (0..n).filter(|&k| k != i) {
+                target -= mobility[i * n + k] * legs[k].force;
+            }
+            let l = legs[i].limit;
+            legs[i].force = (target / mobility[i * n + i]).clamp(-l, l);
+        }
+    }
+}
+
+/// Adds the held legs' friction to their unsprung masses' accelerations in `d`, and
+/// returns its force and moment about the CG on the airframe (earth axes).
+pub fn apply(model: &Model, legs: &[StickLeg], d: &mut [f64], rotates: bool) -> (Vector3<f64>, Vector3<f64>) {
+    let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
+    for (s, leg) in legs.iter().zip(&model.legs) {
+        if s.on {
+            let f = s.strut * s.force;
+            leg.axle.add_force(&f, &mut d[leg.axle_offset..]);
+            force -= f;
+            if rotates {
+                moment -= s.lever.cross(&f);
+            }
+        }
+    }
+    (force, moment)
+}
