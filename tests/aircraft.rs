@@ -194,6 +194,25 @@ fn energy_ledger_closes_on_a_touchdown() {
     );
 }
 
+/// The stick law's holding force is an internal force pair along the strut like the rest
+/// of the strut force, and its work at the closure rate is what the ledger books as
+/// friction: the ledger closes under it as under the regularised law, to within five
+/// times the regularised law's residual and under 1e-6 of the energy the gear absorbs on
+/// the 3-DOF touchdown (1.5e-7 seen) and over 8 s of the 6-DOF rough runway at 40 m/s
+/// (3.7e-7, the struts held most of the time), 3e-6 on the 6-DOF rolled landing (2.1e-6,
+/// the regularised law's 2.2e-6).
+#[test]
+fn energy_ledger_closes_under_the_stick_law() {
+    for (name, tolerance) in [(EXAMPLE, 1e-6), ("single_aisle_rolled_landing_3p05", 3e-6), ("single_aisle_rough_runway", 1e-6)] {
+        let short: &[&str] = if name.contains("rough") { &["scenario.duration=8", "scenario.window=6"] } else { &[] };
+        let stick = run(&load(name, &[short, &["strut_friction={law=\"stick\"}"]].concat()));
+        let regularised = run(&load(name, &[short, &["strut_friction={law=\"regularised\"}"]].concat()));
+        let (e, r) = (stick.energy_balance_error, regularised.energy_balance_error);
+        eprintln!("{name}: stick {e:e}, regularised {r:e}");
+        assert!(e < tolerance && e < 5.0 * r, "{name}: {e:e} under the stick law, {r:e} under the regularised");
+    }
+}
+
 /// The approach trim reproduces the given sink rate and speed (and, in the other form, the
 /// pitch), with the aircraft's and every axle's accelerations zero.
 #[test]

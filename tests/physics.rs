@@ -703,3 +703,51 @@ fn auto_switching_agrees_with_dormand_prince_on_the_vertical_drops_in_fewer_eval
         assert!(10 * a <= 7 * d, "{name}: {a} evaluations against {d}");
     }
 }
+
+/// The stick law holds a strut until the load on it has changed by the breakout force,
+/// then lets it slide; the regularised law lets it creep from the start. The single-aisle
+/// main gear stands on the shaker platform under its mass (no excitation), trimmed where
+/// its gas force carries the load; the lift factor then ramps from 0 to 0.1 over 10 s,
+/// unloading the strut quasi-statically. The oleo's friction with no drag is its seal
+/// friction, μ_s = 0.02 of the gas force F_g, times the Stribeck factor
+/// S(ṡ) = 1 + 0.3·exp(−(ṡ/0.02 m/s)²) (breakout factor 1.3 at rest). So the strut must be
+/// held — its stroke within 1 µm of the trim's — until the friction it needs, gas force
+/// less strut load, reaches 1.3·μ_s·F_g; the friction must never exceed F_c·S(ṡ) (0.1 %);
+/// and past breakout the strut extends, sliding against μ_s·F_g·S(ṡ) within 0.5 %. Under
+/// the regularised law (v_r = 0.01 m/s) the strut has crept by over 1 mm before the
+/// friction reaches 0.95 of the breakout force.
+#[test]
+fn the_stick_law_holds_a_strut_to_its_breakout_force() {
+    let events = "\n[[events]]\ninput = \"lift_factor\"\nwhen = { time = 0.5 }\nramp_to = 0.1\nramp_time = 10.0\n";
+    let o = ["scenario.amplitude=1e-12", "scenario.duration=10", "output.every=1", "output.channels=[\"all\"]"];
+    let ran = |law: &str| {
+        let law = format!("strut_friction={{law=\"{law}\"}}");
+        let (_d, cfg) = crate::common::load_with("main_gear_shaker_ground", events, &[o[0], o[1], o[2], o[3], &law]);
+        run(&cfg)
+    };
+    let (stick, regularised) = (ran("stick"), ran("regularised"));
+    // The friction's limit μ_s·F_g·S(ṡ), and its breakout value at rest.
+    let limits = |r: &crate::common::Ran| -> (Vec<f64>, Vec<f64>) {
+        let (g, v) = (column(r, "gear.main.oleo.gas_force"), column(r, "gear.main.oleo.stroke_rate"));
+        let limit = g.iter().zip(v).map(|(g, v)| 0.02 * g * (1.0 + 0.3 * (-(v / 0.02).powi(2)).exp())).collect();
+        (limit, g.iter().map(|g| 1.3 * 0.02 * g).collect())
+    };
+    let (s, f) = (column(&stick, "gear.main.oleo.stroke"), column(&stick, "gear.main.oleo.friction_force"));
+    let (limit, breakout) = limits(&stick);
+    let s0 = s[0];
+    let out = f.iter().zip(&breakout).position(|(f, b)| f.abs() >= 0.999 * b).expect("the strut breaks out");
+    for i in 0..s.len() {
+        assert!(f[i].abs() <= 1.001 * limit[i], "row {i}: friction {} N past its limit {} N", f[i], limit[i]);
+        if i < out {
+            assert!((s[i] - s0).abs() < 1e-6, "row {i}: stroke {} m moved from {s0} m, the friction at {} of breakout", s[i], f[i] / breakout[i]);
+        }
+    }
+    let last = s.len() - 1;
+    eprintln!("held for {out} rows; stroke {s0} → {} m; sliding friction {} N against {} N", s[last], f[last], limit[last]);
+    assert!(out > 20 && s0 - s[last] > 1e-3, "{out} rows held; the stroke went from {s0} to {} m", s[last]);
+    assert!((f[last] / -limit[last] - 1.0).abs() < 5e-3, "sliding against {} N, its limit {} N", f[last], limit[last]);
+    let t_out = column(&stick, "time")[out];
+    let (t, s) = (column(&regularised, "time"), column(&regularised, "gear.main.oleo.stroke"));
+    let i = t.iter().position(|&t| t >= t_out).unwrap();
+    assert!(s[0] - s[i] > 1e-3, "by {t_out} s the regularised law crept by only {} m", s[0] - s[i]);
+}
