@@ -1038,49 +1038,55 @@ fn rough_runway_shakes_the_aircraft_by_its_roughness() {
     assert!(a.metric("left_main_peak_vertical_load") > 1.05 * smooth.metric("left_main_peak_vertical_load"));
 }
 
-/// The strut friction's regularised Coulomb law (`friction.regularisation_velocity` v_r:
-/// F_f = F_c·tanh(ṡ/v_r) near rest) lets a strut that ideal Coulomb friction would hold
-/// creep at up to v_r. Drops stroke at metres a second and do not notice (every drop
-/// figure within 0.5 % of v_r = 1e-4 m/s), but over a rough runway the struts move at
-/// centimetres a second and spend much of the roll stuck, so the ride figures depend on
-/// v_r. This pins what the README states for the shipped case shortened to 8 s at
-/// 40 m/s, against the ideal-stick limit — v_r = 1e-4 m/s under the Rosenbrock method
-/// (rtol 1e-5, atol 1e-6: the law's slope there, F_c/v_r on an unsprung mass, is a
-/// stiff mode near −10⁵ s⁻¹), which 3e-4 m/s reproduces within 0.2 % (converged):
-/// - the shipped v_r = 0.01 m/s reads the ride figures low (its creep damps what a
-///   stuck strut passes on): the CG's RMS by 2.3 %, the cockpit's by 1.2 %, and their
-///   peaks by about 1 %; every figure within 3 % of the limit;
-/// - v_r = 0.003 m/s (2.4 times the evaluations) is within 0.5 % on each figure checked
-///   (ride, load factors, strokes), and nearer the limit than 0.01 m/s on every one.
+/// The rough runways ship the strut friction's stick law ([strut_friction] law = "stick"):
+/// over a rough runway the struts spend much of the roll stuck, and the oleo files'
+/// regularised law (F_f = F_c·tanh(ṡ/v_r), v_r = 0.01 m/s) lets a strut that ideal
+/// Coulomb friction would hold creep, which damps what a stuck strut passes on. Against
+/// the ideal-stick limit — the regularised law at v_r = 1e-4 m/s under the Rosenbrock
+/// method (rtol 1e-5, atol 1e-6: the law's slope there is a stiff mode near −10⁵ s⁻¹),
+/// which 3e-4 m/s reproduces within 0.2 % (converged) — over 8 s at 40 m/s on class A:
+/// - the single-aisle's shipped case (stick law, τ = 1 ms) is within 0.5 % on the RMS,
+///   the load factors and the strokes, within 1.5 % on the peak accelerations (the
+///   cockpit's 1.2 % low: the law's 1 ms smoothing of a strut coming to rest);
+/// - the regularised law at 0.01 m/s reads the CG's RMS 2.3 % low and the cockpit's
+///   1.2 %; on the wide-body's case 8 % and 5 % low, where the stick law is within 0.5 %
+///   (its CG peak within 4 %, the regularised law's 10 % low).
 #[test]
-fn rough_runway_ride_figures_converge_as_the_strut_friction_regularisation_falls() {
-    let with = |v: &str, solver: Option<&str>| {
-        let mut o = vec!["scenario.duration=8".to_string(), "scenario.window=6".to_string()];
-        for leg in ["nose", "left_main", "right_main"] {
-            o.push(format!("gear.{leg}.oleo.friction.regularisation_velocity={v}"));
-        }
-        o.extend(solver.map(String::from));
-        let o: Vec<&str> = o.iter().map(String::as_str).collect();
-        run(&load("single_aisle_rough_runway", &o))
+fn rough_runway_ride_figures_are_those_of_ideal_stick() {
+    let rosenbrock = "solver={method=\"rosenbrock\", rtol=1e-5, atol=1e-6}";
+    let case = |name: &str, extra: &[&str]| {
+        let o: Vec<&str> = ["scenario.duration=8", "scenario.window=6"].iter().chain(extra).copied().collect();
+        run(&load(name, &o))
     };
-    let rosenbrock = Some("solver={method=\"rosenbrock\", rtol=1e-5, atol=1e-6}");
-    let limit = with("1e-4", rosenbrock);
-    let near = with("3e-4", rosenbrock);
-    let shipped = run(&load("single_aisle_rough_runway", &["scenario.duration=8", "scenario.window=6"]));
-    let finer = with("0.003", None);
-    let err = |r: &crate::common::Ran, m: &str| r.metric(m) / limit.metric(m) - 1.0;
+    let limit = |name: &str, v: &str| case(name, &["strut_friction={law=\"regularised\"}", v, rosenbrock]);
     let ride = ["cg_vertical_acceleration_rms", "cg_vertical_acceleration_peak", "cockpit_vertical_acceleration_rms", "cockpit_vertical_acceleration_peak"];
     let loads = ["left_main_dynamic_load_factor", "left_main_min_load_factor", "nose_dynamic_load_factor", "nose_min_load_factor", "left_main_max_stroke", "nose_max_stroke"];
+    let sa = "single_aisle_rough_runway";
+    let reference = limit(sa, "oleo.friction.regularisation_velocity=1e-4");
+    let near = limit(sa, "oleo.friction.regularisation_velocity=3e-4");
+    let shipped = case(sa, &[]);
+    let regularised = case(sa, &["strut_friction={law=\"regularised\"}"]);
+    let err = |r: &crate::common::Ran, to: &crate::common::Ran, m: &str| r.metric(m) / to.metric(m) - 1.0;
     for m in ride.iter().chain(&loads) {
-        let (e_near, e_shipped, e_finer) = (err(&near, m), err(&shipped, m), err(&finer, m));
-        eprintln!("{m}: v_r 0.01 {:+.3} %, 0.003 {:+.3} %, 3e-4 {:+.3} %", 100.0 * e_shipped, 100.0 * e_finer, 100.0 * e_near);
+        let (e_near, e_stick, e_reg) = (err(&near, &reference, m), err(&shipped, &reference, m), err(&regularised, &reference, m));
+        eprintln!("{m}: stick {:+.3} %, regularised 0.01 m/s {:+.3} %, 3e-4 m/s {:+.3} %", 100.0 * e_stick, 100.0 * e_reg, 100.0 * e_near);
         assert!(e_near.abs() < 2e-3, "{m}: 3e-4 m/s is {e_near:+.4} off 1e-4 m/s");
-        assert!(e_shipped.abs() < 0.03, "{m}: the shipped 0.01 m/s is {e_shipped:+.4} off the limit");
-        assert!(e_finer.abs() < 5e-3 && e_finer.abs() < e_shipped.abs(), "{m}: 0.003 m/s {e_finer:+.4}, 0.01 m/s {e_shipped:+.4}");
+        let bound = if m.ends_with("_peak") { 0.015 } else { 5e-3 };
+        assert!(e_stick.abs() < bound, "{m}: the shipped stick law is {e_stick:+.4} off the limit");
     }
     for (m, low) in [("cg_vertical_acceleration_rms", 0.015), ("cockpit_vertical_acceleration_rms", 0.008)] {
-        assert!(err(&shipped, m) < -low, "{m}: the shipped 0.01 m/s is {:+.4} off the limit", err(&shipped, m));
+        assert!(err(&regularised, &reference, m) < -low, "{m}: the regularised law is {:+.4} off the limit", err(&regularised, &reference, m));
     }
+    let wb = "wide_body_rough_runway";
+    let (reference, shipped, regularised) =
+        (limit(wb, "oleo.friction.regularisation_velocity=1e-4"), case(wb, &[]), case(wb, &["strut_friction={law=\"regularised\"}"]));
+    for m in ride.iter().chain(&loads) {
+        let (e_stick, e_reg) = (err(&shipped, &reference, m), err(&regularised, &reference, m));
+        eprintln!("wide-body {m}: stick {:+.3} %, regularised 0.01 m/s {:+.3} %", 100.0 * e_stick, 100.0 * e_reg);
+        let bound = if m == &"cg_vertical_acceleration_peak" { 0.04 } else if m.ends_with("_peak") { 0.015 } else { 5e-3 };
+        assert!(e_stick.abs() < bound, "wide-body {m}: the shipped stick law is {e_stick:+.4} off the limit");
+    }
+    assert!(err(&regularised, &reference, "cg_vertical_acceleration_rms") < -0.06, "the wide-body's regularised CG RMS");
 }
 
 /// Each leg's dynamic load factors on the rough runway (its largest and least vertical
@@ -1164,7 +1170,8 @@ fn runs_on_a_sampled_grid_end_at_their_duration() {
 /// written as a CSV every 0.25 m (one track for every gear line) and read through a runway
 /// file beside it gives the same peak leg loads and load factors as the analytic bump,
 /// within 0.1 % (the cubic interpolation between samples; 1e-6 found), for the aircraft
-/// rolling over it at 20 m/s.
+/// rolling over it at 20 m/s, integrated at rtol 1e-7 and atol 1e-8 (at the shipped
+/// tolerances the two runs' different steps alone move the cockpit's peak by 0.1 %).
 #[test]
 fn measured_profile_is_the_bump_it_samples() {
     let dir = tempfile::tempdir().unwrap();
@@ -1190,7 +1197,8 @@ fn measured_profile_is_the_bump_it_samples() {
             .replace("../components", &root().join("studies/components").display().to_string());
         let p = dir.path().join(format!("case_{runway}"));
         std::fs::write(&p, text).unwrap();
-        let o: Vec<String> = ["scenario.speed=20", "scenario.duration=8", "scenario.window=7"].map(String::from).to_vec();
+        let o: Vec<String> =
+            ["scenario.speed=20", "scenario.duration=8", "scenario.window=7", "solver.rtol=1e-7", "solver.atol=1e-8"].map(String::from).to_vec();
         run(&gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}")))
     };
     let (m, a) = (ran("measured.toml"), ran("analytic.toml"));

@@ -137,8 +137,10 @@ pub fn solve(model: &Model, legs: &mut [StickLeg], mobility: &mut [f64], x_air: 
             for k in (0..n).filter(|&k| k != i) {
                 target -= mobility[i * n + k] * legs[k].force;
             }
+            // max/min, not clamp: a diverging state's NaN passes through to the divergence
+            // check instead of panicking here.
             let l = legs[i].limit;
-            legs[i].force = (target / mobility[i * n + i]).clamp(-l, l);
+            legs[i].force = (target / mobility[i * n + i]).max(-l).min(l);
         }
     }
 }
