@@ -60,11 +60,13 @@ fn linear_interval((t0, n0): (f64, f64), (t1, n1): (f64, f64)) -> (f64, f64) {
 /// One point's running time integrals over the rows in the window.
 #[derive(Debug, Clone, Copy)]
 struct Point {
-    /// The last four rows (time, load factor), oldest first; `rows` of them so far.
+    /// The last four rows (time, load factor), oldest first; `rows` of them so far in the
+    /// present segment — rows since the window's start or the last jump (two rows at one
+    /// instant with different values: a law switching there), which no cubic spans.
     last: [(f64, f64); 4],
     rows: usize,
-    /// The window's first row's time.
-    first: f64,
+    /// The window's first row's time, once it has one.
+    first: Option<f64>,
     /// ∫n dt and ∫n² dt over the intervals closed so far: each interval once the row
     /// after it is in (the window's first interval with it), the last one when read.
     sum: f64,
@@ -77,7 +79,7 @@ struct Point {
 
 impl Default for Point {
     fn default() -> Self {
-        Self { last: [(0.0, 0.0); 4], rows: 0, first: 0.0, sum: 0.0, sum_sq: 0.0, up: Peak::new(0.0), down: Peak::new(0.0) }
+        Self { last: [(0.0, 0.0); 4], rows: 0, first: None, sum: 0.0, sum_sq: 0.0, up: Peak::new(0.0), down: Peak::new(0.0) }
     }
 }
 
@@ -85,16 +87,23 @@ impl Point {
     fn add(&mut self, t: f64, nz: f64) {
         self.up.push(t, nz - 1.0);
         self.down.push(t, 1.0 - nz);
-        // A row at the instant of the one before (an input stepping there) is the same point.
         if self.rows > 0 && t <= self.last[3].0 {
+            // A second row at the same instant with another value is the other side of a
+            // jump there: the segment before it closes, and a new one starts. The same
+            // value again is the same point.
+            if t == self.last[3].0 && nz != self.last[3].1 {
+                let (s, ss) = self.pending();
+                self.sum += s;
+                self.sum_sq += ss;
+                self.last[3] = (t, nz);
+                self.rows = 1;
+            }
             return;
         }
         self.last.rotate_left(1);
         self.last[3] = (t, nz);
         self.rows += 1;
-        if self.rows == 1 {
-            self.first = t;
-        }
+        self.first.get_or_insert(t);
         if self.rows >= 4 {
             if self.rows == 4 {
                 self.close(0);
@@ -107,26 +116,28 @@ impl Point {
         self.sum += s;
         self.sum_sq += ss;
     }
-    /// (window so far, ∫n dt, ∫n² dt).
-    fn integrals(&self) -> (f64, f64, f64) {
+    /// (∫n dt, ∫n² dt) over the present segment's intervals not yet closed.
+    fn pending(&self) -> (f64, f64) {
         match self.rows {
-            0 | 1 => (0.0, 0.0, 0.0),
+            0 | 1 => (0.0, 0.0),
             // Too few rows for a cubic: straight lines between them.
             2 | 3 => {
-                let p = &self.last[4 - self.rows..];
                 let (mut s, mut ss) = (0.0, 0.0);
-                for w in p.windows(2) {
+                for w in self.last[4 - self.rows..].windows(2) {
                     let (a, b) = linear_interval(w[0], w[1]);
                     s += a;
                     ss += b;
                 }
-                (p[p.len() - 1].0 - p[0].0, s, ss)
+                (s, ss)
             }
-            _ => {
-                let (s, ss) = cubic_interval(&self.last, 2);
-                (self.last[3].0 - self.first, self.sum + s, self.sum_sq + ss)
-            }
+            _ => cubic_interval(&self.last, 2),
         }
+    }
+    /// (window so far, ∫n dt, ∫n² dt).
+    fn integrals(&self) -> (f64, f64, f64) {
+        let Some(first) = self.first else { return (0.0, 0.0, 0.0) };
+        let (s, ss) = self.pending();
+        (self.last[3].0 - first, self.sum + s, self.sum_sq + ss)
     }
     fn rms(&self) -> f64 {
         let (span, sum, sum_sq) = self.integrals();

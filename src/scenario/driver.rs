@@ -136,6 +136,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
     let mut restart = vec![0.0; x0.len()];
     let t_end = t0 + duration;
     sim.ws.inputs.reset();
+    sim.ws.stick_mode.fill(0);
     sim.ws.controllers.restart(t0);
     rec.begin(channels);
     events.refresh(sim);
@@ -155,7 +156,23 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
     let mut passes = 0usize;
     loop {
         let t = stepper.time();
+        // A strut come to rest, or broken out, under the stick law: its friction jumps
+        // here, so the recorders get the row before the switch too (the step's end row
+        // Between read, where it did), and the one after it below.
+        if passes > 0 && sim.switch_friction(stepper.state(), false) {
+            match between.as_ref().filter(|b| b.end_at == Some(t)) {
+                Some(b) => row.copy_from_slice(&b.end),
+                None => {
+                    stepper.evaluate_current(sim);
+                    for (v, s) in row.iter_mut().zip(&sources) {
+                        *v = sim.channel_value(s, stepper.state());
+                    }
+                }
+            }
+            rec.record(t, &row);
+        }
         let mut jumped = sim.apply_events(t, stepper.state()) > 0;
+        jumped |= sim.switch_friction(stepper.state(), true);
         if !sim.ws.controllers.is_empty() {
             // Sampled controllers read the evaluation at their instant, then hold.
             stepper.evaluate_current(sim);
@@ -292,8 +309,11 @@ struct Located {
     triggers: Vec<Trigger>,
     /// Whether one of them reads the airframe's pitch.
     reads_pitch: bool,
-    /// Contact functions: per leg, stroke and stroke − S; per wheel, tyre deflection.
+    /// Contact functions: per leg, stroke and stroke − S, and its closure rate while its
+    /// strut slides under the stick law (1 otherwise); per wheel, tyre deflection.
     contacts: usize,
+    /// Per leg, its stick-law friction mode at the last restart (0 held, ±1 sliding).
+    sliding: Vec<i8>,
     /// Per leg, what the touchdown and weight-on-wheels triggers read.
     deflection: Vec<f64>,
     stroke: Vec<f64>,
@@ -301,7 +321,7 @@ struct Located {
 
 impl Located {
     fn new(sim: &Sim) -> Self {
-        let contacts = sim.model.legs.iter().map(|l| 2 + l.wheels.len()).sum();
+        let contacts = sim.model.legs.iter().map(|l| 3 + l.wheels.len()).sum();
         let n = sim.model.legs.len();
         Self {
             model: sim.model.clone(),
@@ -309,6 +329,7 @@ impl Located {
             triggers: Vec::new(),
             reads_pitch: false,
             contacts,
+            sliding: vec![0; n],
             deflection: vec![0.0; n],
             stroke: vec![0.0; n],
         }
@@ -324,6 +345,7 @@ impl Refresh for Located {
         // The stop condition too, so the run ends at its instant.
         self.triggers.extend(sim.ws.stop);
         self.reads_pitch = self.triggers.iter().any(Trigger::reads_pitch);
+        self.sliding.copy_from_slice(&sim.ws.stick_mode);
     }
 }
 
@@ -349,7 +371,9 @@ impl EventFunctions for Located {
             let kin = m.leg_kinematics(leg, &body, x);
             g_contacts[k] = kin.stroke;
             g_contacts[k + 1] = kin.stroke - leg.oleo.stroke;
-            k += 2;
+            // A sliding strut comes to rest where its closure rate changes sign.
+            g_contacts[k + 2] = if self.sliding[j] != 0 { kin.stroke_rate } else { 1.0 };
+            k += 3;
             let mut deepest = f64::NEG_INFINITY;
             for w in &leg.wheels {
                 let d = m.tyre_deflection(leg, w, &body, &kin, x);

@@ -1063,6 +1063,10 @@ pub struct Workspace {
     pub trimming: bool,
     /// Per leg, its strut's numbers for the stick law's friction solve.
     pub stick: Vec<stick::StickLeg>,
+    /// Per leg under the stick law, whether its strut is held (0) or sliding in compression
+    /// (1) or extension (−1); changed between steps only ([`Sim::switch_friction`]).
+    pub stick_mode: Vec<i8>,
+
     /// The legs' mutual mobilities through the airframe (row-major, legs × legs; 1/kg).
     pub stick_mobility: Vec<f64>,
 }
@@ -1094,6 +1098,8 @@ impl Workspace {
             trigger_stroke: vec![0.0; n],
             trimming: false,
             stick: vec![stick::StickLeg::default(); n],
+            stick_mode: vec![0; n],
+
             stick_mobility: vec![0.0; n * n],
         }
     }
@@ -1134,6 +1140,32 @@ impl Sim {
         let pending = ws.inputs.events.iter().filter(|e| e.fired_at.is_none()).map(|e| &e.trigger);
         let s = self.model.trigger_state(t, x, ws.x_start, pending, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
         ws.inputs.apply_events(&s)
+    }
+
+    /// Under the stick law, a sliding strut whose closure rate has come to rest (the
+    /// adaptive integrators locate that instant: its rate is one of their contact
+    /// functions) is held — its clamp then decides whether the friction holds it or it
+    /// slides back at once — and a held strut moving faster than [`stick::SLIDING_RATE`]
+    /// (its friction can only be at its limit, or the hold would have stopped it) slides.
+    /// Whether a mode changes (the integrator restarts there); `apply` false only asks.
+    /// Reads the legs' kinematics only.
+    pub fn switch_friction(&mut self, x: &[f64], apply: bool) -> bool {
+        let m = &*self.model;
+        if !m.legs.iter().any(|l| l.stick.is_some()) {
+            return false;
+        }
+        let body = m.airframe.motion(&x[m.airframe_offset..]);
+        let mut changed = false;
+        for (leg, mode) in m.legs.iter().zip(self.ws.stick_mode.iter_mut()) {
+            if leg.stick.is_some() {
+                let next = stick::next_mode(*mode, m.leg_kinematics(leg, &body, x).stroke_rate);
+                changed |= next != *mode;
+                if apply {
+                    *mode = next;
+                }
+            }
+        }
+        changed
     }
 
     /// Whether the case's stop condition holds at (t, x).
@@ -1413,7 +1445,14 @@ impl Sim {
             } else {
                 leg.structure.bending_3d(defl, defl_rate, side_deflection, side_rate)
             };
-            let strut = leg.oleo.forces(stroke, stroke_rate, st.bending);
+            let mut strut = leg.oleo.forces(stroke, stroke_rate, st.bending);
+            // The stick law's sliding strut: Coulomb's force against its motion, its sign
+            // the mode's (held until the stroke rate reaches zero: [`Sim::switch_friction`]).
+            let sliding = if leg.stick.is_some() && !ws.trimming { ws.stick_mode[j] } else { 0 };
+            if sliding != 0 {
+                strut.friction = f64::from(sliding) * strut.friction_limit;
+                strut.total += strut.friction;
+            }
             let ground = if leg.axle.planar && leg.steering.is_none() {
                 Vector3::new(-drag - slope, 0.0, -fz)
             } else {
@@ -1464,8 +1503,10 @@ impl Sim {
                 brake_reaction = 0.0;
             }
             let rates = &mut d[lo..];
-            if let Some(tau) = leg.stick.filter(|_| !ws.trimming) {
-                // Its friction is solved with the airframe's, below.
+            ws.stick[j].on = false;
+            ws.stick[j].stroke_rate = stroke_rate;
+            if let Some(tau) = leg.stick.filter(|_| !ws.trimming && sliding == 0) {
+                // Held: its friction is solved with the airframe's, below.
                 ws.stick[j] = stick::StickLeg::held(
                     es,
                     el,
@@ -1478,7 +1519,6 @@ impl Sim {
                     planar,
                 );
             } else {
-                ws.stick[j].on = false;
                 feed::<OleoModel>(&leg.oleo_ledger, &strut, rates);
             }
             feed::<LegParams>(&leg.structure_ledger, &st, rates);

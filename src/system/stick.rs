@@ -31,6 +31,29 @@ use nalgebra::Vector3;
 use super::Model;
 use crate::model::aircraft::BodyMotion;
 
+/// The closure rate (m/s) past which a held strut counts as sliding, and within which a
+/// sliding one counts as come to rest (its zero is located to the event tolerance).
+pub const SLIDING_RATE: f64 = 1e-2;
+pub const REST_RATE: f64 = 1e-6;
+
+/// A leg's friction mode (0 held, ±1 sliding in compression or extension) after a step
+/// ending at closure rate `rate`.
+pub fn next_mode(mode: i8, rate: f64) -> i8 {
+    if mode != 0 {
+        if f64::from(mode) * rate <= REST_RATE {
+            0
+        } else {
+            mode
+        }
+    } else if rate > SLIDING_RATE {
+        1
+    } else if rate < -SLIDING_RATE {
+        -1
+    } else {
+        0
+    }
+}
+
 /// A strut under the stick law in one evaluation: what the first pass found, and the
 /// friction force solved for it.
 #[derive(Debug, Clone, Copy, Default)]
