@@ -1044,13 +1044,11 @@ fn rough_runway_shakes_the_aircraft_by_its_roughness() {
 /// Coulomb friction would hold creep, which damps what a stuck strut passes on. Against
 /// the ideal-stick limit — the regularised law at v_r = 1e-4 m/s under the Rosenbrock
 /// method (rtol 1e-5, atol 1e-6: the law's slope there is a stiff mode near −10⁵ s⁻¹),
-/// which 3e-4 m/s reproduces within 0.2 % (converged) — over 8 s at 40 m/s on class A:
-/// - the single-aisle's shipped case (stick law, τ = 1 ms) is within 0.5 % on the RMS,
-///   the load factors and the strokes, within 1.5 % on the peak accelerations (the
-///   cockpit's 1.2 % low: the law's 1 ms smoothing of a strut coming to rest);
-/// - the regularised law at 0.01 m/s reads the CG's RMS 2.3 % low and the cockpit's
-///   1.2 %; on the wide-body's case 8 % and 5 % low, where the stick law is within 0.5 %
-///   (its CG peak within 4 %, the regularised law's 10 % low).
+/// which 3e-4 m/s reproduces within 0.2 % (converged) — over 8 s at 40 m/s on class A,
+/// every ride figure, load factor and stroke of the shipped cases is within 0.3 % (0.17 %
+/// seen) on the single-aisle and on the wide-body, where the regularised law at 0.01 m/s
+/// reads the single-aisle's CG RMS 2.3 % low and the cockpit's 1.2 %, the wide-body's 8 %
+/// and 5 %, and its CG peak 10 %.
 #[test]
 fn rough_runway_ride_figures_are_those_of_ideal_stick() {
     let rosenbrock = "solver={method=\"rosenbrock\", rtol=1e-5, atol=1e-6}";
@@ -1071,8 +1069,7 @@ fn rough_runway_ride_figures_are_those_of_ideal_stick() {
         let (e_near, e_stick, e_reg) = (err(&near, &reference, m), err(&shipped, &reference, m), err(&regularised, &reference, m));
         eprintln!("{m}: stick {:+.3} %, regularised 0.01 m/s {:+.3} %, 3e-4 m/s {:+.3} %", 100.0 * e_stick, 100.0 * e_reg, 100.0 * e_near);
         assert!(e_near.abs() < 2e-3, "{m}: 3e-4 m/s is {e_near:+.4} off 1e-4 m/s");
-        let bound = if m.ends_with("_peak") { 0.015 } else { 5e-3 };
-        assert!(e_stick.abs() < bound, "{m}: the shipped stick law is {e_stick:+.4} off the limit");
+        assert!(e_stick.abs() < 3e-3, "{m}: the shipped stick law is {e_stick:+.4} off the limit");
     }
     for (m, low) in [("cg_vertical_acceleration_rms", 0.015), ("cockpit_vertical_acceleration_rms", 0.008)] {
         assert!(err(&regularised, &reference, m) < -low, "{m}: the regularised law is {:+.4} off the limit", err(&regularised, &reference, m));
@@ -1083,10 +1080,11 @@ fn rough_runway_ride_figures_are_those_of_ideal_stick() {
     for m in ride.iter().chain(&loads) {
         let (e_stick, e_reg) = (err(&shipped, &reference, m), err(&regularised, &reference, m));
         eprintln!("wide-body {m}: stick {:+.3} %, regularised 0.01 m/s {:+.3} %", 100.0 * e_stick, 100.0 * e_reg);
-        let bound = if m == &"cg_vertical_acceleration_peak" { 0.04 } else if m.ends_with("_peak") { 0.015 } else { 5e-3 };
-        assert!(e_stick.abs() < bound, "wide-body {m}: the shipped stick law is {e_stick:+.4} off the limit");
+        assert!(e_stick.abs() < 3e-3, "wide-body {m}: the shipped stick law is {e_stick:+.4} off the limit");
     }
-    assert!(err(&regularised, &reference, "cg_vertical_acceleration_rms") < -0.06, "the wide-body's regularised CG RMS");
+    for (m, low) in [("cg_vertical_acceleration_rms", 0.06), ("cg_vertical_acceleration_peak", 0.06)] {
+        assert!(err(&regularised, &reference, m) < -low, "wide-body {m}: the regularised law is {:+.4} off", err(&regularised, &reference, m));
+    }
 }
 
 /// Each leg's dynamic load factors on the rough runway (its largest and least vertical

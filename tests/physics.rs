@@ -1,6 +1,6 @@
 //! Physics validation of the drop test: conservation laws, closed forms, convergence.
 
-use gearsim::model::oleo::{static_stroke_closed_form, OleoParams};
+use gearsim::model::oleo::{static_stroke_closed_form, FrictionLaw, OleoParams};
 use gearsim::model::G;
 use gearsim::scenario::RunStatus;
 
@@ -441,7 +441,8 @@ fn fore_aft_leg_frequency_matches_the_closed_form() {
 /// Every shipped configuration run with fixed-step RK4 (0.4 ms; 0.2 ms pre-spun) agrees with the adaptive
 /// Dormand–Prince solution at tight tolerance: peak vertical load, spin-up and spring-back
 /// loads and stroke of every leg within 0.2 % (1 % on a whole-aircraft touchdown, whose
-/// events RK4 sees at step boundaries).
+/// events RK4 sees at step boundaries, and under the stick law, whose struts' stops it sees
+/// there too).
 #[test]
 fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
     for p in crate::common::shipped_configs() {
@@ -456,7 +457,12 @@ fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
         // A touchdown's events (weight on wheels) fire at RK4's first step past them and at
         // the located instant with Dormand–Prince: over 5 s, through derotation, the nose
         // leg's fore-aft loads move by up to 0.5 % with that alone.
+        // So do a stick-law strut's stops (the rough runways'): the fore-aft loads, the
+        // nose's spring-back of 1.3 kN, move by 0.6 % with that.
+        let sticks = cfg.system.legs.iter().any(|l| matches!(&l.oleo, OleoParams::Physical(o) if o.friction.law == FrictionLaw::Stick));
         let tol = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_)) {
+            1e-2
+        } else if sticks {
             1e-2
         } else {
             2e-3
@@ -550,7 +556,9 @@ fn rows_between_steps_leave_the_integration_untouched() {
         while t3[i].to_bits() != t.to_bits() {
             i += 1;
         }
+        // Two rows at one instant (a strut's friction switching there) are two rows in both.
         at.push(i);
+        i += 1;
     }
     let (x1, x3) = (column(&one, "aircraft.x"), column(&three, "aircraft.x"));
     let (f1, f3) = (column(&one, "gear.nose.vertical_load"), column(&three, "gear.nose.vertical_load"));

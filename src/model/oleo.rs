@@ -34,16 +34,16 @@
 //!
 //!   The stick law (`friction.law = "stick"`) is ideal Coulomb friction with stiction: a
 //!   sliding strut feels F_c·S(ṡ)·sign(ṡ), S(ṡ) = 1 + (k_b − 1)·exp(−(ṡ/v_s)²) the Stribeck
-//!   factor above; a strut at rest is held by whatever force keeps it there, up to the
-//!   breakout force F_c·S(0) = k_b·F_c. That
-//!   force is not the strut's alone to know — it is what cancels the closure acceleration
-//!   the rest of the system gives, through the unsprung mass and the airframe — so the
-//!   system solves it each evaluation ([`crate::system::stick`]): the friction F that
-//!   gives s̈ = −ṡ/τ, clamped to ±F_c·S(ṡ). Far from rest the clamp holds and the law
-//!   is Coulomb's; near rest F brings what rate is left to rest over τ (`stick_time`,
-//!   1 ms) instead of stopping it dead, the law's one smoothing, and then holds the strut
-//!   without creep. Over a rough runway it gives the ideal-stick figures (those of the
-//!   regularised law as v_r → 0) within 0.5 %, at the regularised law's cost at 0.01 m/s.
+//!   factor above, until its closure rate reaches zero (located in time by the adaptive
+//!   integrators); a strut at rest is held by whatever force keeps it there, up to the
+//!   breakout force F_c·S(0) = k_b·F_c. That force is not the strut's alone to know — it
+//!   cancels the closure acceleration the rest of the system gives, through the unsprung
+//!   mass and the airframe — so the system solves it each evaluation
+//!   ([`crate::system::stick`]), holding what closure rate the integration leaves to rest
+//!   over τ (`stick_time`, 1 ms). There is no creep and no regularisation velocity: over a
+//!   rough runway it gives the ideal-stick figures (those of the regularised law as
+//!   v_r → 0, under an implicit integrator) within 0.3 %, in about the evaluations of the
+//!   regularised law at 0.01 m/s.
 //! - End stops: unilateral springs with damping beyond s < 0 and s > S; the damping grows
 //!   with penetration p over a ramp depth d (F = k·p + c·ramp(p/d)·ṗ, Hunt–Crossley's
 //!   form), so the force is continuous when a stop is reached instead of jumping by c·ṡ.
@@ -167,8 +167,9 @@ pub struct StrutFriction {
     /// suits drops and touchdowns; a rough runway's ride figures want the stick law.
     #[serde(default = "default_vreg")]
     pub regularisation_velocity: f64,
-    /// Under the stick law, the time τ over which a held strut's closure rate is brought
-    /// to rest (s): the law's one smoothing, 1 ms by default.
+    /// Under the stick law, the time τ over which a held strut's leftover closure rate
+    /// (what the integration's tolerance leaves) is brought back to rest (s), 1 ms by
+    /// default.
     #[serde(default = "default_stick_time")]
     pub stick_time: f64,
 }

@@ -1,30 +1,40 @@
-//! Ideal-stick strut friction through the tree ([`crate::model::oleo::FrictionLaw::Stick`]).
+//! The strut friction's stick law through the tree ([`crate::model::oleo::FrictionLaw::Stick`]):
+//! ideal Coulomb friction with stiction, each strut either sliding or held.
 //!
-//! A strut at rest is held by whatever friction keeps it there, up to its breakout force.
-//! That force is what cancels the closure acceleration the rest of the system gives the
-//! strut — the tyre, gas, orifice and stops on the unsprung mass, and the airframe's own
-//! acceleration at the attachment, to which every other leg contributes — so it is solved
-//! for after the first pass of an evaluation, with the strut friction of those legs left
-//! out:
+//! - **Sliding** (mode ±1, the sign of its closure rate ṡ): the friction is Coulomb's,
+//!   F_c·S(ṡ) against the motion, in the leg's own pass. Its stop is an event: the
+//!   adaptive integrators locate the zero of ṡ (one of their contact functions) and the
+//!   strut is held there ([`next_mode`], [`crate::system::Sim::switch_friction`]).
+//! - **Held** (mode 0): the friction is whatever keeps the strut at rest, up to F_c·S(ṡ).
+//!   That force is what cancels the closure acceleration the rest of the system gives the
+//!   strut — the tyre, gas, orifice and stops on the unsprung mass, and the airframe's own
+//!   acceleration at the attachment, to which every other leg contributes — so it is
+//!   solved for after the first pass of an evaluation, with the held legs' friction left
+//!   out ([`solve`]):
+//!   1. each held leg's closure acceleration without its friction, s̈⁰ = −e_s·a_rel, from
+//!      the axle's acceleration and the airframe's at the axle point, a_rel = a_axle −
+//!      a_cg − ω̇ × R − ω × (ω × R) − 2 ω × v_rel (R the axle from the CG, v_rel its
+//!      velocity as the body sees it);
+//!   2. the held legs' mobility matrix K, s̈ = s̈⁰ − K·F for friction forces F (positive in
+//!      compression): 1/m on the diagonal for the unsprung mass m, and through the
+//!      airframe e_s,i · (the acceleration at axle i per unit force along e_s,j at axle j)
+//!      ([`crate::model::airframe::Airframe::mobility`]);
+//!   3. the forces that give s̈ = −ṡ/τ — at rest, and what rate the integration leaves
+//!      brought back to it over τ (`stick_time`, 1 ms) — each clamped to its leg's
+//!      ±F_c·S(ṡ), by projected Gauss–Seidel: K is diagonally dominant (the airframe's
+//!      part is under 1 % of 1/m), so three sweeps leave a residual far below the
+//!      integration's tolerance;
+//!   4. the forces applied ([`apply`]): to each unsprung mass, and as one more gear force
+//!      and moment on the airframe, whose derivatives are taken again.
 //!
-//! 1. each held leg's closure acceleration without its friction, s̈⁰ = −e_s·a_rel, from the
-//!    axle's acceleration and the airframe's at the axle point, a_rel = a_axle − a_cg −
-//!    ω̇ × R − ω × (ω × R) − 2 ω × v_rel (R the axle from the CG, v_rel its velocity as the
-//!    body sees it);
-//! 2. the legs' mobility matrix K, s̈ = s̈⁰ − K·F for friction forces F (positive in
-//!    compression): 1/m on the diagonal for the unsprung mass m, and through the airframe
-//!    e_s,i · (the acceleration at axle i per unit force along e_s,j at axle j)
-//!    ([`crate::model::airframe::Airframe::mobility`]);
-//! 3. the forces that give s̈ = −ṡ/τ, each clamped to its leg's ±F_c·S(ṡ), by projected
-//!    Gauss–Seidel: K is diagonally dominant (the airframe's part is under 1 % of 1/m), so
-//!    three sweeps leave a residual far below the integration's tolerance;
-//! 4. the forces applied: to each unsprung mass, and as one more gear force and moment on
-//!    the airframe, whose derivatives are taken again.
+//!   A held strut whose clamp is reached starts to slide (breakout) continuously; once
+//!   its closure rate passes [`SLIDING_RATE`] it is a sliding strut again — a rate well
+//!   above what the integration's tolerance leaves on a held strut (its closure rate is
+//!   the difference of velocities of metres a second).
 //!
-//! A sliding strut far from rest has its clamp at Coulomb's ±F_c·S(ṡ); near rest the
-//! force brings the closure rate to rest over τ, then holds it, without the creep of the
-//! regularised law. The solve is continuous in the state (a clamp), so the integrators'
-//! error control sees no jumps. Without a held leg it costs one flag test a leg.
+//! The friction jumps where a sliding strut stops (from Coulomb's force to the holding
+//! force): the integrator restarts there, and the recorders get the rows on both sides.
+//! Without a leg under the stick law all this costs one flag test a leg.
 
 use nalgebra::Vector3;
 
@@ -32,7 +42,8 @@ use super::Model;
 use crate::model::aircraft::BodyMotion;
 
 /// The closure rate (m/s) past which a held strut counts as sliding, and within which a
-/// sliding one counts as come to rest (its zero is located to the event tolerance).
+/// sliding one counts as come to rest (its zero is located to the event tolerance, far
+/// within this).
 pub const SLIDING_RATE: f64 = 1e-2;
 pub const REST_RATE: f64 = 1e-6;
 
