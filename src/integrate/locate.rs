@@ -66,8 +66,7 @@ impl EventTracker {
                     tc = 0.5 * (a + b);
                 }
                 dense(tc, &mut self.xs);
-                events.eval(tc, &self.xs, &mut self.g_probe);
-                let gc = self.g_probe[i];
+                let gc = events.eval_one(i, tc, &self.xs, &mut self.g_probe);
                 if gc == 0.0 {
                     b = tc;
                     break;

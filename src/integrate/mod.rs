@@ -100,6 +100,12 @@ pub trait EventFunctions {
     fn direction(&self, index: usize) -> Direction;
     /// Writes g_i(t, x) for every i into `g`.
     fn eval(&mut self, t: f64, x: &[f64], g: &mut [f64]);
+    /// g_index(t, x) alone, for the location of its crossing; `g` is scratch of every
+    /// function's length. By default every function is evaluated.
+    fn eval_one(&mut self, index: usize, t: f64, x: &[f64], g: &mut [f64]) -> f64 {
+        self.eval(t, x, g);
+        g[index]
+    }
 }
 
 /// No events.

@@ -299,19 +299,68 @@ impl Airframe {
         }
     }
 
-    /// e₁ · the acceleration of the point at lever r₁ from the CG that a unit force along e₂
-    /// at lever r₂ gives the airframe (earth axes; 1/kg): the airframe's part of the
-    /// mobility between two gear attachments. The 5-DOF airframe's is its rigid body's.
-    pub fn mobility(&self, body: &BodyMotion, r1: &Vector3<f64>, e1: &Vector3<f64>, r2: &Vector3<f64>, e2: &Vector3<f64>) -> f64 {
-        let spatial = |b: &RigidBodyModel| {
-            let (m1, m2) = (body.attitude.transpose() * r1.cross(e1), body.attitude.transpose() * r2.cross(e2));
-            e1.dot(e2) / b.mass + m1.dot(&(b.inverse_inertia() * m2))
-        };
+    /// The airframe's response to a unit gear force along `e` at lever `r` from the CG
+    /// (earth axes) at state `x`: the CG's acceleration (1/kg) and the angular
+    /// acceleration (earth axes, 1/(kg·m)) it adds — the airframe's part of the mobility
+    /// between gear attachments. Its equations are linear in the gear's load.
+    pub fn unit_response(&self, x: &[f64], body: &BodyMotion, r: &Vector3<f64>, e: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
         match self {
-            Self::DropMass(a) => (e1.z * e2.z + if a.horizontal_free { e1.x * e2.x } else { 0.0 }) / a.mass,
-            Self::Longitudinal(a) => (e1.x * e2.x + e1.z * e2.z) / a.mass + r1.cross(e1).y * r2.cross(e2).y / a.pitch_inertia,
-            Self::RigidBody(a) => spatial(a),
-            Self::FiveDof(a) => spatial(&a.body),
+            Self::DropMass(a) => (Vector3::new(if a.horizontal_free { e.x } else { 0.0 }, 0.0, e.z) / a.mass, Vector3::zeros()),
+            Self::Longitudinal(a) => (Vector3::new(e.x, 0.0, e.z) / a.mass, Vector3::new(0.0, r.cross(e).y / a.pitch_inertia, 0.0)),
+            Self::RigidBody(a) => (e / a.mass, body.attitude * (a.inverse_inertia() * (body.attitude.transpose() * r.cross(e)))),
+            Self::FiveDof(a) => {
+                (e / a.body.mass, body.attitude * a.angular_response(x[fd::THETA], &(body.attitude.transpose() * r.cross(e))))
+            }
+        }
+    }
+
+    /// Adds a further gear force and moment about the CG (earth axes) to the derivatives
+    /// `d` at state `x` and to the record `e`, as [`Self::derivatives`] would have with
+    /// them in its gear load: the equations are linear in it, and the air's and engines'
+    /// loads do not depend on it.
+    pub fn add_gear_load(&self, x: &[f64], body: &BodyMotion, force: &Vector3<f64>, moment: &Vector3<f64>, d: &mut [f64], e: &mut AirframeEval) {
+        match self {
+            Self::DropMass(a) => {
+                if a.horizontal_free {
+                    d[2] += force.x / a.mass;
+                } else {
+                    // The guide holds u against the gear's fore–aft force; its work counts.
+                    e.external_power -= force.x * x[2];
+                }
+                d[3] += force.z / a.mass;
+            }
+            Self::Longitudinal(a) => {
+                d[2] += force.x / a.mass;
+                d[3] += force.z / a.mass;
+                d[lon::Q] += moment.y / a.pitch_inertia;
+            }
+            Self::RigidBody(a) => {
+                d[2] += force.x / a.mass;
+                d[3] += force.z / a.mass;
+                d[rb::V] += force.y / a.mass;
+                let w_dot = a.inverse_inertia() * (body.attitude.transpose() * moment);
+                d[rb::P] += w_dot.x;
+                d[rb::Q] += w_dot.y;
+                d[rb::R] += w_dot.z;
+            }
+            Self::FiveDof(a) => {
+                d[2] += force.x / a.body.mass;
+                d[3] += force.z / a.body.mass;
+                d[fd::V] += force.y / a.body.mass;
+                let m_b = body.attitude.transpose() * moment;
+                let (theta_acc, psi_acc) = a.euler_response(x[fd::THETA], &m_b);
+                d[fd::Q] += theta_acc;
+                d[fd::PSI_RATE] += psi_acc;
+                // The constraint's moment about the roll axis: I·Δω̇ − ΔM along it.
+                let w_dot = a.angular_response(x[fd::THETA], &m_b);
+                let (s, c) = x[fd::THETA].sin_cos();
+                e.constraint_moment += (a.body.inertia * w_dot - m_b).dot(&Vector3::new(c, 0.0, s));
+            }
+        }
+        e.accel_x = d[2];
+        e.accel_z = d[3];
+        if let Some(q) = self.pitch_rate_index() {
+            e.pitch_accel = d[q];
         }
     }
 

@@ -91,6 +91,26 @@ fn body_rates(theta: f64, theta_rate: f64, psi_rate: f64) -> Vector3<f64> {
 }
 
 impl FiveDofModel {
+    /// The pitch and yaw accelerations (θ̈, ψ̈) a further body-axes moment `m_b` adds at
+    /// pitch θ: Euler's equations projected on J's columns, linear in the moment.
+    pub fn euler_response(&self, theta: f64, m_b: &Vector3<f64>) -> (f64, f64) {
+        let (s, c) = theta.sin_cos();
+        let i = &self.body.inertia;
+        let (j1, j2) = (Vector3::y(), Vector3::new(-s, 0.0, c));
+        let (ij1, ij2) = (i * j1, i * j2);
+        let (g11, g12, g22) = (j1.dot(&ij1), j1.dot(&ij2), j2.dot(&ij2));
+        let (b1, b2) = (j1.dot(m_b), j2.dot(m_b));
+        let det = g11 * g22 - g12 * g12;
+        ((g22 * b1 - g12 * b2) / det, (g11 * b2 - g12 * b1) / det)
+    }
+
+    /// The angular acceleration (body axes) a further body-axes moment `m_b` adds at pitch θ.
+    pub fn angular_response(&self, theta: f64, m_b: &Vector3<f64>) -> Vector3<f64> {
+        let (theta_acc, psi_acc) = self.euler_response(theta, m_b);
+        let (s, c) = theta.sin_cos();
+        Vector3::y() * theta_acc + Vector3::new(-s, 0.0, c) * psi_acc
+    }
+
     /// The angular acceleration in body axes from the derivatives `d` at state `x`.
     pub fn angular_acceleration(&self, x: &[f64], d: &[f64]) -> Vector3<f64> {
         let (theta, theta_rate, psi_rate) = (x[state::THETA], x[state::Q], x[state::PSI_RATE]);

@@ -40,7 +40,7 @@
 //!   cancels the closure acceleration the rest of the system gives, through the unsprung
 //!   mass and the airframe — so the system solves it each evaluation
 //!   ([`crate::system::stick`]), holding what closure rate the integration leaves to rest
-//!   over τ (`stick_time`, 1 ms). There is no creep and no regularisation velocity: over a
+//!   over τ (`stick_time`, 3 ms). There is no creep and no regularisation velocity: over a
 //!   rough runway it gives the ideal-stick figures (those of the regularised law as
 //!   v_r → 0, under an implicit integrator) within 0.3 %, in about the evaluations of the
 //!   regularised law at 0.01 m/s.
@@ -168,7 +168,7 @@ pub struct StrutFriction {
     #[serde(default = "default_vreg")]
     pub regularisation_velocity: f64,
     /// Under the stick law, the time τ over which a held strut's leftover closure rate
-    /// (what the integration's tolerance leaves) is brought back to rest (s), 1 ms by
+    /// (what the integration's tolerance leaves) is brought back to rest (s), 3 ms by
     /// default.
     #[serde(default = "default_stick_time")]
     pub stick_time: f64,
@@ -186,7 +186,7 @@ pub enum FrictionLaw {
 }
 
 fn default_stick_time() -> f64 {
-    1e-3
+    3e-3
 }
 
 fn default_bearing_sep() -> f64 {

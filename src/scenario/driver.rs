@@ -393,4 +393,31 @@ impl EventFunctions for Located {
             *gi = tr.value(&s);
         }
     }
+
+    /// A contact function alone: its leg's kinematics (and a tyre's deflection), not every
+    /// leg's and tyre's; a trigger with the rest (it reads them).
+    fn eval_one(&mut self, index: usize, t: f64, x: &[f64], g: &mut [f64]) -> f64 {
+        let Some(mut k) = index.checked_sub(self.triggers.len()) else {
+            self.eval(t, x, g);
+            return g[index];
+        };
+        let m = &*self.model;
+        let body = m.airframe.motion(&x[m.airframe_offset..]);
+        for (j, leg) in m.legs.iter().enumerate() {
+            let n = 3 + leg.wheels.len();
+            if k >= n {
+                k -= n;
+                continue;
+            }
+            let kin = m.leg_kinematics(leg, &body, x);
+            return match k {
+                0 => kin.stroke,
+                1 => kin.stroke - leg.oleo.stroke,
+                2 if self.sliding[j] != 0 => kin.stroke_rate,
+                2 => 1.0,
+                w => m.tyre_deflection(leg, &leg.wheels[w - 3], &body, &kin, x),
+            };
+        }
+        unreachable!("contact function {index} of {}", self.len())
+    }
 }

@@ -1531,7 +1531,7 @@ impl Sim {
         m.airframe.derivatives(ac, &body, &f_air, &m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], &mut ws.scratch.airframe);
         if ws.stick.iter().any(|s| s.on) {
             // The stick law's friction ([`stick`]): solved against the accelerations just
-            // found, applied, and the airframe's derivatives taken again with it.
+            // found, and applied — to the airframe as a further gear load.
             stick::solve(m, &mut ws.stick, &mut ws.stick_mobility, ac, d, &body);
             let (df, dm) = stick::apply(m, &ws.stick, d, ROTATES);
             for ((s, leg), ev) in ws.stick.iter().zip(&m.legs).zip(ws.scratch.legs.iter_mut()) {
@@ -1541,9 +1541,7 @@ impl Sim {
                     feed::<OleoModel>(&leg.oleo_ledger, &ev.oleo, &mut d[lo..]);
                 }
             }
-            f_air += df;
-            m_air += dm;
-            m.airframe.derivatives(ac, &body, &f_air, &m_air, &u_air, m.drop_weight, &mut d[m.airframe_offset..], &mut ws.scratch.airframe);
+            m.airframe.add_gear_load(ac, &body, &df, &dm, &mut d[m.airframe_offset..], &mut ws.scratch.airframe);
         }
         let ae = &ws.scratch.airframe;
         match m.airframe {

@@ -20,7 +20,8 @@
 //!      airframe e_s,i · (the acceleration at axle i per unit force along e_s,j at axle j)
 //!      ([`crate::model::airframe::Airframe::mobility`]);
 //!   3. the forces that give s̈ = −ṡ/τ — at rest, and what rate the integration leaves
-//!      brought back to it over τ (`stick_time`, 1 ms) — each clamped to its leg's
+//!      brought back to it over τ (`stick_time`, 3 ms: its mode, −1/τ, well inside the
+//!      explicit steps' stability) — each clamped to its leg's
 //!      ±F_c·S(ṡ), by projected Gauss–Seidel: K is diagonally dominant (the airframe's
 //!      part is under 1 % of 1/m), so three sweeps leave a residual far below the
 //!      integration's tolerance;
@@ -90,6 +91,11 @@ pub struct StickLeg {
     pub time: f64,
     /// Closure acceleration without the friction (m/s²).
     pub free_acceleration: f64,
+    /// The airframe's CG and angular accelerations per unit friction force here
+    /// ([`crate::model::airframe::Airframe::unit_response`]), and R × p (m).
+    pub response: Vector3<f64>,
+    pub spin: Vector3<f64>,
+    pub arm: Vector3<f64>,
     /// The friction force solved (N, positive in compression).
     pub force: f64,
 }
@@ -150,13 +156,18 @@ pub fn solve(model: &Model, legs: &mut [StickLeg], mobility: &mut [f64], x_air: 
             let a_rel = a_axle - a_cg - w_dot.cross(&r) - w.cross(&w.cross(&r)) - 2.0 * w.cross(&s.relative_velocity);
             s.free_acceleration = -a_rel.dot(&s.projection);
             s.force = 0.0;
+            // The airframe's response to a unit friction force here (its reaction, along
+            // the strut at the axle), and this leg's closure's lever on its rotation.
+            (s.response, s.spin) = model.airframe.unit_response(x_air, body, &r, &s.strut);
+            s.arm = r.cross(&s.projection);
         }
     }
+    // K_ik = 1/m δ_ik + p_i · (a_k + ω̇_k × r_i) = … + p_i·a_k + (r_i × p_i)·ω̇_k.
     for i in 0..n {
         for k in 0..n {
             let (a, b) = (&legs[i], &legs[k]);
             mobility[i * n + k] = if a.on && b.on {
-                model.airframe.mobility(body, &a.lever, &a.projection, &b.lever, &b.strut) + if i == k { a.axle_mobility } else { 0.0 }
+                a.projection.dot(&b.response) + a.arm.dot(&b.spin) + if i == k { a.axle_mobility } else { 0.0 }
             } else {
                 0.0
             };
