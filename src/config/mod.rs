@@ -29,6 +29,9 @@
 //! max_steps = 10000000                        # a run needing more is refused at load
 //! [output]
 //! channels = ["gear.main.vertical_load", "gear.main.oleo.stroke"]
+//! [strut_friction]                            # optional: every leg's oleo friction law,
+//! law = "stick"                               # ideal stick (or "regularised", the oleo
+//!                                             # files' default); stick_time = 3e-3 s
 //! [[events]]                                  # inputs changed during the run
 //! input = "lift_factor"                       # or "friction_scale"
 //! when = { time = 0.3 }                       # or distance = m, speed_below / speed_above = m/s

@@ -96,16 +96,24 @@ impl Peak {
     /// [`BETWEEN_MARGIN`] times the signal's variation over the interval — its change
     /// across it, or the last interval's slope times its length, the larger — reaches the
     /// running maximum, and `floor` (a signal that stays below it, a roundoff-sized side
-    /// load on a straight run, has no crest worth sampling). Before any sample, yes.
+    /// load on a straight run, has no crest worth sampling); just after a jump (two
+    /// samples at one instant), its slope before it, or the jump itself, bounds the
+    /// variation. Before any sample, yes.
     #[inline]
     pub fn may_rise(&self, t1: f64, y1: f64, floor: f64) -> bool {
         if self.n == 0 {
             return true;
         }
-        let [_, (tp, yp), (t0, y0)] = self.last;
+        let [(tm, ym), (tp, yp), (t0, y0)] = self.last;
         let mut d = (y1 - y0).abs();
         if self.n >= 2 && t0 > tp {
             d = d.max(((y0 - yp) / (t0 - tp)).abs() * (t1 - t0));
+        } else if self.n >= 3 && tp > tm {
+            // Two samples at one instant: the signal jumped there (a law switching). Its
+            // slope before the jump, and the jump itself, bound its variation after it.
+            d = d.max(((yp - ym) / (tp - tm)).abs() * (t1 - t0)).max((y0 - yp).abs());
+        } else if self.n >= 2 {
+            return true;
         }
         let top = y0.max(y1) + BETWEEN_MARGIN * d;
         top >= self.value && top >= floor

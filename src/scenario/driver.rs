@@ -158,18 +158,21 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
         let t = stepper.time();
         // A strut come to rest, or broken out, under the stick law: its friction jumps
         // here, so the recorders get the row before the switch too (the step's end row
-        // Between read, where it did), and the one after it below.
-        if passes > 0 && sim.switch_friction(stepper.state(), false) {
-            match between.as_ref().filter(|b| b.end_at == Some(t)) {
-                Some(b) => row.copy_from_slice(&b.end),
-                None => {
-                    stepper.evaluate_current(sim);
-                    for (v, s) in row.iter_mut().zip(&sources) {
-                        *v = sim.channel_value(s, stepper.state());
+        // Between read, where it did), and the one after it below. The switch reads the
+        // friction the evaluation at the step's end found.
+        if passes > 0 && sim.model.has_stick() {
+            stepper.evaluate_current(sim);
+            if sim.switch_friction(stepper.state(), false) {
+                match between.as_ref().filter(|b| b.end_at == Some(t)) {
+                    Some(b) => row.copy_from_slice(&b.end),
+                    None => {
+                        for (v, s) in row.iter_mut().zip(&sources) {
+                            *v = sim.channel_value(s, stepper.state());
+                        }
                     }
                 }
+                rec.record(t, &row);
             }
-            rec.record(t, &row);
         }
         let mut jumped = sim.apply_events(t, stepper.state()) > 0;
         jumped |= sim.switch_friction(stepper.state(), true);

@@ -385,6 +385,11 @@ pub enum AssemblyError {
 }
 
 impl Model {
+    /// Whether a leg's strut friction is under the stick law.
+    pub fn has_stick(&self) -> bool {
+        self.legs.iter().any(|l| l.stick.is_some())
+    }
+
     /// Assembles validated data, with the events' inputs resolved by name.
     pub fn build(spec: &SystemSpec, events: &[(String, Trigger, Action)]) -> Result<Self, AssemblyError> {
         // Equal tyres (a leg's twin wheels) share one built model, as they do in a study:
@@ -1145,20 +1150,21 @@ impl Sim {
     /// Under the stick law, a sliding strut whose closure rate has come to rest (the
     /// adaptive integrators locate that instant: its rate is one of their contact
     /// functions) is held — its clamp then decides whether the friction holds it or it
-    /// slides back at once — and a held strut moving faster than [`stick::SLIDING_RATE`]
-    /// (its friction can only be at its limit, or the hold would have stopped it) slides.
+    /// slides back at once — and a held strut that has broken out slides
+    /// ([`stick::next_mode`]; its friction read from the last evaluation, at (t, x)).
     /// Whether a mode changes (the integrator restarts there); `apply` false only asks.
     /// Reads the legs' kinematics only.
     pub fn switch_friction(&mut self, x: &[f64], apply: bool) -> bool {
         let m = &*self.model;
-        if !m.legs.iter().any(|l| l.stick.is_some()) {
+        if !m.has_stick() {
             return false;
         }
         let body = m.airframe.motion(&x[m.airframe_offset..]);
         let mut changed = false;
-        for (leg, mode) in m.legs.iter().zip(self.ws.stick_mode.iter_mut()) {
+        for ((leg, mode), ev) in m.legs.iter().zip(self.ws.stick_mode.iter_mut()).zip(&self.ws.scratch.legs) {
             if leg.stick.is_some() {
-                let next = stick::next_mode(*mode, m.leg_kinematics(leg, &body, x).stroke_rate);
+                let (f, limit) = (ev.oleo.friction, ev.oleo.friction_limit);
+                let next = stick::next_mode(*mode, m.leg_kinematics(leg, &body, x).stroke_rate, f, limit);
                 changed |= next != *mode;
                 if apply {
                     *mode = next;

@@ -29,9 +29,8 @@
 //!      and moment on the airframe, whose derivatives are taken again.
 //!
 //!   A held strut whose clamp is reached starts to slide (breakout) continuously; once
-//!   its closure rate passes [`SLIDING_RATE`] it is a sliding strut again — a rate well
-//!   above what the integration's tolerance leaves on a held strut (its closure rate is
-//!   the difference of velocities of metres a second).
+//!   its closure rate passes [`BREAKOUT_RATE`] along its friction, at its limit, it is a
+//!   sliding strut again (or past [`SLIDING_RATE`] whatever its friction).
 //!
 //! The friction jumps where a sliding strut stops (from Coulomb's force to the holding
 //! force): the integrator restarts there, and the recorders get the rows on both sides.
@@ -42,25 +41,28 @@ use nalgebra::Vector3;
 use super::Model;
 use crate::model::aircraft::BodyMotion;
 
-/// The closure rate (m/s) past which a held strut counts as sliding, and within which a
-/// sliding one counts as come to rest (its zero is located to the event tolerance, far
-/// within this).
-pub const SLIDING_RATE: f64 = 1e-2;
+/// The closure rate (m/s) within which a sliding strut counts as come to rest (its zero is
+/// located to the event tolerance, far within this); past which a held strut whose friction
+/// is at its limit along its motion has broken out and slides; and past which a held strut
+/// slides whatever its friction (a rate well above what the integration's tolerance leaves
+/// on a held strut, whose closure rate is a difference of velocities of metres a second).
 pub const REST_RATE: f64 = 1e-6;
+pub const BREAKOUT_RATE: f64 = 1e-4;
+pub const SLIDING_RATE: f64 = 1e-2;
 
 /// A leg's friction mode (0 held, ±1 sliding in compression or extension) after a step
-/// ending at closure rate `rate`.
-pub fn next_mode(mode: i8, rate: f64) -> i8 {
+/// ending at closure rate `rate` with friction `force` (N, positive in compression) against
+/// its limit `limit`.
+pub fn next_mode(mode: i8, rate: f64, force: f64, limit: f64) -> i8 {
+    let sliding = if rate > 0.0 { 1 } else { -1 };
     if mode != 0 {
         if f64::from(mode) * rate <= REST_RATE {
             0
         } else {
             mode
         }
-    } else if rate > SLIDING_RATE {
-        1
-    } else if rate < -SLIDING_RATE {
-        -1
+    } else if rate.abs() > SLIDING_RATE || (rate.abs() > BREAKOUT_RATE && force * rate > 0.0 && force.abs() >= limit * (1.0 - 1e-9)) {
+        sliding
     } else {
         0
     }
