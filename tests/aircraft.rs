@@ -1057,8 +1057,20 @@ fn rough_runway_ride_figures_are_those_of_ideal_stick() {
         run(&load(name, &o))
     };
     let limit = |name: &str, v: &str| case(name, &["strut_friction={law=\"regularised\"}", v, rosenbrock]);
-    let ride = ["cg_vertical_acceleration_rms", "cg_vertical_acceleration_peak", "cockpit_vertical_acceleration_rms", "cockpit_vertical_acceleration_peak"];
-    let loads = ["left_main_dynamic_load_factor", "left_main_min_load_factor", "nose_dynamic_load_factor", "nose_min_load_factor", "left_main_max_stroke", "nose_max_stroke"];
+    let ride = [
+        "cg_vertical_acceleration_rms",
+        "cg_vertical_acceleration_peak",
+        "cockpit_vertical_acceleration_rms",
+        "cockpit_vertical_acceleration_peak",
+    ];
+    let loads = [
+        "left_main_dynamic_load_factor",
+        "left_main_min_load_factor",
+        "nose_dynamic_load_factor",
+        "nose_min_load_factor",
+        "left_main_max_stroke",
+        "nose_max_stroke",
+    ];
     let sa = "single_aisle_rough_runway";
     let reference = limit(sa, "oleo.friction.regularisation_velocity=1e-4");
     let near = limit(sa, "oleo.friction.regularisation_velocity=3e-4");
@@ -1072,7 +1084,11 @@ fn rough_runway_ride_figures_are_those_of_ideal_stick() {
         assert!(e_stick.abs() < 3e-3, "{m}: the shipped stick law is {e_stick:+.4} off the limit");
     }
     for (m, low) in [("cg_vertical_acceleration_rms", 0.015), ("cockpit_vertical_acceleration_rms", 0.008)] {
-        assert!(err(&regularised, &reference, m) < -low, "{m}: the regularised law is {:+.4} off the limit", err(&regularised, &reference, m));
+        assert!(
+            err(&regularised, &reference, m) < -low,
+            "{m}: the regularised law is {:+.4} off the limit",
+            err(&regularised, &reference, m)
+        );
     }
     let wb = "wide_body_rough_runway";
     let (reference, shipped, regularised) =
@@ -1083,7 +1099,11 @@ fn rough_runway_ride_figures_are_those_of_ideal_stick() {
         assert!(e_stick.abs() < 3e-3, "wide-body {m}: the shipped stick law is {e_stick:+.4} off the limit");
     }
     for (m, low) in [("cg_vertical_acceleration_rms", 0.06), ("cg_vertical_acceleration_peak", 0.06)] {
-        assert!(err(&regularised, &reference, m) < -low, "wide-body {m}: the regularised law is {:+.4} off", err(&regularised, &reference, m));
+        assert!(
+            err(&regularised, &reference, m) < -low,
+            "wide-body {m}: the regularised law is {:+.4} off",
+            err(&regularised, &reference, m)
+        );
     }
 }
 
@@ -1195,8 +1215,9 @@ fn measured_profile_is_the_bump_it_samples() {
             .replace("../components", &root().join("studies/components").display().to_string());
         let p = dir.path().join(format!("case_{runway}"));
         std::fs::write(&p, text).unwrap();
-        let o: Vec<String> =
-            ["scenario.speed=20", "scenario.duration=8", "scenario.window=7", "solver.rtol=1e-7", "solver.atol=1e-8"].map(String::from).to_vec();
+        let o: Vec<String> = ["scenario.speed=20", "scenario.duration=8", "scenario.window=7", "solver.rtol=1e-7", "solver.atol=1e-8"]
+            .map(String::from)
+            .to_vec();
         run(&gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}")))
     };
     let (m, a) = (ran("measured.toml"), ran("analytic.toml"));

@@ -460,13 +460,8 @@ fn rk4_agrees_with_tight_dormand_prince_on_every_shipped_configuration() {
         // So do a stick-law strut's stops (the rough runways'): the fore-aft loads, the
         // nose's spring-back of 1.3 kN, move by 0.6 % with that.
         let sticks = cfg.system.legs.iter().any(|l| matches!(&l.oleo, OleoParams::Physical(o) if o.friction.law == FrictionLaw::Stick));
-        let tol = if matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_)) {
-            1e-2
-        } else if sticks {
-            1e-2
-        } else {
-            2e-3
-        };
+        let located = matches!(cfg.scenario, gearsim::scenario::ScenarioSpec::Touchdown(_) | gearsim::scenario::ScenarioSpec::Rollout(_));
+        let tol = if located || sticks { 1e-2 } else { 2e-3 };
         for leg in cfg.system.legs.iter().map(|l| l.name.as_str()) {
             for m in ["peak_vertical_load", "spin_up_load", "spring_back_load", "max_stroke"].map(|m| format!("{leg}_{m}")) {
                 let (a, b) = (fixed.metric(&m), tight.metric(&m));
@@ -747,7 +742,12 @@ fn the_stick_law_holds_a_strut_to_its_breakout_force() {
     for i in 0..s.len() {
         assert!(f[i].abs() <= 1.001 * limit[i], "row {i}: friction {} N past its limit {} N", f[i], limit[i]);
         if i < out {
-            assert!((s[i] - s0).abs() < 1e-6, "row {i}: stroke {} m moved from {s0} m, the friction at {} of breakout", s[i], f[i] / breakout[i]);
+            assert!(
+                (s[i] - s0).abs() < 1e-6,
+                "row {i}: stroke {} m moved from {s0} m, the friction at {} of breakout",
+                s[i],
+                f[i] / breakout[i]
+            );
         }
     }
     let last = s.len() - 1;

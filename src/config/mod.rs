@@ -983,7 +983,11 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
     // The top level and each leg are read from shallow copies: their component tables are
     // read once each, below, not cloned again here.
     let top: Option<Top> = typed(
-        shallow(&doc, &["aircraft", "runway", "scenario", "solver", "output", "events", "antiskid", "autobrake", "strut_friction"], Some("gear")),
+        shallow(
+            &doc,
+            &["aircraft", "runway", "scenario", "solver", "output", "events", "antiskid", "autobrake", "strut_friction"],
+            Some("gear"),
+        ),
         path,
         "",
         &mut errors,
@@ -1433,7 +1437,9 @@ fn cross_checks(
     // The stick law reads the airframe's acceleration at the attachment from its rigid
     // freedoms; a flexible airframe's modes move the attachment too.
     if !aircraft.modes().is_empty() {
-        for leg in legs.iter().filter(|l| matches!(&l.oleo, OleoParams::Physical(o) if o.friction.law == crate::model::oleo::FrictionLaw::Stick)) {
+        for leg in
+            legs.iter().filter(|l| matches!(&l.oleo, OleoParams::Physical(o) if o.friction.law == crate::model::oleo::FrictionLaw::Stick))
+        {
             errors.push(ConfigError::Invalid {
                 file: path.to_path_buf(),
                 field: format!("gear.{}.oleo.friction.law", leg.name),

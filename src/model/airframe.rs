@@ -292,9 +292,7 @@ impl Airframe {
         match self {
             Self::DropMass(_) => (Vector3::new(d[2], 0.0, d[3]), Vector3::zeros()),
             Self::Longitudinal(_) => (Vector3::new(d[2], 0.0, d[3]), Vector3::new(0.0, d[lon::Q], 0.0)),
-            Self::RigidBody(_) => {
-                (Vector3::new(d[2], d[rb::V], d[3]), body.attitude * Vector3::new(d[rb::P], d[rb::Q], d[rb::R]))
-            }
+            Self::RigidBody(_) => (Vector3::new(d[2], d[rb::V], d[3]), body.attitude * Vector3::new(d[rb::P], d[rb::Q], d[rb::R])),
             Self::FiveDof(a) => (Vector3::new(d[2], d[fd::V], d[3]), body.attitude * a.angular_acceleration(x, d)),
         }
     }
@@ -318,7 +316,15 @@ impl Airframe {
     /// `d` at state `x` and to the record `e`, as [`Self::derivatives`] would have with
     /// them in its gear load: the equations are linear in it, and the air's and engines'
     /// loads do not depend on it.
-    pub fn add_gear_load(&self, x: &[f64], body: &BodyMotion, force: &Vector3<f64>, moment: &Vector3<f64>, d: &mut [f64], e: &mut AirframeEval) {
+    pub fn add_gear_load(
+        &self,
+        x: &[f64],
+        body: &BodyMotion,
+        force: &Vector3<f64>,
+        moment: &Vector3<f64>,
+        d: &mut [f64],
+        e: &mut AirframeEval,
+    ) {
         match self {
             Self::DropMass(a) => {
                 if a.horizontal_free {

@@ -1076,7 +1076,6 @@ pub struct Workspace {
     pub stick_mobility: Vec<f64>,
 }
 
-
 impl Workspace {
     pub fn new(model: &Model) -> Self {
         let scratch = Scratch {
