@@ -91,8 +91,9 @@ fn body_rates(theta: f64, theta_rate: f64, psi_rate: f64) -> Vector3<f64> {
 }
 
 impl FiveDofModel {
-    /// The pitch and yaw accelerations (θ̈, ψ̈) a further body-axes moment `m_b` adds at
-    /// pitch θ: Euler's equations projected on J's columns, linear in the moment.
+    /// The pitch and yaw accelerations (θ̈, ψ̈) a body-axes moment `m_b` gives at pitch θ:
+    /// Euler's equations projected on J's columns j₁ = (0, 1, 0) and j₂ = (−sθ, 0, cθ),
+    /// linear in the moment (the derivatives' and a further gear load's).
     pub fn euler_response(&self, theta: f64, m_b: &Vector3<f64>) -> (f64, f64) {
         let (s, c) = theta.sin_cos();
         let i = &self.body.inertia;
@@ -163,25 +164,18 @@ impl FiveDofModel {
         d[3] = super::G + f.z / b.mass;
         d[state::Y] = v_e.y;
         d[state::V] = f.y / b.mass;
-        // Euler's equations projected on J's columns j₁ = (0, 1, 0) and j₂ = (−sθ, 0, cθ).
+        // Euler's equations projected on J's columns, with J̇·q̇ on the other side.
         let (s, c) = theta.sin_cos();
         let i = &b.inertia;
-        let (j1, j2) = (Vector3::y(), Vector3::new(-s, 0.0, c));
-        let (ij1, ij2) = (i * j1, i * j2);
-        let (g11, g12, g22) = (j1.dot(&ij1), j1.dot(&ij2), j2.dot(&ij2));
         let jdot_qdot = Vector3::new(-c * theta_rate * psi_rate, 0.0, -s * theta_rate * psi_rate);
-        let rhs = m - w_b.cross(&(i * w_b)) - i * jdot_qdot;
-        let (b1, b2) = (j1.dot(&rhs), j2.dot(&rhs));
-        let det = g11 * g22 - g12 * g12;
-        let theta_acc = (g22 * b1 - g12 * b2) / det;
-        let psi_acc = (g11 * b2 - g12 * b1) / det;
+        let (theta_acc, psi_acc) = self.euler_response(theta, &(m - w_b.cross(&(i * w_b)) - i * jdot_qdot));
         d[state::THETA] = theta_rate;
         d[state::PSI] = psi_rate;
         d[state::Q] = theta_acc;
         d[state::PSI_RATE] = psi_acc;
         // The constraint's moment: what Euler's equations need beyond M, along the roll axis
         // (cθ, 0, sθ) that J's columns leave out.
-        let w_dot = j1 * theta_acc + j2 * psi_acc + jdot_qdot;
+        let w_dot = self.angular_acceleration(x, d);
         let lambda = i * w_dot + w_b.cross(&(i * w_b)) - m;
         e.constraint_moment = lambda.dot(&Vector3::new(c, 0.0, s));
         e.accel_x = d[2];
