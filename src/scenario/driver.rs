@@ -160,22 +160,26 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
         // here, so the recorders get the row before the switch too (the step's end row
         // Between read, where it did), and the one after it below. The switch reads the
         // friction the evaluation at the step's end found.
-        if passes > 0 && sim.model.has_stick() {
+        let switching = sim.model.has_stick() && {
             stepper.evaluate_current(sim);
-            if sim.switch_friction(stepper.state(), false) {
-                match between.as_ref().filter(|b| b.end_at == Some(t)) {
-                    Some(b) => row.copy_from_slice(&b.end),
-                    None => {
-                        for (v, s) in row.iter_mut().zip(&sources) {
-                            *v = sim.channel_value(s, stepper.state());
-                        }
+            sim.switch_friction(stepper.state(), false)
+        };
+        if switching && passes > 0 {
+            match between.as_ref().filter(|b| b.end_at == Some(t)) {
+                Some(b) => row.copy_from_slice(&b.end),
+                None => {
+                    for (v, s) in row.iter_mut().zip(&sources) {
+                        *v = sim.channel_value(s, stepper.state());
                     }
                 }
-                rec.record(t, &row);
             }
+            rec.record(t, &row);
         }
         let mut jumped = sim.apply_events(t, stepper.state()) > 0;
-        jumped |= sim.switch_friction(stepper.state(), true);
+        if switching {
+            sim.switch_friction(stepper.state(), true);
+            jumped = true;
+        }
         if !sim.ws.controllers.is_empty() {
             // Sampled controllers read the evaluation at their instant, then hold.
             stepper.evaluate_current(sim);
