@@ -1071,39 +1071,30 @@ fn rough_runway_ride_figures_are_those_of_ideal_stick() {
         "left_main_max_stroke",
         "nose_max_stroke",
     ];
-    let sa = "single_aisle_rough_runway";
-    let reference = limit(sa, "oleo.friction.regularisation_velocity=1e-4");
-    let near = limit(sa, "oleo.friction.regularisation_velocity=3e-4");
-    let shipped = case(sa, &[]);
-    let regularised = case(sa, &["strut_friction={law=\"regularised\"}"]);
     let err = |r: &crate::common::Ran, to: &crate::common::Ran, m: &str| r.metric(m) / to.metric(m) - 1.0;
-    for m in ride.iter().chain(&loads) {
-        let (e_near, e_stick, e_reg) = (err(&near, &reference, m), err(&shipped, &reference, m), err(&regularised, &reference, m));
-        eprintln!("{m}: stick {:+.3} %, regularised 0.01 m/s {:+.3} %, 3e-4 m/s {:+.3} %", 100.0 * e_stick, 100.0 * e_reg, 100.0 * e_near);
-        assert!(e_near.abs() < 2e-3, "{m}: 3e-4 m/s is {e_near:+.4} off 1e-4 m/s");
-        assert!(e_stick.abs() < 3e-3, "{m}: the shipped stick law is {e_stick:+.4} off the limit");
-    }
-    for (m, low) in [("cg_vertical_acceleration_rms", 0.015), ("cockpit_vertical_acceleration_rms", 0.008)] {
-        assert!(
-            err(&regularised, &reference, m) < -low,
-            "{m}: the regularised law is {:+.4} off the limit",
-            err(&regularised, &reference, m)
-        );
-    }
-    let wb = "wide_body_rough_runway";
-    let (reference, shipped, regularised) =
-        (limit(wb, "oleo.friction.regularisation_velocity=1e-4"), case(wb, &[]), case(wb, &["strut_friction={law=\"regularised\"}"]));
-    for m in ride.iter().chain(&loads) {
-        let (e_stick, e_reg) = (err(&shipped, &reference, m), err(&regularised, &reference, m));
-        eprintln!("wide-body {m}: stick {:+.3} %, regularised 0.01 m/s {:+.3} %", 100.0 * e_stick, 100.0 * e_reg);
-        assert!(e_stick.abs() < 3e-3, "wide-body {m}: the shipped stick law is {e_stick:+.4} off the limit");
-    }
-    for (m, low) in [("cg_vertical_acceleration_rms", 0.06), ("cg_vertical_acceleration_peak", 0.06)] {
-        assert!(
-            err(&regularised, &reference, m) < -low,
-            "wide-body {m}: the regularised law is {:+.4} off",
-            err(&regularised, &reference, m)
-        );
+    // Per aircraft: whether to check the limit's convergence too, and how far low the
+    // regularised law reads at least.
+    let cases = [
+        ("single_aisle_rough_runway", true, [("cg_vertical_acceleration_rms", 0.015), ("cockpit_vertical_acceleration_rms", 0.008)]),
+        ("wide_body_rough_runway", false, [("cg_vertical_acceleration_rms", 0.06), ("cg_vertical_acceleration_peak", 0.06)]),
+    ];
+    for (name, converges, low) in cases {
+        let reference = limit(name, "oleo.friction.regularisation_velocity=1e-4");
+        let near = converges.then(|| limit(name, "oleo.friction.regularisation_velocity=3e-4"));
+        let (shipped, regularised) = (case(name, &[]), case(name, &["strut_friction={law=\"regularised\"}"]));
+        for m in ride.iter().chain(&loads) {
+            let (e_stick, e_reg) = (err(&shipped, &reference, m), err(&regularised, &reference, m));
+            eprintln!("{name} {m}: stick {:+.3} %, regularised 0.01 m/s {:+.3} %", 100.0 * e_stick, 100.0 * e_reg);
+            if let Some(near) = &near {
+                let e_near = err(near, &reference, m);
+                assert!(e_near.abs() < 2e-3, "{name} {m}: 3e-4 m/s is {e_near:+.4} off 1e-4 m/s");
+            }
+            assert!(e_stick.abs() < 3e-3, "{name} {m}: the shipped stick law is {e_stick:+.4} off the limit");
+        }
+        for (m, low) in low {
+            let e = err(&regularised, &reference, m);
+            assert!(e < -low, "{name} {m}: the regularised law is {e:+.4} off the limit");
+        }
     }
 }
 
