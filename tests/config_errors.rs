@@ -153,6 +153,28 @@ fn rows_per_step_out_of_range_is_refused() {
     }
 }
 
+/// `[strut_friction]` is checked like a component: an unknown law names the field and
+/// the laws there are, a stick time outside [1e-6, 0.1] s names its field and value, and
+/// the stick law on a flexible airframe (whose modes move the attachments, which the
+/// holding force's solve does not read) is refused for each leg, naming its law's field.
+#[test]
+fn strut_friction_errors_name_the_field_value_and_rule() {
+    let check = |config: &str, set: &str| {
+        let o = gearsim().args(["check", example(config).to_str().unwrap(), "--set", set]).output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(2), "{set}: {e}");
+        e
+    };
+    let e = check("single_aisle_rough_runway", "strut_friction={law=\"sticky\"}");
+    assert!(e.contains("strut_friction.law") && e.contains("sticky") && e.contains("regularised") && e.contains("stick"), "{e}");
+    let e = check("single_aisle_rough_runway", "strut_friction={law=\"stick\", stick_time=0.5}");
+    assert!(e.contains("strut_friction.stick_time") && e.contains("0.5") && e.contains("[1e-6, 0.1]"), "{e}");
+    let e = check("single_aisle_flexible_touchdown_3p05", "strut_friction={law=\"stick\"}");
+    for leg in ["nose", "left_main", "right_main"] {
+        assert!(e.contains(&format!("gear.{leg}.oleo.friction.law")) && e.contains("flexible airframe"), "{leg}: {e}");
+    }
+}
+
 /// A single run that diverges still writes its results but exits with code 5, so a script
 /// can tell it from success.
 #[test]

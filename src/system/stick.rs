@@ -208,3 +208,28 @@ pub fn apply(model: &Model, legs: &[StickLeg], d: &mut [f64], rotates: bool) -> 
     }
     (force, moment)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The modes' switches: a sliding strut is held once its rate reaches rest (either
+    /// side, within REST_RATE) and not before; a held strut slides on breakout — its
+    /// friction at the limit along its motion, past BREAKOUT_RATE — or past SLIDING_RATE
+    /// whatever its friction, and stays held for the integration's leftover rate.
+    #[test]
+    fn friction_modes_switch_at_rest_and_breakout() {
+        let (l, f) = (1000.0, 1000.0);
+        assert_eq!(next_mode(1, 0.01, f, l), 1);
+        assert_eq!(next_mode(1, 5e-7, f, l), 0);
+        assert_eq!(next_mode(1, -1e-3, f, l), 0);
+        assert_eq!(next_mode(-1, -0.01, -f, l), -1);
+        assert_eq!(next_mode(-1, 1e-7, -f, l), 0);
+        assert_eq!(next_mode(0, 1e-3, f, l), 1, "broken out in compression");
+        assert_eq!(next_mode(0, -1e-3, -f, l), -1, "broken out in extension");
+        assert_eq!(next_mode(0, 1e-3, 0.9 * f, l), 0, "friction under its limit holds");
+        assert_eq!(next_mode(0, 1e-3, -f, l), 0, "friction against the rate: held");
+        assert_eq!(next_mode(0, 5e-5, f, l), 0, "leftover rate");
+        assert_eq!(next_mode(0, -0.02, 0.0, l), -1, "past the sliding rate");
+    }
+}
