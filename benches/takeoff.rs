@@ -8,8 +8,11 @@
 //! - `takeoff_wide_body_dopri5_case`: the same with Dormand–Prince at its default
 //!   tolerance, which the wheel-hop modes hold to 3 ms steps (the ratio to the first is
 //!   what the stiff integrator buys).
-//! - `rough_runway_2km_case`: the shipped 6-DOF single-aisle aircraft over 2 km of the ISO
-//!   8608 class A random runway at 70 m/s (28.6 s). Budget: 60 ms.
+//! - `rough_runway_2km_case`: the shipped single-aisle rough runway (3-DOF: the profile is
+//!   one track, so the symmetric aircraft's lateral freedoms carry nothing) over 2 km of
+//!   the ISO 8608 class A random runway at 70 m/s (28.6 s). Budget: 60 ms.
+//! - `rough_runway_2km_6dof_case`: the same on the 6-DOF aircraft file (the one for a
+//!   profile whose tracks differ), the same figures within 0.05 %.
 //! - `rough_runway_2km_wide_body_case`: the shipped 3-DOF wide-body on its four-wheel bogie
 //!   mains (ten tyres) over the same 2 km at 70 m/s.
 
@@ -48,6 +51,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let model = gearsim::scenario::run::assemble(&rough).unwrap();
             black_box(run_metrics(&rough, &model, &[]).unwrap().1[0])
+        })
+    });
+    let rough_6dof = config("single_aisle_rough_runway_6dof", &["scenario.speed=70", "scenario.duration=28.571", "scenario.window=26"]);
+    g.bench_function("rough_runway_2km_6dof_case", |b| {
+        b.iter(|| {
+            let model = gearsim::scenario::run::assemble(&rough_6dof).unwrap();
+            black_box(run_metrics(&rough_6dof, &model, &[]).unwrap().1[0])
         })
     });
     let wide_rough = config("wide_body_rough_runway", &["scenario.speed=70", "scenario.duration=28.571", "scenario.window=26"]);

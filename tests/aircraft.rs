@@ -1464,34 +1464,23 @@ fn a_ground_start_rolls_freely_from_its_first_instant() {
 
 /// A symmetric aircraft over a profile that is one track, the same under every gear line,
 /// keeps its lateral freedoms at rest, so the 3-DOF airframe's straight roll (the taxi on
-/// a `longitudinal` aircraft) gives the 6-DOF one's rough-runway figures. The shipped
-/// single-aisle case, 4 s at 70 m/s on its class A profile, both at rtol 1e-8 and atol
-/// 1e-10 (the integration error out of the comparison) and its aircraft file swapped for
-/// the 3-DOF one of the same JSBSim data (mass, CG, pitch inertia and aerodynamics
-/// alike): every leg's peak vertical and drag loads, load factors, stroke and tyre
-/// deflection and the CG's and cockpit's RMS and peak accelerations agree within 0.05 %
-/// (the full 2 km: 0.02 %, the largest the mains' tyre deflection, which the 6-DOF twin
-/// wheels' spacing along the axle changes by microns). The 3-DOF side loads are zero, and
-/// the turn is straight.
+/// a `longitudinal` aircraft) gives the 6-DOF one's rough-runway figures: why the shipped
+/// single-aisle rough runway is the 3-DOF case. The two shipped files,
+/// `single_aisle_rough_runway` and `single_aisle_rough_runway_6dof` (the same gear, with
+/// the 6-DOF aircraft file of the same JSBSim data — mass, CG, pitch inertia and
+/// aerodynamics alike — and the steered nose), 4 s at 70 m/s on the class A profile, both
+/// at rtol 1e-8 and atol 1e-10 (the integration error out of the comparison): every leg's
+/// peak vertical and drag loads, load factors, stroke and tyre deflection and the CG's and
+/// cockpit's RMS and peak accelerations agree within 0.05 % (the full 2 km: 0.02 %, the
+/// largest the mains' tyre deflection, which the 6-DOF twin wheels' spacing along the axle
+/// changes by microns). The 3-DOF side loads are zero, and the turn is straight.
 #[test]
 fn a_three_dof_straight_roll_gives_the_six_dof_rough_runway_figures() {
     let o = ["scenario.speed=70", "scenario.duration=4", "scenario.window=3", "solver.rtol=1e-8", "solver.atol=1e-10"];
-    let six = run(&load("single_aisle_rough_runway", &o));
-    let dir = tempfile::tempdir().unwrap();
-    let src = std::fs::read_to_string(root().join("studies/configs/single_aisle_rough_runway.toml")).unwrap();
-    assert!(src.contains("single_aisle_6dof.toml"));
-    let text: String = src
-        .replace("single_aisle_6dof.toml", "single_aisle.toml")
-        .replace("../components", &root().join("studies/components").display().to_string())
-        .lines()
-        .filter(|l| !l.starts_with("steering = "))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let p = dir.path().join("three_dof.toml");
-    std::fs::write(&p, text).unwrap();
-    let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
-    let cfg = gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"));
+    let six = run(&load("single_aisle_rough_runway_6dof", &o));
+    let cfg = load("single_aisle_rough_runway", &o);
     assert_eq!(assemble(&cfg).unwrap().airframe.lateral_velocity_index(), None);
+    assert!(assemble(&load("single_aisle_rough_runway_6dof", &o)).unwrap().airframe.lateral_velocity_index().is_some());
     let three = run(&cfg);
     let mut compared = 0;
     for leg in ["nose", "left_main", "right_main"] {

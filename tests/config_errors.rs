@@ -373,8 +373,8 @@ fn a_taxi_checks_only_the_instants_it_uses() {
     let o = |extra: &[&str]| -> Vec<String> {
         ["scenario.duration=1", "scenario.window=0.5"].iter().chain(extra).map(|s| s.to_string()).collect()
     };
-    gearsim::config::load(&example("single_aisle_rough_runway"), &o(&[])).unwrap_or_else(|e| panic!("{e}"));
-    let e = gearsim::config::load(&example("single_aisle_rough_runway"), &o(&["scenario.kick_torque=500"])).unwrap_err().to_string();
+    gearsim::config::load(&example("single_aisle_rough_runway_6dof"), &o(&[])).unwrap_or_else(|e| panic!("{e}"));
+    let e = gearsim::config::load(&example("single_aisle_rough_runway_6dof"), &o(&["scenario.kick_torque=500"])).unwrap_err().to_string();
     assert!(e.contains("scenario.kick_at") && e.contains("must lie in [0, 1]") && !e.contains("steer_at"), "{e}");
 }
 
@@ -396,9 +396,9 @@ fn a_three_dof_taxi_refuses_a_turn_and_a_kick() {
             "{e}"
         );
     }
-    // The single-aisle's rough runway, its steered nose kept, on its 3-DOF aircraft file.
+    // The single-aisle's 6-DOF rough runway, its steered nose kept, on its 3-DOF aircraft file.
     let dir = tempfile::tempdir().unwrap();
-    let src = std::fs::read_to_string(example("single_aisle_rough_runway")).unwrap();
+    let src = std::fs::read_to_string(example("single_aisle_rough_runway_6dof")).unwrap();
     let components = root().join("studies/components").display().to_string();
     let p = dir.path().join("three_dof_steered.toml");
     std::fs::write(&p, src.replace("single_aisle_6dof.toml", "single_aisle.toml").replace("../components", &components)).unwrap();
