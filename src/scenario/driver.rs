@@ -162,7 +162,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
         // friction the evaluation at the step's end found.
         let switching = sim.model.has_stick() && {
             stepper.evaluate_current(sim);
-            sim.switch_friction(stepper.state(), false)
+            sim.switch_friction(false)
         };
         if switching && passes > 0 {
             match between.as_ref().filter(|b| b.end_at == Some(t)) {
@@ -177,7 +177,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
         }
         let mut jumped = sim.apply_events(t, stepper.state()) > 0;
         if switching {
-            sim.switch_friction(stepper.state(), true);
+            sim.switch_friction(true);
             jumped = true;
         }
         if !sim.ws.controllers.is_empty() {
@@ -382,12 +382,11 @@ impl EventFunctions for Located {
             g_contacts[k + 2] = if self.sliding[j] != 0 { kin.stroke_rate } else { 1.0 };
             k += 3;
             let mut deepest = f64::NEG_INFINITY;
-            for w in &leg.wheels {
-                let d = m.tyre_deflection(leg, w, &body, &kin, x);
+            m.tyre_deflections(leg, &body, &kin, x, |d| {
                 g_contacts[k] = d;
                 deepest = deepest.max(d);
                 k += 1;
-            }
+            });
             self.deflection[j] = deepest;
             self.stroke[j] = kin.stroke;
         }

@@ -940,6 +940,25 @@ impl Model {
         w.tyre.radius + r.z + self.runway.profile(r.x, r.y).0
     }
 
+    /// [`Self::tyre_deflection`] of each of the leg's wheels in turn, the runway read once
+    /// per wheel centre: a leg's wheels share their axle's (a bogie's, their axle's), so
+    /// its twins read the same elevation — the same bits, in a half or a quarter of the
+    /// look-ups.
+    #[inline]
+    pub fn tyre_deflections(&self, leg: &LegNode, body: &BodyMotion, kin: &LegKinematics, x: &[f64], mut each: impl FnMut(f64)) {
+        let mut under: Option<([u64; 2], f64)> = None;
+        for w in &leg.wheels {
+            let (r, _) = self.wheel_centre(leg, w, body, kin, x);
+            let at = [r.x.to_bits(), r.y.to_bits()];
+            let h = match under {
+                Some((seen, h)) if seen == at => h,
+                _ => self.runway.profile(r.x, r.y).0,
+            };
+            under = Some((at, h));
+            each(w.tyre.radius + r.z + h);
+        }
+    }
+
     /// The lowest tyre bottom of all legs (m, earth z, down positive) at state x, less the
     /// runway's elevation under it: ≥ 0 where a tyre touches.
     pub fn lowest_tyre(&self, x: &[f64]) -> f64 {
@@ -947,9 +966,7 @@ impl Model {
         let mut lowest = f64::NEG_INFINITY;
         for leg in &self.legs {
             let kin = self.leg_kinematics(leg, &body, x);
-            for w in &leg.wheels {
-                lowest = lowest.max(self.tyre_deflection(leg, w, &body, &kin, x));
-            }
+            self.tyre_deflections(leg, &body, &kin, x, |d| lowest = lowest.max(d));
         }
         lowest
     }
@@ -1001,7 +1018,9 @@ impl Model {
         let body = self.airframe.motion(&x[self.airframe_offset..]);
         for (k, leg) in self.legs.iter().enumerate() {
             let kin = self.leg_kinematics(leg, &body, x);
-            deflection[k] = leg.wheels.iter().map(|w| self.tyre_deflection(leg, w, &body, &kin, x)).fold(f64::NEG_INFINITY, f64::max);
+            let mut deepest = f64::NEG_INFINITY;
+            self.tyre_deflections(leg, &body, &kin, x, |d| deepest = deepest.max(d));
+            deflection[k] = deepest;
             stroke[k] = kin.stroke;
         }
     }
@@ -1150,20 +1169,19 @@ impl Sim {
     /// adaptive integrators locate that instant: its rate is one of their contact
     /// functions) is held — its clamp then decides whether the friction holds it or it
     /// slides back at once — and a held strut that has broken out slides
-    /// ([`stick::next_mode`]; its friction read from the last evaluation, at (t, x)).
-    /// Whether a mode changes (the integrator restarts there); `apply` false only asks.
-    /// Reads the legs' kinematics only.
-    pub fn switch_friction(&mut self, x: &[f64], apply: bool) -> bool {
+    /// ([`stick::next_mode`]). It reads the last evaluation — each strut's closure rate
+    /// and friction there — which the caller makes be at the present point. Whether a
+    /// mode changes (the integrator restarts there); `apply` false only asks.
+    pub fn switch_friction(&mut self, apply: bool) -> bool {
         let m = &*self.model;
         if !m.has_stick() {
             return false;
         }
-        let body = m.airframe.motion(&x[m.airframe_offset..]);
         let mut changed = false;
-        for ((leg, mode), ev) in m.legs.iter().zip(self.ws.stick_mode.iter_mut()).zip(&self.ws.scratch.legs) {
+        let ws = &mut self.ws;
+        for ((leg, mode), ev) in m.legs.iter().zip(ws.stick_mode.iter_mut()).zip(&ws.scratch.legs) {
             if leg.stick.is_some() {
-                let (f, limit) = (ev.oleo.friction, ev.oleo.friction_limit);
-                let next = stick::next_mode(*mode, m.leg_kinematics(leg, &body, x).stroke_rate, f, limit);
+                let next = stick::next_mode(*mode, ev.oleo.stroke_rate, ev.oleo.friction, ev.oleo.friction_limit);
                 changed |= next != *mode;
                 if apply {
                     *mode = next;
