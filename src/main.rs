@@ -30,6 +30,18 @@ use clap::{Parser, Subcommand};
 /// ground handling), rigid_body (6-DOF), each whole aircraft optionally flexible with
 /// [[modes]].
 ///
+/// A configuration's sections: `name` and `description`; `aircraft` and `runway` (their
+/// component files); `[gear.<leg>]` for each leg (`attachment`, `oleo`, `structure`, `tyre`
+/// or `[gear.<leg>.tyre_at]`, `wheel`, `wheel_count`, and where fitted `brake`,
+/// `brake_hydraulics`, `steering`, `bogie`; `mirror_of` copies another leg mirrored);
+/// `[scenario]` (its `kind` and that scenario's settings); `[solver]` (`method` = dopri5,
+/// the default, auto, rosenbrock or rk4, with `rtol`, `atol`, `step`, `rows_per_step`,
+/// `max_steps`); `[output]` (`every`, `channels`, `plots`); `[[events]]` (an input set,
+/// ramped or swept at a time, distance, speed, contact or pitch); `[antiskid]` (the law of
+/// every braked leg) and `[autobrake]`; `[strut_friction]` (`law` = regularised or stick,
+/// `stick_time`) for every leg's oleo. `gearsim check` validates one, `gearsim channels`
+/// lists its outputs.
+///
 /// Exit codes: 0 success; 1 an error (a file that cannot be written, say); 2 invalid
 /// input (every problem is listed with its file, field, value and rule); 3 a study case
 /// failed (with --fail-on-case-error); 4 a study dataset is incomplete; 5 a single run
