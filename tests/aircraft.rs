@@ -1221,6 +1221,75 @@ fn measured_profile_is_the_bump_it_samples() {
     assert!(a.metric("cockpit_vertical_acceleration_peak") > 0.02, "the bump is felt: {}", a.metric("cockpit_vertical_acceleration_peak"));
 }
 
+/// A measured profile whose tracks differ either side of the centreline rolls the
+/// aircraft, which is what the 6-DOF rough-runway file is for: a (1 − cos) bump 10 m long
+/// and 30 mm high under the left gear line's track only (CSV columns `left` and `right`,
+/// at the mains' y = ∓3.668 m), crossed at 20 m/s by the shipped 6-DOF single-aisle
+/// (rtol 1e-7, atol 1e-8), loads the left main harder than the right (its peak vertical
+/// load over the right's peak: more than 3 %) and rolls the aircraft away from it, right
+/// wing down (its roll angle past +0.1°, three times any swing back; 0.20° and −0.03°
+/// found); the same bump under both tracks loads the mains alike (within 1e-6) with the
+/// roll at rest (below 1e-6°). The 3-DOF file refuses the two-track profile
+/// (`config_errors`).
+#[test]
+fn a_profile_that_differs_across_rolls_the_six_dof_aircraft() {
+    let dir = tempfile::tempdir().unwrap();
+    let (start, length, height) = (120.0, 10.0, 0.03);
+    let mut csv = String::from("distance,left,right,both\n");
+    for k in 0..=1200 {
+        let x = k as f64 * 0.25;
+        let r = x - start;
+        let h = if r > 0.0 && r < length { 0.5 * height * (1.0 - (std::f64::consts::TAU * r / length).cos()) } else { 0.0 };
+        csv.push_str(&format!("{x},{h},0,{h}\n"));
+    }
+    std::fs::write(dir.path().join("two_tracks.csv"), csv).unwrap();
+    let runway = |name: &str, right: &str| {
+        let text = format!(
+            "friction_scale = 1.0\n[measured]\nfile = \"two_tracks.csv\"\ntracks = [{{ column = \"{}\", y = -3.668 }}, {{ column = \"{right}\", y = 3.668 }}]\n",
+            if right == "both" { "both" } else { "left" }
+        );
+        std::fs::write(dir.path().join(name), text).unwrap();
+    };
+    runway("one_side.toml", "right");
+    runway("both_sides.toml", "both");
+    let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway_6dof")).unwrap();
+    let ran = |runway: &str| {
+        let text = src
+            .replace("../components/runway/rough_runway_class_a.toml", &dir.path().join(runway).display().to_string())
+            .replace("../components", &root().join("studies/components").display().to_string());
+        let p = dir.path().join(format!("case_{runway}"));
+        std::fs::write(&p, text).unwrap();
+        let o: Vec<String> = [
+            "scenario.speed=20",
+            "scenario.duration=8",
+            "scenario.window=7",
+            "solver.rtol=1e-7",
+            "solver.atol=1e-8",
+            "output.channels=[\"aircraft.roll\"]",
+        ]
+        .map(String::from)
+        .to_vec();
+        run(&gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}")))
+    };
+    let (one, both) = (ran("one_side.toml"), ran("both_sides.toml"));
+    let peaks = |r: &crate::common::Ran| (r.metric("left_main_peak_vertical_load"), r.metric("right_main_peak_vertical_load"));
+    let (roll_range, (l1, r1), (l2, r2)) = (
+        |r: &crate::common::Ran| {
+            let roll = column(r, "aircraft.roll");
+            (roll.iter().fold(f64::INFINITY, |a, &b| a.min(b)), roll.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)))
+        },
+        peaks(&one),
+        peaks(&both),
+    );
+    eprintln!("one-sided bump: mains {l1} and {r1} N, roll {:?}°; under both: {l2} and {r2} N", roll_range(&one));
+    assert!(l1 > 1.03 * r1, "one-sided bump: left main {l1} N against right {r1} N");
+    assert!((l2 / r2 - 1.0).abs() < 1e-6, "bump under both: left main {l2} N against right {r2} N");
+    let (lo, hi) = roll_range(&one);
+    assert!(hi > 0.1 && hi > 3.0 * lo.abs(), "one-sided bump: roll {lo}° to {hi}°");
+    let (lo, hi) = roll_range(&both);
+    assert!(lo.abs() < 1e-6 && hi.abs() < 1e-6, "bump under both: roll {lo}° to {hi}°");
+}
+
 /// The shipped take-off: released at full thrust, rotated at V_R = 70 m/s, the aircraft
 /// lifts off above V_R and where its lift carries it — at the instant the last tyre leaves
 /// the runway the lift and the thrust's vertical part, (L + T·sin θ), are the whole

@@ -378,6 +378,46 @@ fn a_taxi_checks_only_the_instants_it_uses() {
     assert!(e.contains("scenario.kick_at") && e.contains("must lie in [0, 1]") && !e.contains("steer_at"), "{e}");
 }
 
+/// A 3-DOF aircraft has no roll freedom, so a measured profile that differs either side
+/// of the centreline is refused on it, naming the runway file, `measured.tracks` with the
+/// tracks, and the way out; the same profile with each track mirrored (one column at
+/// ±y) is accepted, and so is the asymmetric one on the 6-DOF file.
+#[test]
+fn a_three_dof_aircraft_refuses_a_profile_that_differs_across() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tracks.csv"), "distance,left,right\n0,0,0\n100,0.01,0\n200,0,0\n").unwrap();
+    let runway = |name: &str, right: &str| {
+        let p = dir.path().join(name);
+        let text = format!(
+            "friction_scale = 1.0\n[measured]\nfile = \"tracks.csv\"\ntracks = [{{ column = \"left\", y = -3.668 }}, {{ column = \"{right}\", y = 3.668 }}]\n"
+        );
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let (asymmetric, mirrored) = (runway("asymmetric.toml", "right"), runway("mirrored.toml", "left"));
+    let components = root().join("studies/components").display().to_string();
+    let load = |config: &str, runway: &std::path::Path| {
+        let src = std::fs::read_to_string(example(config)).unwrap();
+        let text = src
+            .replace("../components/runway/rough_runway_class_a.toml", &runway.display().to_string())
+            .replace("../components", &components);
+        let p = dir.path().join(format!("{config}_{}", runway.file_name().unwrap().to_string_lossy()));
+        std::fs::write(&p, text).unwrap();
+        gearsim::config::load(&p, &[])
+    };
+    let e = load("single_aisle_rough_runway", &asymmetric).unwrap_err().to_string();
+    assert!(
+        e.contains(&asymmetric.display().to_string())
+            && e.contains("measured.tracks")
+            && e.contains("left at y = -3.668 m, right at y = 3.668 m")
+            && e.contains("no roll freedom")
+            && e.contains("kind = \"five_dof\" or \"rigid_body\""),
+        "{e}"
+    );
+    load("single_aisle_rough_runway", &mirrored).unwrap_or_else(|e| panic!("{e}"));
+    load("single_aisle_rough_runway_6dof", &asymmetric).unwrap_or_else(|e| panic!("{e}"));
+}
+
 /// The wide-body's 3-DOF airframe runs a taxi as a straight roll (its rough runway); a
 /// steering command or a yaw kick on it is refused by name, since only a 5- or 6-DOF
 /// airframe can turn, and so is a steering component on one of its legs (whose swivel

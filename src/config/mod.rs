@@ -1320,6 +1320,19 @@ fn build(path: &Path, doc: Value, loader: &Loader, overrides: Vec<String>) -> Re
             rule: "controls brakes: give at least one leg a brake".into(),
         });
     }
+    // Nor can it roll: a measured profile that differs either side of the centreline would
+    // load its left and right legs unequally with nothing to roll it.
+    if let (Some(a), Some(m)) = (&aircraft, runway.as_ref().and_then(|r| r.measured.as_ref())) {
+        if a.kind() == "longitudinal" && !m.is_symmetric() {
+            let tracks: Vec<String> = m.tracks.iter().map(|t| format!("{} at y = {} m", t.column, t.y)).collect();
+            errors.push(ConfigError::Invalid {
+                file: file("runway"),
+                field: "measured.tracks".into(),
+                value: format!("[{}]", tracks.join(", ")),
+                rule: "differ either side of the centreline, which rolls the aircraft, and a 3-DOF aircraft (kind = \"longitudinal\") has no roll freedom: give every gear line one track, or each track its mirror at −y, or use kind = \"five_dof\" or \"rigid_body\"".into(),
+            });
+        }
+    }
     if let (Some(a), Some(sc), Some(so)) = (&aircraft, &scenario, &solver) {
         let components_ok = errors.is_empty();
         cross_checks(&legs, a, sc, so, components_ok, path, &file, &mut errors);

@@ -284,6 +284,14 @@ pub fn inverse_fft(re: &mut [f64], im: &mut [f64]) {
 }
 
 impl MeasuredProfile {
+    /// Whether the profile is the same either side of the centreline: one track, which
+    /// every gear line reads, or each track's column also at its mirrored lateral position
+    /// (a track on the centreline mirrors itself). Only then can a symmetric aircraft roll
+    /// over it without rolling.
+    pub fn is_symmetric(&self) -> bool {
+        self.tracks.len() <= 1 || self.tracks.iter().all(|t| self.tracks.iter().any(|m| m.column == t.column && m.y == -t.y))
+    }
+
     /// Tabulates the CSV's `text` (read by the configuration from `path`, which the errors
     /// name with the row or column and the rule).
     pub fn parse(&self, text: &str, path: &Path) -> Result<BuiltProfile, (String, String, String)> {
