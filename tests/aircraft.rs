@@ -11,7 +11,7 @@ use gearsim::scenario::driver::Quiet;
 use gearsim::scenario::{run::assemble, simulate, RunStatus, Scenario, ScenarioSpec, Solver};
 use gearsim::system::{Model, Sim};
 
-use crate::common::{column, load, root, run};
+use crate::common::{column, load, load_on_runway, root, run};
 
 const EXAMPLE: &str = "single_aisle_touchdown_3p05";
 
@@ -1188,9 +1188,7 @@ fn measured_profile_is_the_bump_it_samples() {
     let mut csv = String::from("# a sampled (1 - cos) bump\ndistance,elevation\n");
     for k in 0..=1200 {
         let x = k as f64 * 0.25;
-        let r = x - start;
-        let h = if r > 0.0 && r < length { 0.5 * height * (1.0 - (std::f64::consts::TAU * r / length).cos()) } else { 0.0 };
-        csv.push_str(&format!("{x},{h}\n"));
+        csv.push_str(&format!("{x},{}\n", one_minus_cos(x, start, length, height)));
     }
     std::fs::write(dir.path().join("bump.csv"), csv).unwrap();
     std::fs::write(dir.path().join("measured.toml"), "friction_scale = 1.0\n[measured]\nfile = \"bump.csv\"\n").unwrap();
@@ -1199,17 +1197,9 @@ fn measured_profile_is_the_bump_it_samples() {
         format!("friction_scale = 1.0\n[[bumps]]\nstart = {start}\nlength = {length}\nheight = {height}\n"),
     )
     .unwrap();
-    let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
     let ran = |runway: &str| {
-        let text = src
-            .replace("../components/runway/rough_runway_class_a.toml", &dir.path().join(runway).display().to_string())
-            .replace("../components", &root().join("studies/components").display().to_string());
-        let p = dir.path().join(format!("case_{runway}"));
-        std::fs::write(&p, text).unwrap();
-        let o: Vec<String> = ["scenario.speed=20", "scenario.duration=8", "scenario.window=7", "solver.rtol=1e-7", "solver.atol=1e-8"]
-            .map(String::from)
-            .to_vec();
-        run(&gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}")))
+        let o = ["scenario.speed=20", "scenario.duration=8", "scenario.window=7", "solver.rtol=1e-7", "solver.atol=1e-8"];
+        run(&load_on_runway("single_aisle_rough_runway", &dir.path().join(runway), dir.path(), &o).unwrap_or_else(|e| panic!("{e}")))
     };
     let (m, a) = (ran("measured.toml"), ran("analytic.toml"));
     for name in
@@ -1223,8 +1213,8 @@ fn measured_profile_is_the_bump_it_samples() {
 
 /// A measured profile whose tracks differ either side of the centreline rolls the
 /// aircraft, which is what the 6-DOF rough-runway file is for: a (1 − cos) bump 10 m long
-/// and 30 mm high under the left gear line's track only (CSV columns `left` and `right`,
-/// at the mains' y = ∓3.668 m), crossed at 20 m/s by the shipped 6-DOF single-aisle
+/// and 30 mm high under the left gear line's track only (CSV columns `bump` and `flat`
+/// under the mains' lines, y = ∓3.668 m), crossed at 20 m/s by the shipped 6-DOF single-aisle
 /// (rtol 1e-7, atol 1e-8), loads the left main harder than the right (its peak vertical
 /// load over the right's peak: more than 3 %) and rolls the aircraft away from it, right
 /// wing down (its roll angle past +0.1°, three times any swing back; 0.20° and −0.03°
@@ -1234,60 +1224,84 @@ fn measured_profile_is_the_bump_it_samples() {
 #[test]
 fn a_profile_that_differs_across_rolls_the_six_dof_aircraft() {
     let dir = tempfile::tempdir().unwrap();
-    let (start, length, height) = (120.0, 10.0, 0.03);
-    let mut csv = String::from("distance,left,right,both\n");
+    let mut csv = String::from("distance,bump,flat\n");
     for k in 0..=1200 {
         let x = k as f64 * 0.25;
-        let r = x - start;
-        let h = if r > 0.0 && r < length { 0.5 * height * (1.0 - (std::f64::consts::TAU * r / length).cos()) } else { 0.0 };
-        csv.push_str(&format!("{x},{h},0,{h}\n"));
+        csv.push_str(&format!("{x},{},0\n", one_minus_cos(x, 120.0, 10.0, 0.03)));
     }
     std::fs::write(dir.path().join("two_tracks.csv"), csv).unwrap();
-    let runway = |name: &str, right: &str| {
-        let text = format!(
-            "friction_scale = 1.0\n[measured]\nfile = \"two_tracks.csv\"\ntracks = [{{ column = \"{}\", y = -3.668 }}, {{ column = \"{right}\", y = 3.668 }}]\n",
-            if right == "both" { "both" } else { "left" }
-        );
-        std::fs::write(dir.path().join(name), text).unwrap();
-    };
-    runway("one_side.toml", "right");
-    runway("both_sides.toml", "both");
-    let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway_6dof")).unwrap();
-    let ran = |runway: &str| {
-        let text = src
-            .replace("../components/runway/rough_runway_class_a.toml", &dir.path().join(runway).display().to_string())
-            .replace("../components", &root().join("studies/components").display().to_string());
-        let p = dir.path().join(format!("case_{runway}"));
-        std::fs::write(&p, text).unwrap();
-        let o: Vec<String> = [
+    // The runway with the given columns under the left and the right gear line.
+    let ran = |name: &str, left: &str, right: &str| {
+        let runway = dir.path().join(name);
+        let tracks = format!("[{{ column = \"{left}\", y = -3.668 }}, {{ column = \"{right}\", y = 3.668 }}]");
+        std::fs::write(&runway, format!("friction_scale = 1.0\n[measured]\nfile = \"two_tracks.csv\"\ntracks = {tracks}\n")).unwrap();
+        let o = [
             "scenario.speed=20",
             "scenario.duration=8",
             "scenario.window=7",
             "solver.rtol=1e-7",
             "solver.atol=1e-8",
             "output.channels=[\"aircraft.roll\"]",
-        ]
-        .map(String::from)
-        .to_vec();
-        run(&gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}")))
+        ];
+        let r = run(&load_on_runway("single_aisle_rough_runway_6dof", &runway, dir.path(), &o).unwrap_or_else(|e| panic!("{e}")));
+        let roll = column(&r, "aircraft.roll");
+        let range = (roll.iter().fold(f64::INFINITY, |a, &b| a.min(b)), roll.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)));
+        (r.metric("left_main_peak_vertical_load"), r.metric("right_main_peak_vertical_load"), range)
     };
-    let (one, both) = (ran("one_side.toml"), ran("both_sides.toml"));
-    let peaks = |r: &crate::common::Ran| (r.metric("left_main_peak_vertical_load"), r.metric("right_main_peak_vertical_load"));
-    let (roll_range, (l1, r1), (l2, r2)) = (
-        |r: &crate::common::Ran| {
-            let roll = column(r, "aircraft.roll");
-            (roll.iter().fold(f64::INFINITY, |a, &b| a.min(b)), roll.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)))
-        },
-        peaks(&one),
-        peaks(&both),
-    );
-    eprintln!("one-sided bump: mains {l1} and {r1} N, roll {:?}°; under both: {l2} and {r2} N", roll_range(&one));
+    let (l1, r1, (lo, hi)) = ran("one_side.toml", "bump", "flat");
+    eprintln!("one-sided bump: mains {l1} and {r1} N, roll {lo}° to {hi}°");
     assert!(l1 > 1.03 * r1, "one-sided bump: left main {l1} N against right {r1} N");
-    assert!((l2 / r2 - 1.0).abs() < 1e-6, "bump under both: left main {l2} N against right {r2} N");
-    let (lo, hi) = roll_range(&one);
     assert!(hi > 0.1 && hi > 3.0 * lo.abs(), "one-sided bump: roll {lo}° to {hi}°");
-    let (lo, hi) = roll_range(&both);
+    let (l2, r2, (lo, hi)) = ran("both_sides.toml", "bump", "bump");
+    assert!((l2 / r2 - 1.0).abs() < 1e-6, "bump under both: left main {l2} N against right {r2} N");
     assert!(lo.abs() < 1e-6 && hi.abs() < 1e-6, "bump under both: roll {lo}° to {hi}°");
+}
+
+/// The contact functions read the runway once per wheel centre (`Model::tyre_deflections`):
+/// at the trimmed ground start of the wide-body on class A — its bogies' fore and aft axles
+/// on different ground, its nose's twins on one axle — and of the single-aisle, every
+/// wheel's deflection is its own `Model::tyre_deflection`, bit for bit, and a bogie's two
+/// axles read different ground.
+#[test]
+fn tyre_deflections_read_the_runway_under_each_wheel_centre() {
+    for name in ["wide_body_rough_runway", "single_aisle_rough_runway"] {
+        let cfg = load(name, &["scenario.duration=1", "scenario.window=0.5"]);
+        let model = assemble(&cfg).unwrap();
+        let mut sim = Sim::new(model.clone());
+        let ScenarioSpec::Taxi(s) = &cfg.scenario else { unreachable!() };
+        let (mut x, _) = s.initial_state(&mut sim).unwrap();
+        // 500 m down the runway, where the profile is rough under every axle.
+        x[model.airframe_offset] += 500.0;
+        for leg in &model.legs {
+            x[leg.axle_offset] += 500.0;
+        }
+        let body = model.airframe.motion(&x[model.airframe_offset..]);
+        for leg in &model.legs {
+            let kin = model.leg_kinematics(leg, &body, &x);
+            let mut each = Vec::new();
+            model.tyre_deflections(leg, &body, &kin, &x, |d| each.push(d));
+            let one: Vec<f64> = leg.wheels.iter().map(|w| model.tyre_deflection(leg, w, &body, &kin, &x)).collect();
+            assert_eq!(
+                each.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                one.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                "{name} {}",
+                leg.name
+            );
+            if leg.bogie.is_some() {
+                assert_ne!(each.first(), each.last(), "{name} {}: a bogie's axles on one patch of ground", leg.name);
+            }
+        }
+    }
+}
+
+/// The height of a (1 − cos) bump `length` long and `height` high from `start`, at x.
+fn one_minus_cos(x: f64, start: f64, length: f64, height: f64) -> f64 {
+    let r = x - start;
+    if r > 0.0 && r < length {
+        0.5 * height * (1.0 - (std::f64::consts::TAU * r / length).cos())
+    } else {
+        0.0
+    }
 }
 
 /// The shipped take-off: released at full thrust, rotated at V_R = 70 m/s, the aircraft
@@ -1378,15 +1392,10 @@ fn rejected_takeoff_stops_on_its_brakes() {
 #[test]
 fn measured_profile_file_errors_name_the_file_and_row() {
     let dir = tempfile::tempdir().unwrap();
-    let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
     let try_runway = |runway: &str| {
-        std::fs::write(dir.path().join("runway.toml"), runway).unwrap();
-        let text = src
-            .replace("../components/runway/rough_runway_class_a.toml", &dir.path().join("runway.toml").display().to_string())
-            .replace("../components", &root().join("studies/components").display().to_string());
-        let p = dir.path().join("case.toml");
-        std::fs::write(&p, text).unwrap();
-        gearsim::config::load(&p, &[]).err().map(|e| e.to_string()).unwrap_or_default()
+        let p = dir.path().join("runway.toml");
+        std::fs::write(&p, runway).unwrap();
+        load_on_runway("single_aisle_rough_runway", &p, dir.path(), &[]).err().map(|e| e.to_string()).unwrap_or_default()
     };
     let e = try_runway("friction_scale = 1.0\n[measured]\nfile = \"nope.csv\"\n");
     assert!(e.contains("runway.toml") && e.contains("measured.file") && e.contains("nope.csv"), "{e}");

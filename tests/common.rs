@@ -79,6 +79,21 @@ pub fn load_with(name: &str, extra: &str, overrides: &[&str]) -> (tempfile::Temp
     (dir, cfg)
 }
 
+/// A shipped configuration on another runway file (its `runway = ` line pointed at
+/// `runway`), written into `dir` with its component paths made absolute, and loaded with
+/// the overrides.
+pub fn load_on_runway(name: &str, runway: &Path, dir: &Path, overrides: &[&str]) -> Result<Config, config::ConfigError> {
+    let src = std::fs::read_to_string(example(name)).unwrap();
+    let line = src.lines().find(|l| l.starts_with("runway = ")).unwrap_or_else(|| panic!("{name} names no runway"));
+    let text = src
+        .replace(line, &format!("runway = \"{}\"", runway.display()))
+        .replace("../components", &root().join("studies/components").display().to_string());
+    let p = dir.join(format!("{name}_on_{}", runway.file_name().unwrap().to_string_lossy()));
+    std::fs::write(&p, text).unwrap();
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    config::load(&p, &o)
+}
+
 /// Copies studies/ into a temporary folder so a test can break one file.
 pub fn scratch_studies() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();

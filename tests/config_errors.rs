@@ -1,7 +1,7 @@
 //! Bad input: every class of configuration error gives a message naming the file, the
 //! field, the value and the rule, exit code 2, and writes nothing.
 
-use crate::common::{edit, example, gearsim, root, scratch_studies};
+use crate::common::{edit, example, gearsim, load_on_runway, root, scratch_studies};
 
 /// Runs `gearsim run` on the (broken) spin-up example in a scratch copy; returns stderr
 /// after checking the exit code and that no results folder was created.
@@ -395,16 +395,7 @@ fn a_three_dof_aircraft_refuses_a_profile_that_differs_across() {
         p
     };
     let (asymmetric, mirrored) = (runway("asymmetric.toml", "right"), runway("mirrored.toml", "left"));
-    let components = root().join("studies/components").display().to_string();
-    let load = |config: &str, runway: &std::path::Path| {
-        let src = std::fs::read_to_string(example(config)).unwrap();
-        let text = src
-            .replace("../components/runway/rough_runway_class_a.toml", &runway.display().to_string())
-            .replace("../components", &components);
-        let p = dir.path().join(format!("{config}_{}", runway.file_name().unwrap().to_string_lossy()));
-        std::fs::write(&p, text).unwrap();
-        gearsim::config::load(&p, &[])
-    };
+    let load = |config: &str, runway: &std::path::Path| load_on_runway(config, runway, dir.path(), &[]);
     let e = load("single_aisle_rough_runway", &asymmetric).unwrap_err().to_string();
     assert!(
         e.contains(&asymmetric.display().to_string())

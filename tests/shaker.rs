@@ -110,34 +110,16 @@ fn sinusoidal_runway_response_is_the_linearised_frequency_response() {
         format!("friction_scale = 1.0\n[[sinusoids]]\nstart = {start}\nwavelength = {lambda}\namplitude = {a}\ncycles = 200\n"),
     )
     .unwrap();
-    let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
-    let line = src.lines().find(|l| l.starts_with("runway = ")).unwrap();
-    let text = src
-        .replace(line, &format!("runway = \"{}\"", runway.display()))
-        .replace("../components", &crate::common::root().join("studies/components").display().to_string());
-    let p = dir.path().join("case.toml");
-    std::fs::write(&p, text).unwrap();
-    let o: Vec<String> = [
-        format!("scenario.speed={speed}"),
-        "scenario.duration=40".into(),
-        "scenario.window=2".into(),
-        "solver.rtol=1e-9".into(),
-        "output.every=1".into(),
-    ]
-    .to_vec();
-    let cfg = gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"));
+    let speed_set = format!("scenario.speed={speed}");
+    let o = [speed_set.as_str(), "scenario.duration=40", "scenario.window=2", "solver.rtol=1e-9", "output.every=1"];
+    let cfg = crate::common::load_on_runway("single_aisle_rough_runway", &runway, dir.path(), &o).unwrap_or_else(|e| panic!("{e}"));
     let legs = ["nose", "left_main", "right_main"];
     let outputs: Vec<String> = legs.iter().map(|l| format!("gear.{l}.vertical_load")).collect();
     // About the steady roll the run settles to (the autothrottle's thrust, the struts where
     // their friction holds them): the same aircraft on the flat runway, 20 s on.
     let flat = dir.path().join("flat.toml");
     std::fs::write(&flat, "friction_scale = 1.0\n").unwrap();
-    let flat_cfg = {
-        let t = std::fs::read_to_string(&p).unwrap().replace(&runway.display().to_string(), &flat.display().to_string());
-        let q = dir.path().join("flat_case.toml");
-        std::fs::write(&q, t).unwrap();
-        gearsim::config::load(&q, &o).unwrap_or_else(|e| panic!("{e}"))
-    };
+    let flat_cfg = crate::common::load_on_runway("single_aisle_rough_runway", &flat, dir.path(), &o).unwrap_or_else(|e| panic!("{e}"));
     let lin = linearise_case(&flat_cfg, Some(20.0), &outputs).unwrap();
     let r = run(&cfg);
     let m = &r.model;
@@ -189,25 +171,12 @@ fn fit_sine(t: &[f64], y: &[f64], w: f64, from: f64) -> (f64, f64) {
 fn bump_response_peaks_where_the_linearisation_puts_it() {
     let (a, lambda) = (1e-4, 20.0);
     let dir = tempfile::tempdir().unwrap();
-    let src = std::fs::read_to_string(crate::common::example("single_aisle_rough_runway")).unwrap();
-    let line = src.lines().find(|l| l.starts_with("runway = ")).unwrap().to_string();
-    let components = crate::common::root().join("studies/components").display().to_string();
     let case = |name: &str, runway: &str, speed: f64, duration: f64| {
         let rw = dir.path().join(format!("{name}_runway.toml"));
         std::fs::write(&rw, runway).unwrap();
-        let text = src.replace(&line, &format!("runway = \"{}\"", rw.display())).replace("../components", &components);
-        let p = dir.path().join(format!("{name}.toml"));
-        std::fs::write(&p, text).unwrap();
-        let o: Vec<String> = [
-            format!("scenario.speed={speed}"),
-            format!("scenario.duration={duration}"),
-            "scenario.window=1".into(),
-            "solver.rtol=1e-8".into(),
-            "output.every=1".into(),
-            "output.channels=[\"aircraft.z\"]".into(),
-        ]
-        .to_vec();
-        gearsim::config::load(&p, &o).unwrap_or_else(|e| panic!("{e}"))
+        let (v, d) = (format!("scenario.speed={speed}"), format!("scenario.duration={duration}"));
+        let o = [v.as_str(), d.as_str(), "scenario.window=1", "solver.rtol=1e-8", "output.every=1", "output.channels=[\"aircraft.z\"]"];
+        crate::common::load_on_runway("single_aisle_rough_runway", &rw, dir.path(), &o).unwrap_or_else(|e| panic!("{e}"))
     };
     let out = "aircraft.z".to_string();
     let (mut sim_peaks, mut lin_peaks) = (Vec::new(), Vec::new());

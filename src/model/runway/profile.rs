@@ -393,6 +393,23 @@ impl RandomProfile {
 pub(crate) mod tests {
     use super::*;
 
+    /// A measured profile is the same either side of the centreline with one track (every
+    /// gear line reads it, wherever it lies) or with each column at ±y (one on the
+    /// centreline mirrors itself), and not with a column at y alone or two columns at ±y.
+    #[test]
+    fn measured_profile_symmetry() {
+        let m = |tracks: &[(&str, f64)]| MeasuredProfile {
+            file: "p.csv".into(),
+            tracks: tracks.iter().map(|&(c, y)| Track { column: c.into(), y }).collect(),
+        };
+        assert!(m(&[]).is_symmetric());
+        assert!(m(&[("a", 3.0)]).is_symmetric());
+        assert!(m(&[("a", -3.0), ("b", 0.0), ("a", 3.0)]).is_symmetric());
+        assert!(!m(&[("a", -3.0), ("b", 3.0)]).is_symmetric());
+        assert!(!m(&[("a", -3.0), ("a", 2.0)]).is_symmetric());
+        assert!(!m(&[("a", -3.0), ("b", 0.0)]).is_symmetric());
+    }
+
     /// The FFT against the direct sum Σ X_k e^{2πi jk/N} on 64 points.
     #[test]
     fn inverse_fft_is_the_direct_sum() {
