@@ -4,7 +4,7 @@
 
 use gearsim::scenario::{RunStatus, Solver};
 
-use crate::common::{gearsim, load, run, RK4};
+use crate::common::{column, gearsim, load, run, RK4};
 
 /// The tight-tolerance adaptive solution of a configuration, the reference of the
 /// fixed-step runs below.
@@ -93,19 +93,19 @@ fn a_bump_pushes_back_and_the_fixed_runway_does_no_work() {
     );
     let r = run(&cfg);
     assert_eq!(r.outcome.status, RunStatus::Completed);
-    let t = crate::common::column(&r, "time");
-    let lift = crate::common::column(&r, "aircraft.lift");
-    let w = crate::common::column(&r, "aircraft.w");
+    let t = column(&r, "time");
+    let lift = column(&r, "aircraft.lift");
+    let w = column(&r, "aircraft.w");
     let mut lift_work = 0.0;
     for i in 1..t.len() {
         lift_work += -0.5 * (lift[i] * w[i] + lift[i - 1] * w[i - 1]) * (t[i] - t[i - 1]);
     }
-    let ledger = *crate::common::column(&r, "energy.external_work").last().unwrap();
+    let ledger = *column(&r, "energy.external_work").last().unwrap();
     assert!((ledger - lift_work).abs() < 1e-4 * lift_work.abs(), "ledger {ledger} J vs lift work {lift_work} J");
     assert!(r.energy_balance_error < 1e-5, "{}", r.energy_balance_error);
     // The rising flank pushes the gear aft: up to F_z·max h′ = F_z·π·a/ℓ.
-    let slope = crate::common::column(&r, "gear.main.slope_load");
-    let fz = crate::common::column(&r, "gear.main.vertical_load");
+    let slope = column(&r, "gear.main.slope_load");
+    let fz = column(&r, "gear.main.vertical_load");
     let (i, peak) = slope.iter().enumerate().fold((0, 0.0f64), |b, (i, &v)| if v > b.1 { (i, v) } else { b });
     assert!(
         peak > 0.5 * fz[i] * std::f64::consts::PI * 0.03 / 5.0 && peak <= fz[i] * std::f64::consts::PI * 0.03 / 5.0 * 1.0001,
@@ -150,7 +150,7 @@ fn a_burst_tyre_on_one_position_leaves_the_load_to_the_other() {
     let (_d, cfg) = crate::common::load_with("main_gear_drop_3p05_spinup", &extra, &["output.channels=[\"all\"]"]);
     let r = run(&cfg);
     assert_eq!(r.outcome.status, RunStatus::Completed);
-    assert!(crate::common::column(&r, "gear.main.wheel[1].tyre.vertical_force").iter().all(|&f| f == 0.0));
+    assert!(column(&r, "gear.main.wheel[1].tyre.vertical_force").iter().all(|&f| f == 0.0));
     let intact = run(&load("main_gear_drop_3p05_spinup", &[]));
     let (one, two) = (r.metric("main_max_tyre_deflection"), intact.metric("main_max_tyre_deflection"));
     assert!(one > 1.5 * two, "one tyre {one} m, two {two} m");
@@ -172,4 +172,51 @@ fn modes_of_a_rig_with_repeated_tread_modes_converge() {
     let sum: f64 = lin.modes.iter().map(|m| if m.imag > 0.0 { 2.0 * m.real } else { m.real }).sum();
     let biggest = lin.modes.iter().map(|m| m.real.hypot(m.imag)).fold(0.0, f64::max);
     assert!((sum - lin.a.trace()).abs() < 1e-9 * biggest, "Σλ {sum} against tr A {}", lin.a.trace());
+}
+
+/// Bug: the contact functions the adaptive integrator locates measured a tyre's deflection
+/// from the runway under it, not from the shaker platform raised on it as the derivative
+/// does (`h + raised`), so a tyre leaving or meeting a moving platform was stopped on
+/// where it was millimetres off the contact. Fixed: the located functions add each leg's
+/// platform raise (scenario/driver.rs, `Located::raise`). The platform shaken hard enough
+/// to throw the tyres off it (0.1 m at 5 Hz: 10 g against the 1 g that holds the mass
+/// down, so the strut runs out to its stop and the tyres leave): the tyre's gap to the
+/// platform, R₀ + z_axle + e (the deflection channel stops at 0 off the ground, so the
+/// gap is rebuilt from the axle's height and the platform's raise e, R₀ from a row in
+/// contact), passes through a row within 1 µm of zero at every change of sign (before the
+/// fix it jumped from +0.9 to −2.0 mm between two rows).
+#[test]
+fn a_tyre_thrown_off_the_shaker_platform_is_stopped_on_as_it_leaves_and_lands() {
+    let overrides =
+        ["scenario.amplitude=0.1", "scenario.frequency=5", "scenario.duration=1.5", "output.every=1", "output.channels=[\"all\"]"];
+    let mut cfg = load("main_gear_shaker_ground", &overrides);
+    if let gearsim::scenario::ScenarioSpec::Shaker(s) = &mut cfg.scenario {
+        s.to_frequency = None;
+    }
+    let r = run(&cfg);
+    let t = column(&r, "time");
+    let d = column(&r, "gear.main.wheel[0].tyre.deflection");
+    let z = column(&r, "gear.main.axle.z");
+    let e = column(&r, "input.gear.main.ground_elevation");
+    let deepest = (0..d.len()).max_by(|&a, &b| d[a].total_cmp(&d[b])).unwrap();
+    let r0 = d[deepest] - z[deepest] - e[deepest];
+    let gap: Vec<f64> = z.iter().zip(e).map(|(z, e)| r0 + z + e).collect();
+    for k in 0..d.len() {
+        if d[k] > 0.0 {
+            assert!((gap[k] - d[k]).abs() < 1e-12, "t = {}: rebuilt {} against {}", t[k], gap[k], d[k]);
+        }
+    }
+    let on = |g: f64| g.abs() < 1e-6;
+    let mut changes = 0;
+    for k in 1..gap.len() {
+        let (a, b) = (gap[k - 1], gap[k]);
+        assert!(
+            on(a) || on(b) || a.signum() == b.signum(),
+            "the tyre crossed the platform between rows: {a:.3e} m at t = {:.6} s, {b:.3e} m at {:.6} s",
+            t[k - 1],
+            t[k]
+        );
+        changes += usize::from(on(b) && !on(a));
+    }
+    assert!(changes >= 8, "the tyre left and met the platform {changes} times");
 }

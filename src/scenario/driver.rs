@@ -22,7 +22,7 @@ use crate::integrate::{
     AdaptiveOptions, Direction, Dopri5, EventFunctions, FixedStep, NoEvents, OdeSystem, Rosenbrock, Stepper, Switching,
 };
 use crate::record::Recorder;
-use crate::system::{Channel, Model, Scratch, Sim, Source, Trigger};
+use crate::system::{Channel, Model, Scratch, Signal, Sim, Source, Trigger};
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -324,6 +324,11 @@ struct Located {
     /// Per leg, what the touchdown and weight-on-wheels triggers read.
     deflection: Vec<f64>,
     stroke: Vec<f64>,
+    /// Per leg, its shaker input's raise of the ground under it (m) as the schedule has it
+    /// since the last restart, which the tyres' contact functions add as the derivative
+    /// does; and whether any is other than a constant 0.
+    ground: Vec<Signal>,
+    raised: bool,
 }
 
 impl Located {
@@ -339,6 +344,18 @@ impl Located {
             sliding: vec![0; n],
             deflection: vec![0.0; n],
             stroke: vec![0.0; n],
+            ground: vec![Signal::Constant(0.0); n],
+            raised: false,
+        }
+    }
+
+    /// Leg j's ground raise at time t (m).
+    #[inline]
+    fn raise(&self, j: usize, t: f64) -> f64 {
+        if self.raised {
+            self.ground[j].value(t)
+        } else {
+            0.0
         }
     }
 }
@@ -353,6 +370,15 @@ impl Refresh for Located {
         self.triggers.extend(sim.ws.stop);
         self.reads_pitch = self.triggers.iter().any(Trigger::reads_pitch);
         self.sliding.copy_from_slice(&sim.ws.stick_mode);
+        // A constant raise is copied in place; another signal only where one is set (a
+        // shaker's sine, no allocation; a programmed table, its copy).
+        for (g, leg) in self.ground.iter_mut().zip(&sim.model.legs) {
+            match (g, sim.ws.inputs.signal(leg.shaker[0])) {
+                (Signal::Constant(a), Signal::Constant(b)) => *a = *b,
+                (g, s) => g.clone_from(s),
+            }
+        }
+        self.raised = self.ground.iter().any(|g| !matches!(g, Signal::Constant(v) if *v == 0.0));
     }
 }
 
@@ -382,7 +408,9 @@ impl EventFunctions for Located {
             g_contacts[k + 2] = if self.sliding[j] != 0 { kin.stroke_rate } else { 1.0 };
             k += 3;
             let mut deepest = f64::NEG_INFINITY;
+            let raised = self.raise(j, t);
             m.tyre_deflections(leg, &body, &kin, x, |d| {
+                let d = d + raised;
                 g_contacts[k] = d;
                 deepest = deepest.max(d);
                 k += 1;
@@ -421,7 +449,7 @@ impl EventFunctions for Located {
                 1 => kin.stroke - leg.oleo.stroke,
                 2 if self.sliding[j] != 0 => kin.stroke_rate,
                 2 => 1.0,
-                w => m.tyre_deflection(leg, &leg.wheels[w - 3], &body, &kin, x),
+                w => m.tyre_deflection(leg, &leg.wheels[w - 3], &body, &kin, x) + self.raise(j, t),
             };
         }
         unreachable!("contact function {index} of {}", self.len())
