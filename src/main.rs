@@ -351,6 +351,18 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             };
             let legs: Vec<String> = cfg.system.legs.iter().map(|l| format!("{} ({} wheels)", l.name, l.wheels.len())).collect();
             say!("{}: ok — {} file(s) read; legs: {}", config.display(), cfg.files.len(), legs.join(", "));
+            for l in &cfg.system.legs {
+                let Some(beam) = &l.structure.beam else { continue };
+                // The modes with what the axle carries: the unsprung mass and the wheels,
+                // and the wheels' moment about the strut at their offsets.
+                let n = l.wheels.len();
+                let mass = l.structure.unsprung_mass + l.wheels.iter().map(|(_, w)| w.mass).sum::<f64>();
+                let inertia: f64 = l.wheels.iter().enumerate().map(|(i, (_, w))| w.mass * l.structure.wheel_offset(i, n).powi(2)).sum();
+                say!("gear.{}.structure: beam leg, the axle carrying {:.0} kg", l.name, mass);
+                for line in beam.describe(l.structure.length, mass, inertia, 5)? {
+                    say!("  {line}");
+                }
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Channels { config, overrides } => {

@@ -436,3 +436,29 @@ fn a_three_dof_taxi_refuses_a_turn_and_a_kick() {
     let e = gearsim::config::load(&p, &[]).unwrap_err().to_string();
     assert!(e.contains("gear.nose.steering") && e.contains("no lateral freedom") && e.contains("kind = \"five_dof\""), "{e}");
 }
+
+/// A beam-element leg file is checked like any other: each problem names the leg file,
+/// the field under `beam` and the rule — a stiffness given beside the beam that finds it,
+/// a wall thicker than the tube's radius, a trunnion with no stay across its swing — and
+/// nothing is run or written.
+#[test]
+fn a_beam_leg_names_its_fields() {
+    let d = scratch_studies();
+    let leg = comp(&d, "leg/single_aisle_main_beam.toml");
+    edit(
+        &d.path().join("studies/configs/main_gear_drop_3p05_spinup.toml"),
+        "leg/single_aisle_main.toml",
+        "leg/single_aisle_main_beam.toml",
+    );
+    edit(&leg, "fore_aft_damping = 2000.0", "fore_aft_damping = 2000.0\nfore_aft_stiffness = 4.0e6");
+    edit(&leg, "wall_thickness = 0.016", "wall_thickness = 0.12");
+    edit(&leg, "to = [0.0, 1.3, -0.2]", "to = [0.6, 0.0, -0.2]");
+    let e = run_broken(&d, &[]);
+    for (field, rule) in [
+        ("`fore_aft_stiffness` = 4000000", "give one or the other"),
+        ("`beam.lower.wall_thickness` = 0.12", "at most half the outer diameter"),
+        ("`beam.top` = \"trunnion_fore_aft\"", "give a side stay"),
+    ] {
+        assert!(e.contains("single_aisle_main_beam.toml") && e.contains(field) && e.contains(rule), "{field}: {e}");
+    }
+}

@@ -12,4 +12,5 @@ mod regression;
 mod report;
 mod shaker;
 mod shimmy;
+mod structure;
 mod study;

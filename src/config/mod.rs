@@ -799,6 +799,18 @@ fn mirror_legs(gear: &mut toml::Table, here: &Path, loader: &mut Loader, errors:
                 ("structure", Value::Table(st)) => {
                     let cant = st.get("cant").and_then(|c| c.as_float().or_else(|| c.as_integer().map(|i| i as f64))).unwrap_or(0.0);
                     st.insert("cant".into(), Value::Float(-cant));
+                    // A beam leg's stays end on the airframe mirrored too.
+                    if let Some(Value::Array(stays)) = st.get_mut("beam").and_then(|b| b.get_mut("stays")) {
+                        for to in stays.iter_mut().filter_map(|s| s.get_mut("to")).filter_map(Value::as_array_mut) {
+                            if let Some(y) = to.get_mut(1) {
+                                *y = match &*y {
+                                    Value::Float(v) => Value::Float(-v),
+                                    Value::Integer(v) => Value::Integer(-v),
+                                    other => other.clone(),
+                                };
+                            }
+                        }
+                    }
                 }
                 _ => {}
             }

@@ -16,13 +16,21 @@
 //! side spring and damper (by default the fore–aft ones); on a rig (a single-leg mass,
 //! guided sideways) so does a steered leg whose structure gives `side_stiffness`: the
 //! swivel's torsion then couples with the leg's lateral bending, the classic pair of
-//! shimmy freedoms. (The beam-element leg with modal
-//! reduction will replace both.) The unsprung mass — axle, piston, brakes, wheels — moves
-//! with the axle.
+//! shimmy freedoms. The unsprung mass — axle, piston, brakes, wheels — moves with the
+//! axle.
+//!
+//! The springs are given as stiffnesses (`fore_aft_stiffness`, `side_stiffness`), or
+//! found from the leg's geometry: a `[beam]` table ([`super::beam`]) builds the leg as beam
+//! finite elements — the fixed and sliding tubes, the torque link, the stays — and the
+//! axle's springs take its static stiffness there, fore–aft, side and their coupling (a
+//! stay oblique in plan couples them). The beam's modes are reported by `gearsim check`;
+//! in the time model the leg's own mass is not yet carried (its first modes with the
+//! unsprung mass are what the springs stand for).
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::beam::BeamLeg;
 use super::{ChannelDecl, Checks, EnergyDecl, EnergyKind, Subsystem};
 
 /// Leg structure data file.
@@ -40,7 +48,9 @@ pub struct LegParams {
     pub cant: f64,
     /// Unsprung mass below the oleo excluding wheels and tyres (kg): piston, axle, brakes.
     pub unsprung_mass: f64,
-    /// Fore–aft stiffness of the axle relative to the airframe k (N/m).
+    /// Fore–aft stiffness of the axle relative to the airframe k (N/m); not given with a
+    /// `[beam]`, which finds it.
+    #[serde(default)]
     pub fore_aft_stiffness: f64,
     /// Fore–aft damping c (N·s/m); a few percent of critical is typical of a steel leg.
     pub fore_aft_damping: f64,
@@ -57,6 +67,12 @@ pub struct LegParams {
     /// gear's scrub couple). 0: every wheel at the axle's centre.
     #[serde(default)]
     pub wheel_spacing: f64,
+    /// The leg as beam finite elements, in place of the two stiffnesses.
+    #[serde(default)]
+    pub beam: Option<BeamLeg>,
+    /// The fore–aft/side coupling of the axle's stiffness (N/m), from a beam (0 otherwise).
+    #[serde(skip)]
+    pub fore_side_stiffness: f64,
     #[serde(default)]
     pub source: String,
 }
@@ -128,8 +144,35 @@ impl LegParams {
         c.in_range("rake", self.rake, -0.6, 0.6);
         c.in_range("cant", self.cant, -0.6, 0.6);
         c.positive("unsprung_mass", self.unsprung_mass);
-        c.positive("fore_aft_stiffness", self.fore_aft_stiffness);
-        c.non_negative("fore_aft_damping", self.fore_aft_damping);
+        match &self.beam {
+            None => c.rule(
+                self.fore_aft_stiffness > 0.0 && self.fore_aft_stiffness.is_finite(),
+                "fore_aft_stiffness",
+                self.fore_aft_stiffness,
+                "must be a finite number greater than 0 (or give the leg's geometry as [beam])",
+            ),
+            Some(b) => {
+                c.rule(
+                    self.fore_aft_stiffness == 0.0,
+                    "fore_aft_stiffness",
+                    self.fore_aft_stiffness,
+                    "a [beam] leg finds its stiffness: give one or the other",
+                );
+                c.rule(
+                    self.side_stiffness.is_none(),
+                    "side_stiffness",
+                    self.side_stiffness.unwrap_or(0.0),
+                    "a [beam] leg finds its stiffness: give one or the other",
+                );
+                let before = c.errors.len();
+                b.check(c, "beam", self.length);
+                if c.errors.len() == before {
+                    if let Err(e) = b.assemble(self.length).axle_stiffness() {
+                        c.rule(false, "beam", "the stays and top given", &e.to_string());
+                    }
+                }
+            }
+        }
         if let Some(k) = self.side_stiffness {
             c.positive("side_stiffness", k);
         }
@@ -142,6 +185,25 @@ impl LegParams {
     /// The lateral offset of wheel `i` of `n` from the axle's centre (m, positive right).
     pub fn wheel_offset(&self, i: usize, n: usize) -> f64 {
         (i as f64 - 0.5 * (n as f64 - 1.0)) * self.wheel_spacing
+    }
+
+    /// Whether the axle has a side spring: given, or from a beam.
+    pub fn has_side_stiffness(&self) -> bool {
+        self.side_stiffness.is_some() || self.beam.is_some()
+    }
+
+    /// The parameters the time model takes: a beam leg's axle stiffness found from its
+    /// elements (fore–aft, side and their coupling), the rest as given. Checked
+    /// parameters only.
+    pub fn resolved(&self) -> LegParams {
+        let mut p = self.clone();
+        if let Some(b) = &self.beam {
+            let k = b.assemble(self.length).axle_stiffness().expect("a checked beam leg is not a mechanism");
+            p.fore_aft_stiffness = k[(0, 0)];
+            p.side_stiffness = Some(k[(1, 1)]);
+            p.fore_side_stiffness = 0.5 * (k[(0, 1)] + k[(1, 0)]);
+        }
+        p
     }
 
     pub fn frame(&self) -> LegFrame {
@@ -174,14 +236,17 @@ impl LegParams {
         let side_damping = self.side_damping.unwrap_or(self.fore_aft_damping) * side_rate;
         e.side_deflection = side;
         e.side_rate = side_rate;
-        e.side_force = self.side_stiffness.unwrap_or(self.fore_aft_stiffness) * side + side_damping;
+        e.bending += self.fore_side_stiffness * side;
+        e.side_force = self.side_stiffness.unwrap_or(self.fore_aft_stiffness) * side + self.fore_side_stiffness * deflection + side_damping;
         e.side_damping = side_damping;
         e
     }
 
     /// Elastic energy stored in the bending springs at deflections δ and δ_l (J).
     pub fn stored_energy(&self, deflection: f64, side: f64) -> f64 {
-        0.5 * self.fore_aft_stiffness * deflection * deflection + 0.5 * self.side_stiffness.unwrap_or(self.fore_aft_stiffness) * side * side
+        0.5 * self.fore_aft_stiffness * deflection * deflection
+            + self.fore_side_stiffness * deflection * side
+            + 0.5 * self.side_stiffness.unwrap_or(self.fore_aft_stiffness) * side * side
     }
 }
 
@@ -227,6 +292,8 @@ mod tests {
             side_stiffness: None,
             side_damping: None,
             wheel_spacing: 0.9,
+            beam: None,
+            fore_side_stiffness: 0.0,
             source: String::new(),
         };
         let f = p.frame();

@@ -17,6 +17,7 @@ pub mod airframe;
 pub mod antiskid;
 pub mod autothrottle;
 pub mod axle;
+pub mod beam;
 pub mod bogie;
 pub mod brake;
 pub mod engine;

@@ -431,7 +431,7 @@ impl Model {
             unsprung += mass;
             // Lateral freedom under a lateral airframe, or on a rig for a steered leg whose
             // structure gives a side stiffness (torsion coupled with lateral bending).
-            let lateral = airframe.lateral() || (l.steering.is_some() && l.structure.side_stiffness.is_some());
+            let lateral = airframe.lateral() || (l.steering.is_some() && l.structure.has_side_stiffness());
             let axle = Axle { mass, planar: !lateral };
             let axle_offset = layout.push_decls(&format!("{base}.axle"), axle.states());
             // Resolved against the inputs below, once they exist.
@@ -504,7 +504,7 @@ impl Model {
             legs.push(LegNode {
                 name: l.name.clone(),
                 attachment: Vector3::new(a[0] - cg[0], a[1] - cg[1], a[2] - cg[2]),
-                structure: l.structure.clone(),
+                structure: l.structure.resolved(),
                 frame: l.structure.frame(),
                 canted: l.structure.cant != 0.0,
                 mode_shape: Vec::new(),
