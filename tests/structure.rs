@@ -60,7 +60,8 @@ fn a_mirrored_beam_legs_stays_are_mirrored() {
 
 /// `gearsim check` on the beam-leg drop reports the axle's stiffness and the leg's first
 /// modes with the axle's 530 kg (unsprung mass and two wheels): the first fore–aft
-/// bending mode near the lumped estimate √(k/m)/2π, lowered a little by the leg's own mass.
+/// bending mode near the lumped estimate √(k/m)/2π, lowered a little by the leg's own
+/// mass; and what a reduction to those modes leaves as residual flexibility.
 #[test]
 fn check_reports_the_beam_legs_stiffness_and_modes() {
     let out = gearsim().args(["check", &format!("studies/configs/{BEAM_DROP}.toml")]).current_dir(root()).output().unwrap();
@@ -73,4 +74,5 @@ fn check_reports_the_beam_legs_stiffness_and_modes() {
     let f: f64 = mode1.split_whitespace().nth(2).unwrap().parse().unwrap();
     let lumped = (5.9368e6_f64 / 530.0).sqrt() / std::f64::consts::TAU;
     assert!(f < lumped && f > 0.9 * lumped, "{f} against {lumped} Hz");
+    assert!(text.contains("past the first 5 modes, the residual flexibility"), "{text}");
 }

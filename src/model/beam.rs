@@ -12,7 +12,8 @@
 //! carries two torsions, the upper leg's and the lower leg's, joined by the torque link's
 //! torsional spring. Pin-jointed stays are rods with axial stiffness only, from a node to a
 //! point on the airframe (a folding drag or side stay locked straight is its two rods in
-//! series). The top is built in (`top = "clamped"`) or hung on a trunnion: its pin across
+//! series); a built-in stay is a tube fixed at both ends, which resists the node's
+//! rotation too. The top is built in (`top = "clamped"`) or hung on a trunnion: its pin across
 //! the aircraft (`"trunnion_lateral"`, the leg free to swing fore and aft, held by a drag
 //! stay) or fore and aft (`"trunnion_fore_aft"`, a sideways-retracting leg held by a side
 //! stay).
@@ -122,8 +123,10 @@ pub enum Top {
     TrunnionForeAft,
 }
 
-/// A pin-jointed stay: a rod with axial stiffness only, from the leg at `at` down the
-/// strut to a point on the airframe.
+/// A stay from the leg at `at` down the strut to a point on the airframe: pin-jointed, a
+/// rod of axial stiffness only (`stiffness`), or built in at both ends, a tube
+/// (`built_in`: its section and material, its length the distance between its ends),
+/// which resists the node's rotation too.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Stay {
@@ -132,8 +135,76 @@ pub struct Stay {
     /// Its airframe end in the leg frame from the attachment (m): [fore, side, down the
     /// strut].
     pub to: [f64; 3],
-    /// Axial stiffness EA/L (N/m).
-    pub stiffness: f64,
+    /// A pin-jointed stay's axial stiffness EA/L (N/m).
+    #[serde(default)]
+    pub stiffness: Option<f64>,
+    /// A built-in stay's tube.
+    #[serde(default)]
+    pub built_in: Option<Tube>,
+}
+
+impl Stay {
+    /// The stay's axis from its leg end to its airframe end, in the leg frame (m), and
+    /// its length.
+    fn axis(&self) -> (nalgebra::Vector3<f64>, f64) {
+        let d = nalgebra::Vector3::new(self.to[0], self.to[1], self.to[2] - self.at);
+        let len = d.norm();
+        (d / len, len)
+    }
+
+    /// The stay's stiffness and mass at its leg end, the other end held, over the leg
+    /// node's [u_p, θ_p, u_l, θ_l, φ]. A rod: EA/L·n·nᵀ on the translations across the
+    /// strut (the axial freedom is the oleo's), massless. A built-in tube: the clamped–free
+    /// beam element's end block in the leg frame over [u, ψ] (translation, rotation vector),
+    /// K_uu = EA/L·nnᵀ + 12EI/L³·(1 − nnᵀ), K_uψ = −6EI/L²·[n]×, K_ψψ = GJ/L·nnᵀ +
+    /// 4EI/L·(1 − nnᵀ), and the consistent mass alike (ρAL/3, 156, −22L·[n]×, 4L² over 420,
+    /// ρJL/3), mapped to the node's freedoms by u = (u_p, u_l, 0), ψ = (−θ_l, θ_p, φ) (a
+    /// rotation ψ_l about e_l moves a point z down the strut by ψ_l·z along e_p).
+    fn end_block(&self) -> ([[f64; 5]; 5], [[f64; 5]; 5]) {
+        let (kl, ml) = self.end_block_leg_frame();
+        // Columns: the node's freedoms; rows: [u_p, u_l, u_s, ψ_p, ψ_l, ψ_s].
+        let mut a = nalgebra::SMatrix::<f64, 6, 5>::zeros();
+        a[(0, U_P)] = 1.0;
+        a[(1, U_L)] = 1.0;
+        a[(3, T_L)] = -1.0;
+        a[(4, T_P)] = 1.0;
+        a[(5, PHI)] = 1.0;
+        let (k, m) = (a.transpose() * kl * a, a.transpose() * ml * a);
+        (std::array::from_fn(|i| std::array::from_fn(|j| k[(i, j)])), std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])))
+    }
+
+    /// [`Self::end_block`] in the leg frame over [u, ψ], before the mapping.
+    fn end_block_leg_frame(&self) -> (nalgebra::Matrix6<f64>, nalgebra::Matrix6<f64>) {
+        use nalgebra::{Matrix3, Matrix6};
+        let (n, len) = self.axis();
+        let nn = n * n.transpose();
+        let across = Matrix3::identity() - nn;
+        let cross = n.cross_matrix();
+        match (&self.built_in, self.stiffness) {
+            (Some(t), _) => {
+                let (ei, ea, gj) =
+                    (t.youngs_modulus * t.second_moment(), t.youngs_modulus * t.area(), t.shear_modulus * 2.0 * t.second_moment());
+                let mut k = Matrix6::zeros();
+                k.fixed_view_mut::<3, 3>(0, 0).copy_from(&(nn * (ea / len) + across * (12.0 * ei / len.powi(3))));
+                k.fixed_view_mut::<3, 3>(0, 3).copy_from(&(cross * (-6.0 * ei / (len * len))));
+                k.fixed_view_mut::<3, 3>(3, 0).copy_from(&(cross * (-6.0 * ei / (len * len))).transpose());
+                k.fixed_view_mut::<3, 3>(3, 3).copy_from(&(nn * (gj / len) + across * (4.0 * ei / len)));
+                let c = t.mass_per_length() * len / 420.0;
+                let mut m = Matrix6::zeros();
+                m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(nn * (t.mass_per_length() * len / 3.0) + across * (156.0 * c)));
+                m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(cross * (-22.0 * len * c)));
+                m.fixed_view_mut::<3, 3>(3, 0).copy_from(&(cross * (-22.0 * len * c)).transpose());
+                m.fixed_view_mut::<3, 3>(3, 3)
+                    .copy_from(&(nn * (t.polar_inertia_per_length() * len / 3.0) + across * (4.0 * len * len * c)));
+                (k, m)
+            }
+            (None, k) => {
+                let mut km = Matrix6::zeros();
+                km.fixed_view_mut::<3, 3>(0, 0).copy_from(&(nn * k.unwrap_or(0.0)));
+                (km, Matrix6::zeros())
+            }
+        }
+    }
 }
 
 /// The beam-element leg's data: the `[beam]` table of a leg structure file.
@@ -263,7 +334,16 @@ impl BeamLeg {
         for (i, s) in self.stays.iter().enumerate() {
             let f = format!("{field}.stays[{i}]");
             c.rule(s.at > 0.0 && s.at <= bottom, &format!("{f}.at"), s.at, &format!("must lie on the leg: in (0, {bottom}]"));
-            c.positive(&format!("{f}.stiffness"), s.stiffness);
+            match (s.stiffness, &s.built_in) {
+                (Some(k), None) => c.positive(&format!("{f}.stiffness"), k),
+                (None, Some(t)) => t.check(c, &format!("{f}.built_in")),
+                _ => c.rule(
+                    false,
+                    &f,
+                    "",
+                    "give a pin-jointed stay's axial `stiffness` (N/m) or a built-in stay's tube as `built_in`, one of the two",
+                ),
+            }
             let d = [s.to[0], s.to[1], s.to[2] - s.at];
             c.rule(
                 d.iter().all(|v| v.is_finite()) && (d[0] * d[0] + d[1] * d[1]).sqrt() > 1e-3,
@@ -339,16 +419,15 @@ impl BeamLeg {
         k[(b, b)] += kl;
         k[(a, b)] -= kl;
         k[(b, a)] -= kl;
-        // Stays: k·n·nᵀ on the node's translations, n the rod's direction across the strut.
-        for s in &self.stays {
-            let node = nodes.iter().position(|z| (z - s.at).abs() < 1e-9).expect("a node at the stay");
-            let d = [s.to[0], s.to[1], s.to[2] - s.at];
-            let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            let n = [d[0] / len, d[1] / len];
-            let idx = [dof(node, U_P, false), dof(node, U_L, false)];
-            for i in 0..2 {
-                for j in 0..2 {
-                    k[(idx[i], idx[j])] += s.stiffness * n[i] * n[j];
+        // Stays: their end blocks on the node's freedoms (the upper leg's torsion there).
+        for st in &self.stays {
+            let node = nodes.iter().position(|z| (z - st.at).abs() < 1e-9).expect("a node at the stay");
+            let idx: [usize; 5] = std::array::from_fn(|kind| dof(node, kind, false));
+            let (ks, ms) = st.end_block();
+            for a in 0..5 {
+                for b in 0..5 {
+                    k[(idx[a], idx[b])] += ks[a][b];
+                    m[(idx[a], idx[b])] += ms[a][b];
                 }
             }
         }
@@ -503,7 +582,8 @@ impl BeamLeg {
     /// What `gearsim check` reports of a beam leg of length L: the axle's stiffness the
     /// time model takes, its torsional stiffness, and the first `n` modes with a mass (kg)
     /// and a moment of inertia about the strut (kg·m²) at the axle, each with its
-    /// kind and its share of the axle's fore–aft static flexibility.
+    /// kind and its share of the axle's fore–aft static flexibility, then what the `n`
+    /// together carry of each of the axle's flexibilities ([`reduce`]).
     pub fn describe(&self, length: f64, axle_mass: f64, axle_inertia: f64, n: usize) -> Result<Vec<String>, BeamError> {
         let model = self.assemble(length);
         let g = model.axle_flexibility()?;
@@ -532,6 +612,15 @@ impl BeamLeg {
                 100.0 * b * b / w2 / g[(0, 0)],
             ));
         }
+        let r = n.min(modes.len());
+        let red = reduce(&model, &modes, r, &g);
+        let rest = |i: usize| red.residual[(i, i)] / g[(i, i)];
+        out.push(format!(
+            "past the first {r} modes, the residual flexibility a reduction to them keeps: {:.2e} of the axle's fore-aft static flexibility, {:.2e} of its side, {:.2e} of its torsion",
+            rest(0),
+            rest(1),
+            rest(2)
+        ));
         Ok(out)
     }
 }
@@ -659,7 +748,7 @@ mod tests {
     fn a_stay_stiffens_the_leg_as_superposition_has_it() {
         let (l, a, k) = (2.0, 0.7, 2.0e7);
         let mut leg = cantilever(l, 4, 1e9);
-        leg.stays.push(Stay { at: a, to: [1.0, 0.0, a], stiffness: k });
+        leg.stays.push(Stay { at: a, to: [1.0, 0.0, a], stiffness: Some(k), built_in: None });
         let t = &leg.upper;
         let ei = t.youngs_modulus * t.second_moment();
         let g = leg.assemble(l).axle_flexibility().unwrap();
@@ -678,20 +767,95 @@ mod tests {
         free.check(&mut c, "beam", l);
         assert_eq!(c.errors.len(), 1, "{:?}", c.errors);
         assert_eq!(c.errors[0].field, "beam.top");
-        free.stays.push(Stay { at: a, to: [1.0, 0.0, a], stiffness: k });
+        free.stays.push(Stay { at: a, to: [1.0, 0.0, a], stiffness: Some(k), built_in: None });
         let g = free.assemble(l).axle_flexibility().unwrap();
         assert!(g[(0, 0)] > expect, "pinned is softer than built in");
         // Pinned at the top and propped at a, the leg's tip under a tip load: the rigid
         // rotation about the pin, P·L/(k·a) · L/a, plus the beam's bending over the prop
         // (an overhanging simply-supported beam: P·(L − a)²·L/(3EI)), for a stiff
         // prop the latter alone.
-        free.stays[0].stiffness = 1e14;
+        free.stays[0].stiffness = Some(1e14);
         let g = free.assemble(l).axle_flexibility().unwrap();
         let overhang = (l - a).powi(2) * l / (3.0 * ei);
         assert!((g[(0, 0)] / overhang - 1.0).abs() < 1e-4, "{} against {overhang}", g[(0, 0)]);
         // The other trunnion is free sideways, so the same drag stay leaves it a mechanism.
         free.top = Top::TrunnionForeAft;
         assert_eq!(free.assemble(l).axle_flexibility().unwrap_err(), BeamError::Mechanism);
+    }
+
+    /// A built-in stay resists the node's rotation as well as its motion along the stay: a
+    /// leg made rigid, pinned at the top (`trunnion_lateral`) and held at a by a tube
+    /// built in at both ends and running fore (length L_s), turns about the pin against
+    /// k_θ = EA·a²/L_s + 4EI_s/L_s (the stay's stretch and its end's bending; the stay's
+    /// other terms meet the strut's axial freedom, which is the oleo's), so its tip moves
+    /// L²/k_θ under a unit load; a pin-jointed stay of the same EA/L_s gives the first term
+    /// alone. A stay given both ways, or neither, is refused by name.
+    #[test]
+    fn a_built_in_stay_adds_its_bending() {
+        let (l, a, ls) = (2.0, 0.8, 1.5);
+        let mut leg = cantilever(l, 4, 1e9);
+        for t in [&mut leg.upper, &mut leg.lower] {
+            t.youngs_modulus = 1e17;
+        }
+        leg.top = Top::TrunnionLateral;
+        let stay = tube(0.08, 0.006);
+        let (ea, ei) = (stay.youngs_modulus * stay.area(), stay.youngs_modulus * stay.second_moment());
+        leg.stays.push(Stay { at: a, to: [ls, 0.0, a], stiffness: None, built_in: Some(stay) });
+        let g = leg.assemble(l).axle_flexibility().unwrap();
+        let k_theta = ea * a * a / ls + 4.0 * ei / ls;
+        assert!((g[(0, 0)] * k_theta / (l * l) - 1.0).abs() < 1e-4, "{} against {}", g[(0, 0)], l * l / k_theta);
+        leg.stays[0].built_in = None;
+        leg.stays[0].stiffness = Some(ea / ls);
+        let g = leg.assemble(l).axle_flexibility().unwrap();
+        assert!((g[(0, 0)] * (ea * a * a / ls) / (l * l) - 1.0).abs() < 1e-4);
+        leg.stays[0].built_in = Some(tube(0.08, 0.006));
+        let mut c = Checks::default();
+        leg.check(&mut c, "beam", l);
+        assert_eq!(c.errors.iter().map(|e| e.field.as_str()).collect::<Vec<_>>(), ["beam.stays[0]"]);
+        // The stay's mass joins the leg's: the modes with it are lower than without.
+        let with = leg_modes(&leg, l, true);
+        let without = leg_modes(&leg, l, false);
+        assert!(with < without, "{with} against {without} Hz");
+    }
+
+    /// A built-in stay's end block is a cantilever's end, the clamp at its airframe end:
+    /// inverted, a force F across the stay at the free end moves it F·L³/(3EI) and turns
+    /// it by −F·L²/(2EI) about n × F̂ (the slope of a cantilever clamped ahead of the load,
+    /// Roark), a moment across it turns it M·L/(EI), and along the stay the stretch is
+    /// L/(EA) and the twist L/(GJ) — for a stay oblique to every axis.
+    #[test]
+    fn a_built_in_stays_end_is_a_cantilevers() {
+        let t = tube(0.08, 0.006);
+        let st = Stay { at: 0.5, to: [0.9, -0.7, 1.1], stiffness: None, built_in: Some(t.clone()) };
+        let (n, len) = st.axis();
+        let (ei, ea, gj) = (t.youngs_modulus * t.second_moment(), t.youngs_modulus * t.area(), t.shear_modulus * 2.0 * t.second_moment());
+        let g = st.end_block_leg_frame().0.try_inverse().unwrap();
+        let f_hat = n.cross(&nalgebra::Vector3::z()).normalize();
+        let load = |f: nalgebra::Vector3<f64>, m: nalgebra::Vector3<f64>| {
+            let x = g * nalgebra::Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
+            (x.fixed_rows::<3>(0).into_owned(), x.fixed_rows::<3>(3).into_owned())
+        };
+        let (u, psi) = load(f_hat, nalgebra::Vector3::zeros());
+        let close = |a: nalgebra::Vector3<f64>, b: nalgebra::Vector3<f64>| (a - b).norm() < 1e-9 * b.norm();
+        assert!(close(u, f_hat * (len.powi(3) / (3.0 * ei))), "{u} against {}", f_hat * (len.powi(3) / (3.0 * ei)));
+        assert!(close(psi, n.cross(&f_hat) * (-len * len / (2.0 * ei))), "{psi}");
+        let (_, psi) = load(nalgebra::Vector3::zeros(), f_hat);
+        assert!(close(psi, f_hat * (len / ei)));
+        let (u, _) = load(n, nalgebra::Vector3::zeros());
+        assert!(close(u, n * (len / ea)));
+        let (_, psi) = load(nalgebra::Vector3::zeros(), n);
+        assert!(close(psi, n * (len / gj)));
+    }
+
+    /// The first frequency of `leg` with its built-in stay, or with the stay's mass taken
+    /// away (its density near zero).
+    fn leg_modes(leg: &BeamLeg, l: f64, mass: bool) -> f64 {
+        let mut leg = leg.clone();
+        leg.stays[0].stiffness = None;
+        if !mass {
+            leg.stays[0].built_in.as_mut().unwrap().density = 1e-9;
+        }
+        leg.assemble(l).modes(100.0, 0.0).unwrap()[0].frequency
     }
 
     /// The modal reduction: with every mode kept the modal flexibility is the static one
@@ -726,8 +890,8 @@ mod tests {
         let mut leg = cantilever(2.0, 4, 0.0);
         leg.upper.wall_thickness = 0.15;
         leg.bearing = 2.5;
-        leg.stays.push(Stay { at: 2.5, to: [1.0, 0.0, 0.0], stiffness: 1e6 });
-        leg.stays.push(Stay { at: 1.0, to: [0.0, 0.0, 0.0], stiffness: 1e6 });
+        leg.stays.push(Stay { at: 2.5, to: [1.0, 0.0, 0.0], stiffness: Some(1e6), built_in: None });
+        leg.stays.push(Stay { at: 1.0, to: [0.0, 0.0, 0.0], stiffness: Some(1e6), built_in: None });
         let mut c = Checks::default();
         leg.check(&mut c, "beam", 2.0);
         let fields: Vec<&str> = c.errors.iter().map(|e| e.field.as_str()).collect();
