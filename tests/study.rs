@@ -809,3 +809,44 @@ fn shares_a_catalogue_only_between_models_of_one_shape() {
     let aircraft = assemble(&dir.join("single_aisle_rough_runway.toml"), &[]);
     assert!(!std::ptr::eq(a.channels().as_ptr(), aircraft.channels().as_ptr()) && !aircraft.has_catalogue_key(&a.catalogue_key()));
 }
+
+/// The shipped leg-sizing study sweeps the beam-element leg's sliding tube (its wall and
+/// diameter, through `structure.beam.lower.…`) on the spin-up drop: each case's leg is
+/// the one those dimensions build — the spring-back drag load falls as the tube stiffens,
+/// at every diameter and both sink rates (a softer leg winds back further at spin-up and
+/// releases more), and every case's metrics are those of the configuration run alone with
+/// the same `--set`.
+#[test]
+fn leg_sizing_study_sweeps_the_beam_legs_tube() {
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("o");
+    run(&root().join("studies/leg_sizing.toml"), &out, &["--quiet"]);
+    let mut cases: Vec<[f64; 4]> = Vec::new();
+    for p in gearsim::study::dataset::parts(&out) {
+        for b in ParquetRecordBatchReaderBuilder::try_new(File::open(&p).unwrap()).unwrap().build().unwrap() {
+            let b: RecordBatch = b.unwrap();
+            let f = |n: &str| {
+                b.column_by_name(n).unwrap_or_else(|| panic!("no column {n}")).as_any().downcast_ref::<Float64Array>().unwrap().clone()
+            };
+            let (w, dia, sink, sb) = (f("wall_thickness"), f("outer_diameter"), f("sink_rate"), f("main_spring_back_load"));
+            for i in 0..b.num_rows() {
+                cases.push([w.value(i), dia.value(i), sink.value(i), sb.value(i)]);
+            }
+        }
+    }
+    assert_eq!(cases.len(), 30);
+    cases.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    for dia in [0.18, 0.20, 0.22] {
+        for sink in [3.05, 3.66] {
+            let sb: Vec<f64> = cases.iter().filter(|c| c[1] == dia && c[2] == sink).map(|c| c[3]).collect();
+            assert_eq!(sb.len(), 5);
+            assert!(sb.windows(2).all(|p| p[1] < p[0]), "{dia} m at {sink} m/s: {sb:?}");
+        }
+    }
+    let one = cases.iter().find(|c| c[0] == 0.013 && c[1] == 0.22 && c[2] == 3.66).unwrap();
+    let cfg = crate::common::load(
+        "main_gear_drop_3p05_beam",
+        &["structure.beam.lower.wall_thickness=0.013", "structure.beam.lower.outer_diameter=0.22", "scenario.sink_rate=3.66"],
+    );
+    assert_eq!(crate::common::run(&cfg).metric("main_spring_back_load"), one[3]);
+}
