@@ -439,8 +439,8 @@ fn a_three_dof_taxi_refuses_a_turn_and_a_kick() {
 
 /// A beam-element leg file is checked like any other: each problem names the leg file,
 /// the field under `beam` and the rule — a stiffness given beside the beam that finds it,
-/// a wall thicker than the tube's radius, a trunnion with no stay across its swing — and
-/// nothing is run or written.
+/// a wall thicker than the tube's radius, a trunnion with no stay across its swing, a
+/// damping given beside the beam's damping ratio — and nothing is run or written.
 #[test]
 fn a_beam_leg_names_its_fields() {
     let d = scratch_studies();
@@ -450,7 +450,7 @@ fn a_beam_leg_names_its_fields() {
         "leg/single_aisle_main.toml",
         "leg/single_aisle_main_beam.toml",
     );
-    edit(&leg, "fore_aft_damping = 2000.0", "fore_aft_damping = 2000.0\nfore_aft_stiffness = 4.0e6");
+    edit(&leg, "wheel_spacing = 0.93", "wheel_spacing = 0.93\nfore_aft_stiffness = 4.0e6\nfore_aft_damping = 2000.0");
     edit(&leg, "wall_thickness = 0.016", "wall_thickness = 0.12");
     edit(&leg, "to = [0.0, 1.3, -0.2]", "to = [0.6, 0.0, -0.2]");
     let e = run_broken(&d, &[]);
@@ -458,6 +458,7 @@ fn a_beam_leg_names_its_fields() {
         ("`fore_aft_stiffness` = 4000000", "give one or the other"),
         ("`beam.lower.wall_thickness` = 0.12", "at most half the outer diameter"),
         ("`beam.top` = \"trunnion_fore_aft\"", "give a side stay"),
+        ("`fore_aft_damping` = 2000", "beam.damping_ratio gives the leg's damping"),
     ] {
         assert!(e.contains("single_aisle_main_beam.toml") && e.contains(field) && e.contains(rule), "{field}: {e}");
     }

@@ -6,6 +6,11 @@ use crate::common::{gearsim, load, root, run};
 
 const BEAM_DROP: &str = "main_gear_drop_3p05_beam";
 
+/// What a leg's axle carries (kg): its unsprung mass and its wheels.
+fn axle_mass(leg: &gearsim::system::LegSpec) -> f64 {
+    leg.structure.unsprung_mass + leg.wheels.iter().map(|(_, w)| w.mass).sum::<f64>()
+}
+
 /// The shipped beam-leg drop is, to the bit, the lumped-leg drop whose fore–aft stiffness
 /// is the one the beam's elements give at the axle: the beam enters the time model
 /// through its static axle stiffness and nothing else — which the spin-up and spring-back
@@ -15,12 +20,18 @@ const BEAM_DROP: &str = "main_gear_drop_3p05_beam";
 #[test]
 fn a_beam_leg_runs_as_the_lumped_leg_with_its_stiffness() {
     let beam_cfg = load(BEAM_DROP, &[]);
-    let structure = &beam_cfg.system.legs[0].structure;
-    let k = structure.resolved().fore_aft_stiffness;
+    let leg = &beam_cfg.system.legs[0];
+    let mass = axle_mass(leg);
+    let resolved = leg.structure.resolved(mass);
+    let (k, c) = (resolved.fore_aft_stiffness, resolved.fore_aft_damping);
     assert!((5.5e6..6.5e6).contains(&k), "{k}");
+    assert!((c / (2.0 * 0.02 * (k * mass).sqrt()) - 1.0).abs() < 1e-12, "{c}");
     let beam = run(&beam_cfg);
-    let lumped = run(&load("main_gear_drop_3p05_spinup", &[&format!("structure.fore_aft_stiffness={k:e}")]));
-    assert_eq!(beam.metrics, lumped.metrics, "the beam leg against the lumped leg at {k} N/m");
+    let lumped = run(&load(
+        "main_gear_drop_3p05_spinup",
+        &[&format!("structure.fore_aft_stiffness={k:e}"), &format!("structure.fore_aft_damping={c:e}")],
+    ));
+    assert_eq!(beam.metrics, lumped.metrics, "the beam leg against the lumped leg at {k} N/m, {c} N·s/m");
     let shipped = run(&load("main_gear_drop_3p05_spinup", &[]));
     for m in ["main_spin_up_load", "main_spring_back_load"] {
         let (b, l) = (beam.metric(m), shipped.metric(m));
@@ -48,7 +59,10 @@ fn a_mirrored_beam_legs_stays_are_mirrored() {
     let p = dir.path().join("rolled_beam.toml");
     std::fs::write(&p, text).unwrap();
     let cfg = gearsim::config::load(&p, &[]).unwrap_or_else(|e| panic!("{e}"));
-    let by_name = |n: &str| cfg.system.legs.iter().find(|l| l.name == n).unwrap().structure.resolved();
+    let by_name = |n: &str| {
+        let leg = cfg.system.legs.iter().find(|l| l.name == n).unwrap();
+        leg.structure.resolved(axle_mass(leg))
+    };
     let (left, right) = (by_name("left_main"), by_name("right_main"));
     assert!(left.fore_side_stiffness.abs() > 0.05 * left.fore_aft_stiffness, "{}", left.fore_side_stiffness);
     assert_eq!(left.fore_side_stiffness, -right.fore_side_stiffness);
@@ -75,4 +89,31 @@ fn check_reports_the_beam_legs_stiffness_and_modes() {
     let lumped = (5.9368e6_f64 / 530.0).sqrt() / std::f64::consts::TAU;
     assert!(f < lumped && f > 0.9 * lumped, "{f} against {lumped} Hz");
     assert!(text.contains("past the first 5 modes, the residual flexibility"), "{text}");
+}
+
+/// The beam leg's damping ratio is the damping of the axle's fore–aft mode: linearised
+/// hanging in the air (0.5 m above the platform, the strut on its extension stop), the
+/// drop rig's mode in which the axle (m, 530 kg) swings fore and aft against the drop
+/// mass (M) on the leg's stiffness k has the natural frequency √(k·(1/m + 1/M))/2π and
+/// the damping ratio ζ·√(1 + m/M) (the damper c = 2ζ√(k·m) on the two-mass system's
+/// reduced mass), within 0.5 %, at ζ = 0.02 and 0.08.
+#[test]
+fn the_beam_legs_damping_ratio_is_its_fore_aft_modes() {
+    for z in [0.02, 0.08] {
+        let cfg = load(BEAM_DROP, &["scenario.initial_clearance=0.5", &format!("structure.beam.damping_ratio={z}")]);
+        let leg = &cfg.system.legs[0];
+        let (m, k) = (axle_mass(leg), leg.structure.resolved(1.0).fore_aft_stiffness);
+        let big = cfg.system.aircraft.mass();
+        let lin = gearsim::scenario::linearise::linearise_case(&cfg, None, &[]).unwrap();
+        let f = (k * (1.0 / m + 1.0 / big)).sqrt() / std::f64::consts::TAU;
+        let mode = lin
+            .modes
+            .iter()
+            .filter(|md| md.imag > 0.0)
+            .min_by(|a, b| (a.natural_frequency - f).abs().total_cmp(&(b.natural_frequency - f).abs()))
+            .unwrap();
+        let zeta = z * (1.0 + m / big).sqrt();
+        assert!((mode.natural_frequency / f - 1.0).abs() < 5e-3, "{} against {f} Hz", mode.natural_frequency);
+        assert!((mode.damping_ratio / zeta - 1.0).abs() < 5e-3, "ζ {} against {zeta}", mode.damping_ratio);
+    }
 }

@@ -232,6 +232,12 @@ pub struct BeamLeg {
     pub torque_link_stiffness: f64,
     #[serde(default)]
     pub stays: Vec<Stay>,
+    /// The axle springs' damping as a fraction of critical on the axle's mass (the
+    /// unsprung mass and the wheels): c = 2ζ·√(k·m) fore–aft and side, in place of the
+    /// leg file's `fore_aft_damping` — the diagonal modal damping of the seed package's
+    /// reduced leg, for the modes the springs stand for. A steel leg: 0.01–0.03.
+    #[serde(default)]
+    pub damping_ratio: Option<f64>,
 }
 
 fn elements() -> usize {
@@ -331,6 +337,9 @@ impl BeamLeg {
         );
         c.rule((1..=50).contains(&self.elements), &format!("{field}.elements"), self.elements, "must lie in [1, 50]");
         c.positive(&format!("{field}.torque_link_stiffness"), self.torque_link_stiffness);
+        if let Some(z) = self.damping_ratio {
+            c.in_range(&format!("{field}.damping_ratio"), z, 0.0, 1.0);
+        }
         for (i, s) in self.stays.iter().enumerate() {
             let f = format!("{field}.stays[{i}]");
             c.rule(s.at > 0.0 && s.at <= bottom, &format!("{f}.at"), s.at, &format!("must lie on the leg: in (0, {bottom}]"));
@@ -672,6 +681,7 @@ mod tests {
             top: Top::Clamped,
             torque_link_stiffness: k_tl,
             stays: Vec::new(),
+            damping_ratio: None,
         }
     }
 

@@ -53,6 +53,8 @@ pub struct LegParams {
     #[serde(default)]
     pub fore_aft_stiffness: f64,
     /// Fore–aft damping c (N·s/m); a few percent of critical is typical of a steel leg.
+    /// Not given with a `[beam]` that gives its `damping_ratio` (NaN here until then).
+    #[serde(default = "not_given")]
     pub fore_aft_damping: f64,
     /// Side stiffness of the axle (N/m), used when the airframe has lateral freedom;
     /// the fore–aft stiffness when not given.
@@ -75,6 +77,10 @@ pub struct LegParams {
     pub fore_side_stiffness: f64,
     #[serde(default)]
     pub source: String,
+}
+
+fn not_given() -> f64 {
+    f64::NAN
 }
 
 /// The leg's axes in body axes.
@@ -176,8 +182,23 @@ impl LegParams {
         if let Some(k) = self.side_stiffness {
             c.positive("side_stiffness", k);
         }
-        if let Some(d) = self.side_damping {
-            c.non_negative("side_damping", d);
+        match self.beam.as_ref().and_then(|b| b.damping_ratio) {
+            Some(_) => {
+                let given = !self.fore_aft_damping.is_nan() || self.side_damping.is_some();
+                let value = if self.fore_aft_damping.is_nan() { self.side_damping.unwrap_or(0.0) } else { self.fore_aft_damping };
+                c.rule(!given, "fore_aft_damping", value, "beam.damping_ratio gives the leg's damping: give one or the other");
+            }
+            None => {
+                c.rule(
+                    self.fore_aft_damping >= 0.0 && self.fore_aft_damping.is_finite(),
+                    "fore_aft_damping",
+                    self.fore_aft_damping,
+                    "must be a finite number ≥ 0 (N·s/m; or, on a [beam] leg, give beam.damping_ratio)",
+                );
+                if let Some(d) = self.side_damping {
+                    c.non_negative("side_damping", d);
+                }
+            }
         }
         c.in_range("wheel_spacing", self.wheel_spacing, 0.0, 3.0);
     }
@@ -193,15 +214,20 @@ impl LegParams {
     }
 
     /// The parameters the time model takes: a beam leg's axle stiffness found from its
-    /// elements (fore–aft, side and their coupling), the rest as given. Checked
-    /// parameters only.
-    pub fn resolved(&self) -> LegParams {
+    /// elements (fore–aft, side and their coupling), and its damping from its damping
+    /// ratio on the axle's mass `axle_mass` (kg: the unsprung mass and the wheels), the
+    /// rest as given. Checked parameters only.
+    pub fn resolved(&self, axle_mass: f64) -> LegParams {
         let mut p = self.clone();
         if let Some(b) = &self.beam {
             let k = b.assemble(self.length).axle_stiffness().expect("a checked beam leg is not a mechanism");
             p.fore_aft_stiffness = k[(0, 0)];
             p.side_stiffness = Some(k[(1, 1)]);
             p.fore_side_stiffness = 0.5 * (k[(0, 1)] + k[(1, 0)]);
+            if let Some(z) = b.damping_ratio {
+                p.fore_aft_damping = 2.0 * z * (k[(0, 0)] * axle_mass).sqrt();
+                p.side_damping = Some(2.0 * z * (k[(1, 1)] * axle_mass).sqrt());
+            }
         }
         p
     }
@@ -308,5 +334,30 @@ mod tests {
         assert!((m.strut.y + f.strut.y).abs() < 1e-15 && (m.strut.x - f.strut.x).abs() < 1e-15);
         assert!((p.fore_aft_frequency(300.0) - (1e7f64 / 300.0).sqrt() / (2.0 * std::f64::consts::PI)).abs() < 1e-12);
         assert_eq!([p.wheel_offset(0, 2), p.wheel_offset(1, 2), p.wheel_offset(0, 1)], [-0.45, 0.45, 0.0]);
+    }
+}
+
+#[cfg(test)]
+mod check_tests {
+    /// A lumped leg's damping is checked when given and asked for when not, the rule
+    /// naming the beam's damping ratio as the other way (`config_errors` holds the beam
+    /// leg given both).
+    #[test]
+    fn a_legs_damping_is_given_once() {
+        let leg = |extra: &str| -> super::LegParams {
+            toml::from_str(&format!("length = 2.0\nunsprung_mass = 250.0\nfore_aft_stiffness = 4e6\n{extra}")).unwrap()
+        };
+        let fields = |p: &super::LegParams| {
+            let mut c = crate::model::Checks::default();
+            p.check(&mut c);
+            c.errors.into_iter().map(|e| (e.field, e.rule)).collect::<Vec<_>>()
+        };
+        assert!(fields(&leg("fore_aft_damping = 2000.0")).is_empty());
+        for extra in ["", "fore_aft_damping = -1.0"] {
+            let e = fields(&leg(extra));
+            assert_eq!(e.len(), 1, "{e:?}");
+            assert_eq!(e[0].0, "fore_aft_damping");
+            assert!(e[0].1.contains("damping_ratio"), "{}", e[0].1);
+        }
     }
 }

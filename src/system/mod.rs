@@ -504,7 +504,7 @@ impl Model {
             legs.push(LegNode {
                 name: l.name.clone(),
                 attachment: Vector3::new(a[0] - cg[0], a[1] - cg[1], a[2] - cg[2]),
-                structure: l.structure.resolved(),
+                structure: l.structure.resolved(mass),
                 frame: l.structure.frame(),
                 canted: l.structure.cant != 0.0,
                 mode_shape: Vec::new(),
