@@ -339,8 +339,9 @@ fn runaway_case_is_reported_not_panicked() {
 }
 
 /// Events from the configuration act on named inputs: a time trigger sets the lift factor
-/// to zero at 0.1 s, a distance trigger ramps the runway friction down once the mass has
-/// travelled 2.8 m (0.04 s at 70 m/s), and both show in the input channels. With the
+/// to zero at 0.1 s (the history holds the rows before and after the jump at that instant),
+/// a distance trigger ramps the runway friction down once the mass has travelled 2.8 m
+/// (0.04 s at 70 m/s), and both show in the input channels. With the
 /// default adaptive integrator both are located in time: the distance event fires at its
 /// instant to a microsecond, not at the next step.
 #[test]
@@ -351,9 +352,13 @@ fn configured_events_drive_inputs() {
     let t = column(&r, "time");
     let lift = column(&r, "input.lift_factor");
     let fr = column(&r, "input.friction_scale");
+    // At the instant itself, the row before the jump and the row after it.
+    let at_event: Vec<f64> = (0..t.len()).filter(|&i| (t[i] - 0.1).abs() < 1e-12).map(|i| lift[i]).collect();
+    assert_eq!(at_event, [1.0, 0.0]);
     for i in 0..t.len() {
-        let expect_lift = if t[i] >= 0.1 - 1e-12 { 0.0 } else { 1.0 };
-        assert_eq!(lift[i], expect_lift, "lift at t = {}", t[i]);
+        if (t[i] - 0.1).abs() >= 1e-12 {
+            assert_eq!(lift[i], if t[i] > 0.1 { 0.0 } else { 1.0 }, "lift at t = {}", t[i]);
+        }
     }
     let fired = t[fr.iter().position(|&f| f < 1.0).unwrap()];
     let at = |i: usize| column(&r, "aircraft.x")[i];

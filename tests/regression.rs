@@ -220,3 +220,28 @@ fn a_tyre_thrown_off_the_shaker_platform_is_stopped_on_as_it_leaves_and_lands() 
     }
     assert!(changes >= 8, "the tyre left and met the platform {changes} times");
 }
+
+/// Bug: an event that sets an input (`set = …`, a table) makes the outputs jump at its
+/// instant, but the time history had only the row after it, so a plot drew a slope from
+/// the row before the step instead of the step, and a peak just before it was read at the
+/// previous row. Fixed: the driver records the row before the jump too (as it did for the
+/// stick law's switches), from the evaluation there. The drop's lift set from 1 to 0.5 W
+/// at 50 ms: two rows at that instant, the lift factor 1 then 0.5 and the drop mass's
+/// load factor jumping with it; a ramp starting there from the value in force jumps
+/// nothing and records one row.
+#[test]
+fn an_input_set_by_an_event_records_the_row_before_its_jump() {
+    let rows_at = |action: &str| {
+        let extra = format!("\n[[events]]\ninput = \"lift_factor\"\nwhen = {{ time = 0.05 }}\n{action}\n");
+        let (_dir, cfg) = crate::common::load_with("main_gear_drop_3p05_spinup", &extra, &["output.every=1", "output.channels=[\"all\"]"]);
+        let r = run(&cfg);
+        let (t, lift, n) = (column(&r, "time"), column(&r, "input.lift_factor"), column(&r, "aircraft.load_factor"));
+        (0..t.len()).filter(|&i| (t[i] - 0.05).abs() < 1e-12).map(|i| (lift[i], n[i])).collect::<Vec<_>>()
+    };
+    let set = rows_at("set = 0.5");
+    assert_eq!(set.len(), 2, "{set:?}");
+    assert_eq!((set[0].0, set[1].0), (1.0, 0.5));
+    assert!((set[0].1 - set[1].1).abs() > 0.1, "the load factor jumps with the lift: {set:?}");
+    let ramp = rows_at("ramp_to = 0.5\nramp_time = 0.1");
+    assert_eq!(ramp.len(), 1, "{ramp:?}");
+}

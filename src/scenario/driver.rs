@@ -132,6 +132,7 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
 ) -> RunOutcome {
     let sources: Vec<Source> = channels.iter().map(|c| c.source.clone()).collect();
     let mut row = vec![0.0; sources.len()];
+    let mut pre = vec![0.0; sources.len()];
     let mut between = (rows_per_step > 1).then(|| Between::new(sim, x0.len(), sources.len(), rows_per_step));
     let mut restart = vec![0.0; x0.len()];
     let t_end = t0 + duration;
@@ -165,17 +166,23 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
             sim.switch_friction(false)
         };
         if switching && passes > 0 {
-            match between.as_ref().filter(|b| b.end_at == Some(t)) {
-                Some(b) => row.copy_from_slice(&b.end),
-                None => {
-                    for (v, s) in row.iter_mut().zip(&sources) {
-                        *v = sim.channel_value(s, stepper.state());
-                    }
-                }
-            }
+            pre_jump_row(sim, &mut stepper, between.as_ref(), t, &sources, &mut row);
             rec.record(t, &row);
         }
-        let mut jumped = sim.apply_events(t, stepper.state()) > 0;
+        // An event due here: the row before it too, where it makes an input jump (a set
+        // value, a table), unless the switch above has just recorded it.
+        let mut jumped = false;
+        if sim.events_due(t, stepper.state()) {
+            let before = passes > 0 && !switching;
+            if before {
+                pre_jump_row(sim, &mut stepper, between.as_ref(), t, &sources, &mut pre);
+            }
+            let fired = sim.fire_events(t, stepper.state());
+            if before && fired.jumped {
+                rec.record(t, &pre);
+            }
+            jumped = fired.count > 0;
+        }
         if switching {
             sim.switch_friction(true);
             jumped = true;
@@ -229,6 +236,20 @@ fn drive<S: Stepper, E: EventFunctions + Refresh, R: Recorder>(
     rec.finish();
     let evaluations = stepper.evaluations() + between.map_or(0, |b| b.evaluations);
     RunOutcome { status, final_time: stepper.time(), final_state: stepper.state().to_vec(), steps: stepper.steps(), evaluations }
+}
+
+/// The row at the present point before an input jumps there: the step's end row Between
+/// read, where it did, or read from the evaluation at the point.
+fn pre_jump_row<S: Stepper>(sim: &mut Sim, stepper: &mut S, between: Option<&Between>, t: f64, sources: &[Source], row: &mut [f64]) {
+    match between.filter(|b| b.end_at == Some(t)) {
+        Some(b) => row.copy_from_slice(&b.end),
+        None => {
+            stepper.evaluate_current(sim);
+            for (v, s) in row.iter_mut().zip(sources) {
+                *v = sim.channel_value(s, stepper.state());
+            }
+        }
+    }
 }
 
 /// The rows between a step's ends (`rows_per_step` > 1): the state from the stepper's

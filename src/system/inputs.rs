@@ -294,20 +294,22 @@ impl Inputs {
     /// Fires every pending event whose trigger is met at time t with the given distance and
     /// forward speed. Returns how many fired.
     pub fn apply_events(&mut self, s: &TriggerState) -> usize {
+        self.fire(s).count
+    }
+
+    /// Whether a pending event's trigger is met (what [`Self::apply_events`] would fire).
+    pub fn any_due(&self, s: &TriggerState) -> bool {
+        self.events.iter().any(|e| e.fired_at.is_none() && e.is_met(s))
+    }
+
+    /// [`Self::apply_events`], telling also whether an input's value jumped at t (a set
+    /// value or a table's first, not a ramp or a sine starting from the value in force).
+    pub fn fire(&mut self, s: &TriggerState) -> Fired {
         let t = s.time;
-        let mut n = 0;
+        let mut fired = Fired { count: 0, jumped: false };
         for k in 0..self.events.len() {
             let e = &self.events[k];
-            if e.fired_at.is_some() {
-                continue;
-            }
-            let met = match e.trigger {
-                Trigger::Time(te) => t >= te - 1e-12,
-                // A located contact sits on its root: touching is deflection ≥ 0 there.
-                Trigger::Touchdown(_) => e.trigger.value(s) >= -1e-12,
-                other => other.value(s) >= 0.0,
-            };
-            if !met {
+            if e.fired_at.is_some() || !e.is_met(s) {
                 continue;
             }
             let i = e.input;
@@ -321,10 +323,31 @@ impl Inputs {
                     Signal::Sine { t0: t, mean: now, amplitude: *amplitude, f0: *frequency, f1: *to_frequency, sweep: *sweep_time }
                 }
             };
+            fired.jumped |= self.signals[i].value(t) != now;
             self.events[k].fired_at = Some(t);
-            n += 1;
+            fired.count += 1;
         }
-        n
+        fired
+    }
+}
+
+/// What firing the due events did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Fired {
+    pub count: usize,
+    /// Whether an input's value jumped at the instant.
+    pub jumped: bool,
+}
+
+impl Event {
+    /// Whether the trigger is met at `s`.
+    fn is_met(&self, s: &TriggerState) -> bool {
+        match self.trigger {
+            Trigger::Time(te) => s.time >= te - 1e-12,
+            // A located contact sits on its root: touching is deflection ≥ 0 there.
+            Trigger::Touchdown(_) => self.trigger.value(s) >= -1e-12,
+            other => other.value(s) >= 0.0,
+        }
     }
 }
 
@@ -351,6 +374,11 @@ mod tests {
         assert_eq!(inp.value(1, 9.0), 0.0);
         inp.reset();
         assert_eq!(inp.value(0, 2.0), 1.0);
+        // A ramp starts from the value in force; a set value jumps; `any_due` asks only.
+        assert!(inp.any_due(&st(0.5, 0.0, 70.0)) && !inp.any_due(&st(0.4, 0.0, 70.0)));
+        assert_eq!(inp.fire(&st(0.5, 0.0, 70.0)), Fired { count: 1, jumped: false });
+        assert_eq!(inp.fire(&st(5.0, 301.0, 50.0)), Fired { count: 1, jumped: true });
+        inp.reset();
         assert!(inp.events.iter().all(|e| e.fired_at.is_none()));
     }
     /// A sine and a linear sweep: each signal's rate is the central difference of its

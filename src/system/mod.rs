@@ -1159,10 +1159,26 @@ impl Sim {
 
     /// Fires the events due at (t, x); how many fired.
     pub fn apply_events(&mut self, t: f64, x: &[f64]) -> usize {
+        self.fire_events(t, x).count
+    }
+
+    /// [`Self::apply_events`], telling also whether an input's value jumped.
+    pub fn fire_events(&mut self, t: f64, x: &[f64]) -> inputs::Fired {
         let ws = &mut self.ws;
         let pending = ws.inputs.events.iter().filter(|e| e.fired_at.is_none()).map(|e| &e.trigger);
         let s = self.model.trigger_state(t, x, ws.x_start, pending, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
-        ws.inputs.apply_events(&s)
+        ws.inputs.fire(&s)
+    }
+
+    /// Whether an event is due at (t, x), without firing it.
+    pub fn events_due(&mut self, t: f64, x: &[f64]) -> bool {
+        let ws = &mut self.ws;
+        if ws.inputs.events.iter().all(|e| e.fired_at.is_some()) {
+            return false;
+        }
+        let pending = ws.inputs.events.iter().filter(|e| e.fired_at.is_none()).map(|e| &e.trigger);
+        let s = self.model.trigger_state(t, x, ws.x_start, pending, &mut ws.trigger_deflection, &mut ws.trigger_stroke);
+        ws.inputs.any_due(&s)
     }
 
     /// Under the stick law, a sliding strut whose closure rate has come to rest (the
