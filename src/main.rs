@@ -31,7 +31,8 @@ use clap::{Parser, Subcommand};
 /// [[modes]].
 ///
 /// A configuration's sections: `name` and `description`; `aircraft` and `runway` (their
-/// component files); `[gear.<leg>]` for each leg (`attachment`, `oleo`, `structure`, `tyre`
+/// component files); `[gear.<leg>]` for each leg (`attachment`, `oleo`, `structure` — a
+/// lumped leg's stiffnesses, or its tubes, torque link and stays as `[beam]` —, `tyre`
 /// or `[gear.<leg>.tyre_at]`, `wheel`, `wheel_count`, and where fitted `brake`,
 /// `brake_hydraulics`, `steering`, `bogie`; `mirror_of` copies another leg mirrored);
 /// `[scenario]` (its `kind` and that scenario's settings); `[solver]` (`method` = dopri5,
@@ -356,7 +357,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 // The modes with what the axle carries: the unsprung mass and the wheels,
                 // and the wheels' moment about the strut at their offsets.
                 let n = l.wheels.len();
-                let mass = l.structure.unsprung_mass + l.wheels.iter().map(|(_, w)| w.mass).sum::<f64>();
+                let mass = l.axle_mass();
                 let inertia: f64 = l.wheels.iter().enumerate().map(|(i, (_, w))| w.mass * l.structure.wheel_offset(i, n).powi(2)).sum();
                 say!("gear.{}.structure: beam leg, the axle carrying {:.0} kg", l.name, mass);
                 for line in beam.describe(l.structure.length, mass, inertia, 5)? {

@@ -6,11 +6,6 @@ use crate::common::{gearsim, load, root, run};
 
 const BEAM_DROP: &str = "main_gear_drop_3p05_beam";
 
-/// What a leg's axle carries (kg): its unsprung mass and its wheels.
-fn axle_mass(leg: &gearsim::system::LegSpec) -> f64 {
-    leg.structure.unsprung_mass + leg.wheels.iter().map(|(_, w)| w.mass).sum::<f64>()
-}
-
 /// The shipped beam-leg drop is, to the bit, the lumped-leg drop whose fore–aft stiffness
 /// is the one the beam's elements give at the axle: the beam enters the time model
 /// through its static axle stiffness and nothing else — which the spin-up and spring-back
@@ -21,7 +16,7 @@ fn axle_mass(leg: &gearsim::system::LegSpec) -> f64 {
 fn a_beam_leg_runs_as_the_lumped_leg_with_its_stiffness() {
     let beam_cfg = load(BEAM_DROP, &[]);
     let leg = &beam_cfg.system.legs[0];
-    let mass = axle_mass(leg);
+    let mass = leg.axle_mass();
     let resolved = leg.structure.resolved(mass);
     let (k, c) = (resolved.fore_aft_stiffness, resolved.fore_aft_damping);
     assert!((5.5e6..6.5e6).contains(&k), "{k}");
@@ -61,7 +56,7 @@ fn a_mirrored_beam_legs_stays_are_mirrored() {
     let cfg = gearsim::config::load(&p, &[]).unwrap_or_else(|e| panic!("{e}"));
     let by_name = |n: &str| {
         let leg = cfg.system.legs.iter().find(|l| l.name == n).unwrap();
-        leg.structure.resolved(axle_mass(leg))
+        leg.structure.resolved(leg.axle_mass())
     };
     let (left, right) = (by_name("left_main"), by_name("right_main"));
     assert!(left.fore_side_stiffness.abs() > 0.05 * left.fore_aft_stiffness, "{}", left.fore_side_stiffness);
@@ -102,7 +97,7 @@ fn the_beam_legs_damping_ratio_is_its_fore_aft_modes() {
     for z in [0.02, 0.08] {
         let cfg = load(BEAM_DROP, &["scenario.initial_clearance=0.5", &format!("structure.beam.damping_ratio={z}")]);
         let leg = &cfg.system.legs[0];
-        let (m, k) = (axle_mass(leg), leg.structure.resolved(1.0).fore_aft_stiffness);
+        let (m, k) = (leg.axle_mass(), leg.structure.resolved(1.0).fore_aft_stiffness);
         let big = cfg.system.aircraft.mass();
         let lin = gearsim::scenario::linearise::linearise_case(&cfg, None, &[]).unwrap();
         let f = (k * (1.0 / m + 1.0 / big)).sqrt() / std::f64::consts::TAU;

@@ -789,13 +789,7 @@ fn mirror_legs(gear: &mut toml::Table, here: &Path, loader: &mut Loader, errors:
             }
             let mut v = v;
             match (k.as_str(), &mut v) {
-                ("attachment", Value::Array(a)) if a.len() == 3 => {
-                    a[1] = match &a[1] {
-                        Value::Float(y) => Value::Float(-y),
-                        Value::Integer(y) => Value::Integer(-y),
-                        other => other.clone(),
-                    }
-                }
+                ("attachment", Value::Array(a)) if a.len() == 3 => negate(&mut a[1]),
                 ("structure", Value::Table(st)) => {
                     let cant = st.get("cant").and_then(|c| c.as_float().or_else(|| c.as_integer().map(|i| i as f64))).unwrap_or(0.0);
                     st.insert("cant".into(), Value::Float(-cant));
@@ -803,11 +797,7 @@ fn mirror_legs(gear: &mut toml::Table, here: &Path, loader: &mut Loader, errors:
                     if let Some(Value::Array(stays)) = st.get_mut("beam").and_then(|b| b.get_mut("stays")) {
                         for to in stays.iter_mut().filter_map(|s| s.get_mut("to")).filter_map(Value::as_array_mut) {
                             if let Some(y) = to.get_mut(1) {
-                                *y = match &*y {
-                                    Value::Float(v) => Value::Float(-v),
-                                    Value::Integer(v) => Value::Integer(-v),
-                                    other => other.clone(),
-                                };
+                                negate(y);
                             }
                         }
                     }
@@ -819,6 +809,15 @@ fn mirror_legs(gear: &mut toml::Table, here: &Path, loader: &mut Loader, errors:
             }
             lt.insert(k, v);
         }
+    }
+}
+
+/// A number's sign turned (a mirrored y); anything else left for the checks to name.
+fn negate(v: &mut Value) {
+    match v {
+        Value::Float(y) => *y = -*y,
+        Value::Integer(y) => *y = -*y,
+        _ => {}
     }
 }
 

@@ -82,6 +82,18 @@ impl Tube {
         let (d_o, d_i) = (self.outer_diameter, self.outer_diameter - 2.0 * self.wall_thickness);
         std::f64::consts::PI * (d_o * d_o - d_i * d_i) / 4.0
     }
+    /// Bending rigidity EI (N·m²).
+    pub fn bending_rigidity(&self) -> f64 {
+        self.youngs_modulus * self.second_moment()
+    }
+    /// Axial rigidity EA (N).
+    pub fn axial_rigidity(&self) -> f64 {
+        self.youngs_modulus * self.area()
+    }
+    /// Torsional rigidity GJ (N·m²/rad), J = 2I for a round tube.
+    pub fn torsional_rigidity(&self) -> f64 {
+        self.shear_modulus * 2.0 * self.second_moment()
+    }
     /// Mass per length (kg/m), the wall's and the added.
     pub fn mass_per_length(&self) -> f64 {
         self.density * self.area() + self.added_mass
@@ -182,8 +194,7 @@ impl Stay {
         let cross = n.cross_matrix();
         match (&self.built_in, self.stiffness) {
             (Some(t), _) => {
-                let (ei, ea, gj) =
-                    (t.youngs_modulus * t.second_moment(), t.youngs_modulus * t.area(), t.shear_modulus * 2.0 * t.second_moment());
+                let (ei, ea, gj) = (t.bending_rigidity(), t.axial_rigidity(), t.torsional_rigidity());
                 let mut k = Matrix6::zeros();
                 k.fixed_view_mut::<3, 3>(0, 0).copy_from(&(nn * (ea / len) + across * (12.0 * ei / len.powi(3))));
                 k.fixed_view_mut::<3, 3>(0, 3).copy_from(&(cross * (-6.0 * ei / (len * len))));
@@ -405,12 +416,12 @@ impl BeamLeg {
             let h = nodes[e + 1] - nodes[e];
             let lower = 0.5 * (nodes[e] + nodes[e + 1]) > self.bearing;
             let tube = if lower { &self.lower } else { &self.upper };
-            let (ke, me) = bending_element(tube.youngs_modulus * tube.second_moment(), tube.mass_per_length(), h);
+            let (ke, me) = bending_element(tube.bending_rigidity(), tube.mass_per_length(), h);
             for (u, t) in [(U_P, T_P), (U_L, T_L)] {
                 let idx = [dof(e, u, lower), dof(e, t, lower), dof(e + 1, u, lower), dof(e + 1, t, lower)];
                 scatter(&mut k, &mut m, &idx, &ke, &me);
             }
-            let (gj, rj) = (tube.shear_modulus * 2.0 * tube.second_moment(), tube.polar_inertia_per_length());
+            let (gj, rj) = (tube.torsional_rigidity(), tube.polar_inertia_per_length());
             let kt = [[gj / h, -gj / h], [-gj / h, gj / h]];
             let mt = [[rj * h / 3.0, rj * h / 6.0], [rj * h / 6.0, rj * h / 3.0]];
             let idx = [dof(e, PHI, lower), dof(e + 1, PHI, lower)];
@@ -694,8 +705,8 @@ mod tests {
         let (l, k_tl) = (2.0, 3.0e6);
         let leg = cantilever(l, 3, k_tl);
         let t = &leg.upper;
-        let ei = t.youngs_modulus * t.second_moment();
-        let gj = t.shear_modulus * 2.0 * t.second_moment();
+        let ei = t.bending_rigidity();
+        let gj = t.torsional_rigidity();
         let g = leg.assemble(l).axle_flexibility().unwrap();
         let tip = l.powi(3) / (3.0 * ei);
         assert!((g[(0, 0)] / tip - 1.0).abs() < 1e-10 && (g[(1, 1)] / tip - 1.0).abs() < 1e-10, "{g}");
@@ -715,7 +726,7 @@ mod tests {
         let l = 2.0;
         let leg = cantilever(l, 8, 1e11);
         let t = &leg.upper;
-        let (ei, rho_a) = (t.youngs_modulus * t.second_moment(), t.mass_per_length());
+        let (ei, rho_a) = (t.bending_rigidity(), t.mass_per_length());
         let model = leg.assemble(l);
         let modes = model.modes(0.0, 0.0).unwrap();
         let bending: Vec<&LegMode> = modes.iter().filter(|m| m.share.torsion < 1e-9).collect();
@@ -741,7 +752,7 @@ mod tests {
         let l = 2.0;
         let leg = cantilever(l, 8, 1e9);
         let t = &leg.upper;
-        let (ei, m_beam) = (t.youngs_modulus * t.second_moment(), t.mass_per_length() * l);
+        let (ei, m_beam) = (t.bending_rigidity(), t.mass_per_length() * l);
         let tip = 5.0 * m_beam;
         let modes = leg.assemble(l).modes(tip, 0.0).unwrap();
         let f = (3.0 * ei / (l.powi(3) * (tip + 33.0 / 140.0 * m_beam))).sqrt() / std::f64::consts::TAU;
@@ -760,7 +771,7 @@ mod tests {
         let mut leg = cantilever(l, 4, 1e9);
         leg.stays.push(Stay { at: a, to: [1.0, 0.0, a], stiffness: Some(k), built_in: None });
         let t = &leg.upper;
-        let ei = t.youngs_modulus * t.second_moment();
+        let ei = t.bending_rigidity();
         let g = leg.assemble(l).axle_flexibility().unwrap();
         let cross = a * a * (3.0 * l - a) / (6.0 * ei);
         let r = k * cross / (1.0 + k * a.powi(3) / (3.0 * ei));
@@ -809,7 +820,7 @@ mod tests {
         }
         leg.top = Top::TrunnionLateral;
         let stay = tube(0.08, 0.006);
-        let (ea, ei) = (stay.youngs_modulus * stay.area(), stay.youngs_modulus * stay.second_moment());
+        let (ea, ei) = (stay.axial_rigidity(), stay.bending_rigidity());
         leg.stays.push(Stay { at: a, to: [ls, 0.0, a], stiffness: None, built_in: Some(stay) });
         let g = leg.assemble(l).axle_flexibility().unwrap();
         let k_theta = ea * a * a / ls + 4.0 * ei / ls;
@@ -838,7 +849,7 @@ mod tests {
         let t = tube(0.08, 0.006);
         let st = Stay { at: 0.5, to: [0.9, -0.7, 1.1], stiffness: None, built_in: Some(t.clone()) };
         let (n, len) = st.axis();
-        let (ei, ea, gj) = (t.youngs_modulus * t.second_moment(), t.youngs_modulus * t.area(), t.shear_modulus * 2.0 * t.second_moment());
+        let (ei, ea, gj) = (t.bending_rigidity(), t.axial_rigidity(), t.torsional_rigidity());
         let g = st.end_block_leg_frame().0.try_inverse().unwrap();
         let f_hat = n.cross(&nalgebra::Vector3::z()).normalize();
         let load = |f: nalgebra::Vector3<f64>, m: nalgebra::Vector3<f64>| {

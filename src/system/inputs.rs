@@ -291,19 +291,14 @@ impl Inputs {
         self.signals[i].rate(t)
     }
 
-    /// Fires every pending event whose trigger is met at time t with the given distance and
-    /// forward speed. Returns how many fired.
-    pub fn apply_events(&mut self, s: &TriggerState) -> usize {
-        self.fire(s).count
-    }
-
-    /// Whether a pending event's trigger is met (what [`Self::apply_events`] would fire).
+    /// Whether a pending event's trigger is met (what [`Self::fire`] would fire).
     pub fn any_due(&self, s: &TriggerState) -> bool {
         self.events.iter().any(|e| e.fired_at.is_none() && e.is_met(s))
     }
 
-    /// [`Self::apply_events`], telling also whether an input's value jumped at t (a set
-    /// value or a table's first, not a ramp or a sine starting from the value in force).
+    /// Fires every pending event whose trigger is met at time t with the given distance and
+    /// forward speed: how many fired, and whether an input's value jumped at t (a set value
+    /// or a table's first, not a ramp or a sine starting from the value in force).
     pub fn fire(&mut self, s: &TriggerState) -> Fired {
         let t = s.time;
         let mut fired = Fired { count: 0, jumped: false };
@@ -364,13 +359,13 @@ mod tests {
         inp.events.push(Event { trigger: Trigger::Time(0.5), input: 0, action: Action::Ramp { to: 0.0, duration: 1.0 }, fired_at: None });
         inp.events.push(Event { trigger: Trigger::Distance(300.0), input: 1, action: Action::Set(5e6), fired_at: None });
         inp.events.push(Event { trigger: Trigger::SpeedBelow(10.0), input: 1, action: Action::Set(0.0), fired_at: None });
-        assert_eq!(inp.apply_events(&st(0.4, 0.0, 70.0)), 0);
-        assert_eq!(inp.apply_events(&st(0.5, 0.0, 70.0)), 1);
+        assert_eq!(inp.fire(&st(0.4, 0.0, 70.0)).count, 0);
+        assert_eq!(inp.fire(&st(0.5, 0.0, 70.0)).count, 1);
         assert!((inp.value(0, 1.0) - 0.5).abs() < 1e-12);
-        assert_eq!(inp.apply_events(&st(0.6, 0.0, 70.0)), 0);
-        assert_eq!(inp.apply_events(&st(5.0, 301.0, 50.0)), 1);
+        assert_eq!(inp.fire(&st(0.6, 0.0, 70.0)).count, 0);
+        assert_eq!(inp.fire(&st(5.0, 301.0, 50.0)).count, 1);
         assert_eq!(inp.value(1, 5.0), 5e6);
-        assert_eq!(inp.apply_events(&st(9.0, 900.0, 9.0)), 1);
+        assert_eq!(inp.fire(&st(9.0, 900.0, 9.0)).count, 1);
         assert_eq!(inp.value(1, 9.0), 0.0);
         inp.reset();
         assert_eq!(inp.value(0, 2.0), 1.0);

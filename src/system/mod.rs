@@ -83,6 +83,11 @@ pub struct LegSpec {
 }
 
 impl LegSpec {
+    /// What the leg's axle carries (kg): its unsprung mass and its wheels.
+    pub fn axle_mass(&self) -> f64 {
+        self.structure.unsprung_mass + self.wheels.iter().map(|(_, w)| w.mass).sum::<f64>()
+    }
+
     /// Whether the leg has the component a configuration names by `key` (the optional
     /// ones — a brake, its hydraulics — only where given).
     pub fn has(&self, key: &str) -> bool {
@@ -424,10 +429,7 @@ impl Model {
         let mut unsprung = 0.0;
         for l in &spec.legs {
             let base = format!("gear.{}", l.name);
-            let mut mass = l.structure.unsprung_mass;
-            for (_, w) in &l.wheels {
-                mass += w.mass;
-            }
+            let mass = l.axle_mass();
             unsprung += mass;
             // Lateral freedom under a lateral airframe, or on a rig for a steered leg whose
             // structure gives a side stiffness (torsion coupled with lateral bending).
@@ -1157,12 +1159,7 @@ impl Sim {
         }
     }
 
-    /// Fires the events due at (t, x); how many fired.
-    pub fn apply_events(&mut self, t: f64, x: &[f64]) -> usize {
-        self.fire_events(t, x).count
-    }
-
-    /// [`Self::apply_events`], telling also whether an input's value jumped.
+    /// Fires the events due at (t, x): how many fired, and whether an input's value jumped.
     pub fn fire_events(&mut self, t: f64, x: &[f64]) -> inputs::Fired {
         let ws = &mut self.ws;
         let pending = ws.inputs.events.iter().filter(|e| e.fired_at.is_none()).map(|e| &e.trigger);
